@@ -1,0 +1,4 @@
+# One library per job; the command-line front end sits on top.
+add_subdirectory(numerics)
+add_subdirectory(io)
+add_subdirectory(cli)

@@ -1,0 +1,53 @@
+#pragma once
+// CSV readers for hevsim's numeric data files.
+//
+// Two shapes are read:
+//  - a column table: a header of names with units (time_s,speed_kmh) and numeric rows;
+//  - a grid (map): the first header cell names both axes as "row_axis/column_axis"
+//    (speed_rpm/torque_Nm), the rest of the header is the column axis, the first cell
+//    of each row the row axis value; axes must be strictly increasing.
+// Every cell must be a finite number; an empty cell, a NaN, a ragged row or a
+// duplicated axis value is an error that names the file, line and column.
+// Lines that are empty or start with '#' are comments.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "numerics/table.h"
+
+namespace hevsim::io {
+
+struct CsvTable {
+  std::filesystem::path file;
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;  // rows[i][j]: row i, column j
+  std::vector<int> lines;                 // file line of each row
+
+  // The named column; a missing column is an error naming the file and the columns found.
+  std::vector<double> column(const std::string& name) const;
+  bool has_column(const std::string& name) const;
+  std::size_t column_index(const std::string& name) const;
+};
+
+CsvTable read_csv(const std::filesystem::path& file);
+
+struct CsvGrid {
+  std::filesystem::path file;
+  std::string row_axis_name, column_axis_name;
+  std::vector<double> row_axis, column_axis;
+  std::vector<double> values;  // row-major
+
+  numerics::Table2D table(numerics::Extrapolation policy = numerics::Extrapolation::clamp) const;
+};
+
+// expected_axes ("speed_rpm/torque_Nm"), when not empty, must equal the first header cell.
+CsvGrid read_grid_csv(const std::filesystem::path& file, const std::string& expected_axes = "");
+
+// A 1-D table from two columns of a column table; x must be strictly increasing.
+numerics::Table1D table_from_columns(const CsvTable& csv, const std::string& x, const std::string& y,
+                                     numerics::Extrapolation policy = numerics::Extrapolation::clamp);
+
+// Writes text to path atomically (temporary file in the same folder, then rename).
+void write_file_atomic(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace hevsim::io

@@ -1,0 +1,60 @@
+#include <gtest/gtest.h>
+
+#include "io/error.h"
+#include "io/toml_reader.h"
+#include "test_files.h"
+
+using hevsim::io::TomlReader;
+using hevsim::testing::error_of;
+
+TEST(TomlReader, ReadsValuesAndNestedTables) {
+  auto r = TomlReader::parse("mass_kg = 1700\nname = \"car\"\n[body]\ncd = 0.29\nlist = [1, 2.5]\n", "v.toml");
+  EXPECT_DOUBLE_EQ(r.number("mass_kg", hevsim::io::positive), 1700.0);
+  EXPECT_EQ(r.string("name"), "car");
+  auto b = r.table("body");
+  EXPECT_DOUBLE_EQ(b.number("cd"), 0.29);
+  EXPECT_EQ(b.numbers("list"), (std::vector<double>{1.0, 2.5}));
+  EXPECT_NO_THROW(b.finish());
+  EXPECT_NO_THROW(r.finish());
+}
+
+TEST(TomlReader, UnknownKeyIsNamedWithFileAndLine) {
+  auto r = TomlReader::parse("mass_kg = 1700\nmas_kg = 3\n", "v.toml");
+  r.number("mass_kg");
+  EXPECT_EQ(error_of([&] { r.finish(); }),
+            "v.toml:2: mas_kg: unknown key (not part of this file's format; check its spelling)");
+}
+
+TEST(TomlReader, OutOfRangeAndWrongTypeSayWhatWasExpectedAndFound) {
+  auto r = TomlReader::parse("[vehicle]\nmass_kg = -5\nsoc = \"high\"\n", "v.toml");
+  auto v = r.table("vehicle");
+  EXPECT_EQ(error_of([&] { v.number("mass_kg", hevsim::io::positive); }),
+            "v.toml:2: vehicle.mass_kg: expected a positive number, found the integer -5");
+  EXPECT_EQ(error_of([&] { v.number("soc", hevsim::io::fraction); }),
+            "v.toml:3: vehicle.soc: expected a number in [0, 1], found a string \"high\"");
+  EXPECT_NE(error_of([&] { v.number("missing_kg"); }).find("vehicle.missing_kg: missing key"), std::string::npos);
+}
+
+TEST(TomlReader, NanIsRefused) {
+  auto r = TomlReader::parse("x = nan\n", "v.toml");
+  EXPECT_NE(error_of([&] { r.number("x"); }).find("v.toml:1: x: expected a finite number"), std::string::npos);
+}
+
+TEST(TomlReader, SyntaxErrorNamesLine) {
+  const auto msg = error_of([] { TomlReader::parse("a = 1\nb = = 2\n", "bad.toml"); });
+  EXPECT_EQ(msg.rfind("bad.toml:2: TOML syntax error", 0), 0u) << msg;
+}
+
+TEST(TomlReader, MissingFileIsNamed) {
+  const auto p = hevsim::testing::write("here.toml", "f = \"absent.csv\"\n");
+  auto r = TomlReader::open(p);
+  const auto msg = error_of([&] { r.file_path("f"); });
+  EXPECT_NE(msg.find("f: expected the name of an existing file"), std::string::npos) << msg;
+  EXPECT_NE(error_of([] { TomlReader::open("/nonexistent/x.toml"); }).find("cannot open"), std::string::npos);
+}
+
+TEST(TomlReader, ChoiceListsTheAllowedValues) {
+  auto r = TomlReader::parse("policy = \"wrap\"\n", "v.toml");
+  EXPECT_EQ(error_of([&] { r.choice("policy", {"clamp", "linear"}); }),
+            "v.toml:1: policy: expected one of \"clamp\", \"linear\", found \"wrap\"");
+}

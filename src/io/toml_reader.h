@@ -1,0 +1,80 @@
+#pragma once
+// Strict reader for hevsim's TOML data files.
+//
+// Every getter names the key it reads; after reading a table, finish() rejects any key
+// that was not read (a misspelt key is an error, never silently ignored). Numbers are
+// checked finite and against the stated range. Errors read
+//   file:line: key: expected <what>, found <what>
+// where key is the full dotted path (for example "battery.capacity_ah").
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hevsim::io {
+
+struct Range {
+  double min = -1e300;
+  double max = 1e300;
+  bool min_exclusive = false;
+  bool max_exclusive = false;
+};
+inline constexpr Range any_number{};
+inline constexpr Range positive{0.0, 1e300, true, false};
+inline constexpr Range non_negative{0.0, 1e300, false, false};
+inline constexpr Range fraction{0.0, 1.0, false, false};
+constexpr Range between(double lo, double hi) { return Range{lo, hi, false, false}; }
+
+class TomlReader {
+ public:
+  // Parses the file; a syntax error is reported with its line and column.
+  static TomlReader open(const std::filesystem::path& file);
+  // Parses text as if it came from `file` (for tests and overrides).
+  static TomlReader parse(std::string_view text, const std::filesystem::path& file);
+
+  TomlReader(const TomlReader&);
+  TomlReader& operator=(const TomlReader&);
+  TomlReader(TomlReader&&) noexcept;
+  TomlReader& operator=(TomlReader&&) noexcept;
+  ~TomlReader();
+
+  bool has(std::string_view key) const;
+  double number(std::string_view key, Range range = any_number);
+  double number_or(std::string_view key, double fallback, Range range = any_number);
+  long long integer(std::string_view key, long long min = 0, long long max = 1LL << 53);
+  bool boolean(std::string_view key);
+  bool boolean_or(std::string_view key, bool fallback);
+  std::string string(std::string_view key);
+  std::string string_or(std::string_view key, std::string fallback);
+  // One of `allowed`; the error lists them.
+  std::string choice(std::string_view key, const std::vector<std::string>& allowed);
+  std::vector<double> numbers(std::string_view key, Range range = any_number);
+  std::vector<std::string> strings(std::string_view key);
+  // A file named relative to this file's folder; it must exist.
+  std::filesystem::path file_path(std::string_view key);
+  TomlReader table(std::string_view key);
+  std::optional<TomlReader> optional_table(std::string_view key);
+  std::vector<TomlReader> tables(std::string_view key);  // array of tables
+  // Keys of this table in file order (for tables whose keys are names, e.g. members).
+  std::vector<std::string> keys() const;
+  void mark_read(std::string_view key);
+
+  // Rejects keys not read. Call once when a table has been read completely.
+  void finish() const;
+
+  const std::filesystem::path& file() const;
+  const std::string& prefix() const;  // dotted path of this table, "" at the root
+  int line() const;                   // line where this table starts
+  int line_of(std::string_view key) const;
+  std::string key_path(std::string_view key) const;
+  [[noreturn]] void fail(std::string_view key, std::string_view message) const;
+
+ private:
+  struct Impl;
+  explicit TomlReader(std::shared_ptr<Impl> impl);
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace hevsim::io

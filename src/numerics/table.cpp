@@ -1,0 +1,94 @@
+#include "numerics/table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hevsim::numerics {
+
+void require_strictly_increasing(std::span<const double> axis, const std::string& what) {
+  if (axis.size() < 2) {
+    throw std::invalid_argument(what + ": an axis needs at least 2 points, found " +
+                                std::to_string(axis.size()));
+  }
+  for (std::size_t i = 0; i < axis.size(); ++i) {
+    if (!std::isfinite(axis[i])) {
+      throw std::invalid_argument(what + ": axis value " + std::to_string(i + 1) + " is not finite");
+    }
+    if (i > 0 && !(axis[i] > axis[i - 1])) {
+      throw std::invalid_argument(what + ": axis must be strictly increasing, but value " +
+                                  std::to_string(i + 1) + " (" + std::to_string(axis[i]) +
+                                  ") follows " + std::to_string(axis[i - 1]));
+    }
+  }
+}
+
+Segment locate(std::span<const double> axis, double v) {
+  const auto n = axis.size();
+  auto it = std::upper_bound(axis.begin(), axis.end(), v);
+  std::size_t i = it == axis.begin() ? 0 : static_cast<std::size_t>(it - axis.begin()) - 1;
+  if (i > n - 2) i = n - 2;
+  const double t = (v - axis[i]) / (axis[i + 1] - axis[i]);
+  return {i, t};
+}
+
+namespace {
+void require_finite(std::span<const double> v, const std::string& what) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      throw std::invalid_argument(what + ": value " + std::to_string(i + 1) + " is not finite");
+    }
+  }
+}
+double apply_policy(double t, Extrapolation p) {
+  return p == Extrapolation::clamp ? std::clamp(t, 0.0, 1.0) : t;
+}
+}  // namespace
+
+Table1D::Table1D(std::vector<double> x, std::vector<double> y, Extrapolation policy, std::string name)
+    : x_(std::move(x)), y_(std::move(y)), policy_(policy), name_(std::move(name)) {
+  require_strictly_increasing(x_, name_);
+  if (y_.size() != x_.size()) {
+    throw std::invalid_argument(name_ + ": " + std::to_string(x_.size()) + " axis points but " +
+                                std::to_string(y_.size()) + " values");
+  }
+  require_finite(y_, name_);
+}
+
+double Table1D::operator()(double x) const {
+  const auto s = locate(x_, x);
+  const double t = apply_policy(s.t, policy_);
+  return y_[s.i] + t * (y_[s.i + 1] - y_[s.i]);
+}
+
+double Table1D::y_max() const { return *std::max_element(y_.begin(), y_.end()); }
+double Table1D::y_min() const { return *std::min_element(y_.begin(), y_.end()); }
+
+Table2D::Table2D(std::vector<double> x, std::vector<double> y, std::vector<double> values,
+                 Extrapolation policy, std::string name)
+    : x_(std::move(x)), y_(std::move(y)), v_(std::move(values)), policy_(policy), name_(std::move(name)) {
+  require_strictly_increasing(x_, name_ + " (row axis)");
+  require_strictly_increasing(y_, name_ + " (column axis)");
+  if (v_.size() != x_.size() * y_.size()) {
+    throw std::invalid_argument(name_ + ": expected " + std::to_string(x_.size() * y_.size()) +
+                                " values, found " + std::to_string(v_.size()));
+  }
+  require_finite(v_, name_);
+}
+
+double Table2D::operator()(double x, double y) const {
+  const auto sx = locate(x_, x);
+  const auto sy = locate(y_, y);
+  const double tx = apply_policy(sx.t, policy_);
+  const double ty = apply_policy(sy.t, policy_);
+  const std::size_t ny = y_.size();
+  const double v00 = v_[sx.i * ny + sy.i];
+  const double v01 = v_[sx.i * ny + sy.i + 1];
+  const double v10 = v_[(sx.i + 1) * ny + sy.i];
+  const double v11 = v_[(sx.i + 1) * ny + sy.i + 1];
+  const double a = v00 + ty * (v01 - v00);
+  const double b = v10 + ty * (v11 - v10);
+  return a + tx * (b - a);
+}
+
+}  // namespace hevsim::numerics

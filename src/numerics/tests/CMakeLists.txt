@@ -1,0 +1,1 @@
+hevsim_add_tests(numerics_tests SOURCES table_test.cpp LIBS hevsim_numerics)

@@ -1,0 +1,57 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "numerics/table.h"
+
+using hevsim::numerics::Extrapolation;
+using hevsim::numerics::Table1D;
+using hevsim::numerics::Table2D;
+
+TEST(Table1D, ReproducesNodesAndInterpolatesLinearlyOnNonUniformAxis) {
+  const Table1D t({0.0, 1.0, 4.0}, {10.0, 20.0, 50.0});
+  EXPECT_DOUBLE_EQ(t(0.0), 10.0);
+  EXPECT_DOUBLE_EQ(t(1.0), 20.0);
+  EXPECT_DOUBLE_EQ(t(4.0), 50.0);
+  EXPECT_DOUBLE_EQ(t(0.25), 12.5);
+  EXPECT_DOUBLE_EQ(t(2.5), 35.0);  // (2.5-1)/3 of the way from 20 to 50
+}
+
+TEST(Table1D, ClampsOrExtrapolatesOutsideTheAxisAsStated) {
+  const Table1D clamp({0.0, 1.0, 4.0}, {10.0, 20.0, 50.0});
+  EXPECT_DOUBLE_EQ(clamp(-3.0), 10.0);
+  EXPECT_DOUBLE_EQ(clamp(9.0), 50.0);
+  const Table1D lin({0.0, 1.0, 4.0}, {10.0, 20.0, 50.0}, Extrapolation::linear);
+  EXPECT_DOUBLE_EQ(lin(-1.0), 0.0);
+  EXPECT_DOUBLE_EQ(lin(5.0), 60.0);
+}
+
+TEST(Table1D, RefusesBadAxes) {
+  EXPECT_THROW(Table1D({0.0, 0.0}, {1.0, 2.0}), std::invalid_argument);
+  EXPECT_THROW(Table1D({1.0, 0.0}, {1.0, 2.0}), std::invalid_argument);
+  EXPECT_THROW(Table1D({0.0}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(Table1D({0.0, 1.0}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(Table1D({0.0, 1.0}, {1.0, std::nan("")}), std::invalid_argument);
+  EXPECT_THROW(Table1D({0.0, std::numeric_limits<double>::infinity()}, {1.0, 2.0}), std::invalid_argument);
+}
+
+TEST(Table2D, BilinearAgainstHandCalculation) {
+  // f(x, y) = 1 + 2x + 3y + 4xy is reproduced exactly by bilinear interpolation.
+  const std::vector<double> x{0.0, 2.0, 5.0}, y{-1.0, 1.0, 10.0};
+  std::vector<double> v;
+  for (double xi : x)
+    for (double yj : y) v.push_back(1 + 2 * xi + 3 * yj + 4 * xi * yj);
+  const Table2D t(x, y, v);
+  for (double xq : {0.0, 0.7, 2.0, 3.9, 5.0})
+    for (double yq : {-1.0, 0.0, 4.5, 10.0}) {
+      // Exact inside one cell in each direction: bilinear in each cell of a bilinear function.
+      EXPECT_NEAR(t(xq, yq), 1 + 2 * xq + 3 * yq + 4 * xq * yq, 1e-12) << xq << "," << yq;
+    }
+  EXPECT_DOUBLE_EQ(t(-10.0, -10.0), v[0]);  // clamped corner
+}
+
+TEST(Table2D, RefusesWrongValueCount) {
+  EXPECT_THROW(Table2D({0.0, 1.0}, {0.0, 1.0}, {1.0, 2.0, 3.0}), std::invalid_argument);
+}

@@ -2,7 +2,7 @@
 
 #include "io/csv.h"
 #include "io/error.h"
-#include "test_files.h"
+#include "testing/test_files.h"
 
 using hevsim::io::read_csv;
 using hevsim::io::read_grid_csv;

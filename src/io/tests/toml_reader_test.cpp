@@ -2,7 +2,7 @@
 
 #include "io/error.h"
 #include "io/toml_reader.h"
-#include "test_files.h"
+#include "testing/test_files.h"
 
 using hevsim::io::TomlReader;
 using hevsim::testing::error_of;

@@ -1,0 +1,70 @@
+#pragma once
+// The control unit's calibration: everything the thesis' control strategies need that
+// is a choice rather than a property of the hardware. Loaded from the vehicle's
+// control.toml; the variogram itself is generated from these figures and the vehicle
+// data (calibration generator, variogram.h), never typed in.
+#include <array>
+#include <filesystem>
+#include <vector>
+
+#include "numerics/table.h"
+
+namespace hevsim::control {
+
+struct VariogramRules {
+  std::vector<double> cruise_pedals;     // pedal lines drawn between 0 and 0.99
+  std::vector<double> level_out_pedals;  // lines that meet the lock-up line where they level the car (0.2 ... 0.6)
+  double shift_zone_1_2 = 0.0;           // half width of the 1-2 shift zone, relative to Itot
+  double shift_zone_2_3 = 0.0;           // half width of the 2-3 (lock-up) zone, relative to Itot
+  double max_performance_below_m_s = 0.0;  // full pedal below this speed selects the 1.1 line
+  double grid_max_speed_m_s = 0.0;
+  double grid_step_m_s = 0.0;
+};
+
+struct ModeControlRules {
+  double lockup_steady_time_s = 0.0;       // steady speed this long on the lock-up line engages mode 3
+  double lockup_steady_accel_m_s2 = 0.0;   // |acceleration| below this counts as steady
+  double downshift_delay_s = 0.0;          // raw set point beyond the 1-2 zone this long forces a downshift
+};
+
+struct ElectricPropulsionRules {
+  double soc_min = 0.0;                    // electric modes only above this SOC
+  double mode_1_pedal_min = 0.0;           // take-off pedal above this chooses electric mode 1
+  numerics::Table1D max_speed_m_s;         // against pedal: the engine starts above it
+  double reentry_speed_m_s = 0.0;          // pedal released below this speed: back to electric
+  double traction_motor_max_torque_nm = 0.0;  // electric propulsion torque cap (thesis fig. 4.7)
+  double match_speed_m_s = 0.0;            // electric torque matched to the hybrid force at this speed
+};
+
+struct EngineStartRules {
+  double crank_target_rad_s = 0.0;  // generator cranks the engine towards this speed
+  double stop_below_rad_s = 0.0;    // a stopping engine below this is let down to rest
+};
+
+struct SpeedControllerGains {
+  double kp_nm_per_rad_s = 0.0;  // on the engine coordinate's generalized torque
+  double ki_nm_per_rad = 0.0;
+};
+
+struct Socogram {
+  // Battery power set point (W, positive = discharge) against pedal and SOC, per mode:
+  // 0 hybrid mode 1, 1 hybrid mode 2, 2 lock-up.
+  std::array<numerics::Table2D, 3> power_w;
+  numerics::Table1D regen_power_w;  // against SOC, <= 0: the regenerative-braking line
+};
+
+struct ControlCalibration {
+  std::filesystem::path file;
+  numerics::Table1D pedal_full_load_fraction;  // engine torque request = f(pedal) * full load
+  VariogramRules variogram;
+  ModeControlRules mode;
+  ElectricPropulsionRules electric;
+  EngineStartRules start;
+  SpeedControllerGains engine_speed;
+  Socogram socogram;
+  double regen_speed_min_m_s = 0.0;  // below this the friction brakes take over
+};
+
+ControlCalibration load_control_calibration(const std::filesystem::path& control_toml);
+
+}  // namespace hevsim::control

@@ -1,0 +1,290 @@
+#include "control/control_unit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hevsim::control {
+
+const char* name(OperatingMode m) {
+  switch (m) {
+    case OperatingMode::electric_1: return "electric_1";
+    case OperatingMode::electric_2: return "electric_2";
+    case OperatingMode::hybrid_1: return "hybrid_1";
+    case OperatingMode::hybrid_2: return "hybrid_2";
+    case OperatingMode::lockup: return "lockup";
+  }
+  return "?";
+}
+
+const char* name(EngineState s) {
+  switch (s) {
+    case EngineState::off: return "off";
+    case EngineState::cranking: return "cranking";
+    case EngineState::running: return "running";
+    case EngineState::stopping: return "stopping";
+  }
+  return "?";
+}
+
+namespace {
+
+// Engine-torque change per unit change of the charging machine's torque that keeps the
+// wheel torque, with the engine-speed balance kept by the PI (CVT modes) or with the
+// generator as the charging machine (lock-up).
+double derive_compensation(const ModeKinematics& k) {
+  if (!k.engine_coordinate) {
+    if (std::abs(k.per_wheel[engine]) < 1e-12) return 0.0;
+    return -k.per_wheel[generator] / k.per_wheel[engine];
+  }
+  const double det = k.per_wheel[engine] * k.per_engine[generator] - k.per_wheel[generator] * k.per_engine[engine];
+  if (std::abs(det) < 1e-12) return 0.0;
+  return (-k.per_wheel[traction_motor] * k.per_engine[generator] + k.per_wheel[generator] * k.per_engine[traction_motor]) /
+         det;
+}
+
+}  // namespace
+
+double ControlUnit::motor_wheel_factor(int m) const {
+  const auto& k = plant_.hybrid[m];
+  if (!k.engine_coordinate || std::abs(k.per_engine[generator]) < 1e-12) return k.per_wheel[traction_motor];
+  return k.per_wheel[traction_motor] -
+         k.per_wheel[generator] * k.per_engine[traction_motor] / k.per_engine[generator];
+}
+
+ControlUnit::ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+                         const MachineMaps& maps)
+    : plant_(plant), cal_(cal), variogram_(variogram), maps_(maps), pi_(cal.engine_speed) {
+  for (int m = 0; m < 3; ++m) compensation_[m] = derive_compensation(plant_.hybrid[m]);
+
+  // Electric propulsion torque (thesis fig. 4.7): the traction-motor torque that gives, in
+  // each electric mode, the wheel torque the hybrid gives at the same pedal at the match speed.
+  const double w = cal_.electric.match_speed_m_s / plant_.wheel_radius_m;
+  std::vector<double> pedals;
+  for (int i = 0; i <= 20; ++i) pedals.push_back(0.05 * i);
+  for (int e = 0; e < 2; ++e) {
+    std::vector<double> torque;
+    for (double p : pedals) {
+      const double sp = variogram_.engine_speed_rad_s(p, w);
+      const int m = (w / sp) < plant_.itot_shift_1_2 ? 0 : 1;
+      const auto& k = plant_.hybrid[m];
+      const double t_engine = cal_.pedal_full_load_fraction(p) * plant_.engine_full_load_nm(sp);
+      const double t_gen = -k.per_engine[engine] * t_engine / k.per_engine[generator];
+      const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_gen;
+      const double per = plant_.electric[e].per_wheel[traction_motor];
+      if (std::abs(per) < 1e-12) throw std::invalid_argument("electric mode without traction-motor drive");
+      torque.push_back(std::clamp(wheel / per, 0.0, cal_.electric.traction_motor_max_torque_nm));
+    }
+    ev_torque_[e] = numerics::Table1D(pedals, torque, numerics::Extrapolation::clamp, "electric propulsion torque");
+  }
+}
+
+void ControlUnit::reset(bool engine_running, int transmission_mode) {
+  engine_state_ = engine_running ? EngineState::running : EngineState::off;
+  electric_mode_ = std::min(transmission_mode, 1);
+  max_performance_ = false;
+  electric_allowed_ = !engine_running;
+  steady_time_s_ = downshift_time_s_ = 0.0;
+  last_mode_ = -1;
+  gen_power_w_ = tm_power_w_ = 0.0;
+  pi_.reset();
+}
+
+ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
+  ControlOutputs out;
+  const double r = plant_.wheel_radius_m;
+  const double w = in.wheel_rad_s;
+  const double v = w * r;
+  const bool standstill = v < 0.1;
+  const int tmode = in.transmission_mode;
+  if (tmode != last_mode_) {
+    pi_.reset();
+    steady_time_s_ = downshift_time_s_ = 0.0;
+    last_mode_ = tmode;
+  }
+
+  // 1. Pedal interpretation.
+  if (in.pedal >= 0.999 && v < cal_.variogram.max_performance_below_m_s) max_performance_ = true;
+  if (in.pedal < 0.999) max_performance_ = false;
+  const double pedal = max_performance_ ? 1.1 : std::clamp(in.pedal, 0.0, 1.0);
+  const bool braking = in.brake > 0.0;
+  out.effective_pedal = pedal;
+  out.max_performance = max_performance_;
+
+  // 2. Electric propulsion and 3. engine start/stop.
+  if (standstill || (in.pedal <= 0.0 && v < cal_.electric.reentry_speed_m_s)) electric_allowed_ = true;
+  const bool soc_ok = in.soc > cal_.electric.soc_min;
+  const bool wants_engine = in.pedal >= 0.999 || !soc_ok || v > cal_.electric.max_speed_m_s(in.pedal);
+  switch (engine_state_) {
+    case EngineState::off:
+      if (standstill && in.pedal > 0.0) electric_mode_ = in.pedal > cal_.electric.mode_1_pedal_min ? 0 : 1;
+      if (wants_engine || !electric_allowed_) engine_state_ = EngineState::cranking;
+      break;
+    case EngineState::cranking:
+      if (in.engine_rad_s >= plant_.engine_firing_rad_s) {
+        engine_state_ = EngineState::running;
+        electric_allowed_ = false;
+        pi_.reset();
+      }
+      break;
+    case EngineState::running:
+      if (electric_allowed_ && !wants_engine && in.soc > cal_.electric.soc_min + 0.02 && tmode != 2) {
+        engine_state_ = EngineState::stopping;
+        electric_mode_ = std::min(tmode, 1);
+      }
+      break;
+    case EngineState::stopping:
+      if (wants_engine) engine_state_ = in.engine_rad_s >= plant_.engine_firing_rad_s ? EngineState::running
+                                                                                      : EngineState::cranking;
+      else if (in.engine_held) engine_state_ = EngineState::off;
+      break;
+  }
+  out.engine_state = engine_state_;
+
+  const double gen_min = maps_.generator_min_torque_nm(in.generator_rad_s);
+  const double gen_max = maps_.generator_max_torque_nm(in.generator_rad_s);
+  const double tm_min = maps_.traction_motor_min_torque_nm(in.traction_motor_rad_s);
+  const double tm_max = maps_.traction_motor_max_torque_nm(in.traction_motor_rad_s);
+  const double brake_demand_nm = std::clamp(in.brake, 0.0, 1.0) * in.brake_max_torque_nm;
+  const double regen_line_w =
+      std::max(cal_.socogram.regen_power_w(in.soc), in.battery_max_charge_w);  // both <= 0
+  const bool regen_possible = braking && v > cal_.regen_speed_min_m_s;
+
+  double t_engine = 0.0, t_gen = 0.0, t_tm = 0.0, regen_wheel = 0.0;
+  int wanted = tmode;
+
+  if (engine_state_ == EngineState::running) {
+    // 4. Variogram and mode control with hysteresis.
+    const double raw = variogram_.engine_speed_rad_s(pedal, w);
+    const double i12 = plant_.itot_shift_1_2, i23 = plant_.itot_lockup;
+    const double z12 = cal_.variogram.shift_zone_1_2, z23 = cal_.variogram.shift_zone_2_3;
+    const double itot_raw = w / raw;
+    double sp = raw;
+    int hold = 0;
+    const bool steady = std::abs(in.acceleration_m_s2) < cal_.mode.lockup_steady_accel_m_s2;
+    if (tmode == 0) {
+      if (itot_raw > i12) {
+        sp = w / i12;
+        hold = 1;
+        if (itot_raw > i12 * (1.0 + z12)) wanted = 1;
+      }
+    } else if (tmode == 1) {
+      if (w / i12 < plant_.engine_idle_rad_s) {
+        wanted = 0;  // the 1-2 line lies below idle: only mode 1 can run the engine here
+      } else if (itot_raw < i12) {
+        sp = w / i12;
+        hold = 1;
+        downshift_time_s_ += dt_s;
+        if (itot_raw < i12 * (1.0 - z12) || downshift_time_s_ > cal_.mode.downshift_delay_s) wanted = 0;
+      } else {
+        downshift_time_s_ = 0.0;
+        if (itot_raw > i23 * (1.0 - z23)) {
+          sp = w / i23;
+          hold = 2;
+          steady_time_s_ = (steady && !braking) ? steady_time_s_ + dt_s : 0.0;
+          if (steady_time_s_ >= cal_.mode.lockup_steady_time_s && itot_raw <= i23 * (1.0 + z23) &&
+              w / i23 >= plant_.engine_idle_rad_s)
+            wanted = 2;
+        } else {
+          steady_time_s_ = 0.0;
+        }
+      }
+      sp = std::max(sp, w / i23);
+    } else {
+      sp = w / i23;
+      hold = 2;
+      if (braking || itot_raw < i23 * (1.0 - z23) || itot_raw > i23 * (1.0 + z23) ||
+          w / i23 < plant_.engine_idle_rad_s)
+        wanted = 1;
+    }
+    sp = std::clamp(sp, plant_.engine_idle_rad_s, plant_.engine_max_rad_s);
+    out.raw_set_point_rad_s = raw;
+    out.set_point_rad_s = sp;
+    out.holding_line = hold;
+
+    // 5. Charge control, 7. brakes, 6. engine-speed PI.
+    const double t_full = plant_.engine_full_load_nm(in.engine_rad_s);
+    const double t_pedal = braking ? 0.0 : cal_.pedal_full_load_fraction(std::min(pedal, 1.0)) * t_full;
+    double p_set = braking ? regen_line_w : cal_.socogram.power_w[tmode](pedal, in.soc);
+    p_set = std::clamp(p_set, in.battery_max_charge_w, in.battery_max_discharge_w);
+    out.battery_power_set_w = p_set;
+    const double aux = in.auxiliary_power_w;
+    if (tmode < 2) {
+      const auto& k = plant_.hybrid[tmode];
+      const double t_tm_neutral = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, -gen_power_w_ - aux);
+      double t_tm_est = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_set - gen_power_w_ - aux);
+      double delta = 0.0;
+      if (!braking && p_set < 0.0) delta = compensation_[tmode] * (t_tm_est - t_tm_neutral);
+      t_engine = std::min(t_pedal + delta, t_full);
+      out.compensation_torque_nm = t_engine - t_pedal;
+      t_tm_est = std::clamp(t_tm_est, tm_min, tm_max);
+      t_gen = pi_.step(sp, in.engine_rad_s, k, t_engine, t_tm_est, gen_min, gen_max, dt_s).generator_torque_nm;
+      const double gen_power_now = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
+      t_tm = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_set - gen_power_now - aux);
+      if (regen_possible) {
+        const double f = motor_wheel_factor(tmode);
+        if (f > 1e-9) t_tm = std::max(t_tm, -brake_demand_nm / f);
+      }
+      t_tm = std::clamp(t_tm, tm_min, tm_max);
+      if (braking) regen_wheel = std::max(0.0, -(motor_wheel_factor(tmode) * (t_tm - t_tm_neutral)));
+    } else {
+      // Lock-up: the traction motor stands still; the generator turns with the engine and charges.
+      const double tm_standby = maps_.traction_motor_electric_power_w(0.0, 0.0);
+      const double t_gen_neutral = maps_.generator_torque_for_power_nm(in.generator_rad_s, -tm_standby - aux);
+      t_gen = maps_.generator_torque_for_power_nm(in.generator_rad_s, p_set - tm_standby - aux);
+      t_gen = std::clamp(t_gen, gen_min, gen_max);
+      double delta = 0.0;
+      if (!braking && p_set < 0.0) delta = compensation_[2] * (t_gen - t_gen_neutral);
+      t_engine = std::min(t_pedal + delta, t_full);
+      out.compensation_torque_nm = t_engine - t_pedal;
+      t_tm = 0.0;
+    }
+  } else {
+    // Electric propulsion (engine off, cranking or stopping): the engine is not fuelled.
+    const int e = std::min(tmode, 1);
+    wanted = engine_state_ == EngineState::off ? electric_mode_ : e;
+    const auto& k_el = plant_.electric[e];
+    t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0));
+    if (engine_state_ == EngineState::cranking || engine_state_ == EngineState::stopping) {
+      const double target = engine_state_ == EngineState::cranking ? cal_.start.crank_target_rad_s : 0.0;
+      if (engine_state_ == EngineState::stopping && in.engine_rad_s < cal_.start.stop_below_rad_s) {
+        t_gen = 0.0;
+      } else {
+        t_gen = pi_.step(target, in.engine_rad_s, plant_.hybrid[e], 0.0, t_tm, gen_min, gen_max, dt_s)
+                    .generator_torque_nm;
+      }
+      out.set_point_rad_s = target;
+    }
+    const double gen_power_now = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
+    if (regen_possible) {
+      const double f = k_el.per_wheel[traction_motor];
+      const double t_regen_battery =
+          maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, regen_line_w - gen_power_now - in.auxiliary_power_w);
+      if (f > 1e-9) t_tm = std::max(-brake_demand_nm / f, std::min(0.0, t_regen_battery));
+      out.battery_power_set_w = regen_line_w;
+    }
+    // The battery's limits bound the motor's share of the bus.
+    const double p_max = in.battery_max_discharge_w - gen_power_now - in.auxiliary_power_w;
+    const double t_tm_max_batt = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
+    if (maps_.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max) t_tm = t_tm_max_batt;
+    t_tm = std::clamp(t_tm, tm_min, tm_max);
+    if (braking) regen_wheel = std::max(0.0, -k_el.per_wheel[traction_motor] * t_tm);
+  }
+
+  out.engine_torque_nm = t_engine;
+  out.fuel_on = engine_state_ == EngineState::running;
+  out.generator_torque_nm = t_gen;
+  out.traction_motor_torque_nm = t_tm;
+  out.regen_wheel_torque_nm = regen_wheel;
+  out.friction_brake_torque_nm = braking ? std::max(0.0, brake_demand_nm - regen_wheel) : 0.0;
+  out.wanted_transmission_mode = wanted;
+  const bool electric = engine_state_ != EngineState::running;
+  if (electric) out.mode = std::min(tmode, 1) == 0 ? OperatingMode::electric_1 : OperatingMode::electric_2;
+  else out.mode = tmode == 0 ? OperatingMode::hybrid_1 : tmode == 1 ? OperatingMode::hybrid_2 : OperatingMode::lockup;
+
+  gen_power_w_ = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
+  tm_power_w_ = maps_.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm);
+  return out;
+}
+
+}  // namespace hevsim::control

@@ -1,0 +1,54 @@
+#pragma once
+// What the control unit knows about the vehicle it runs in: figures derived from the
+// vehicle's data (transmission kinematics, engine curves, machine and road-load data).
+// The simulation fills this from the loaded components; tests fill it by hand.
+#include <array>
+
+#include "numerics/table.h"
+
+namespace hevsim::control {
+
+// The three torque sources the control unit commands, in this order in every array.
+enum Source : int { engine = 0, generator = 1, traction_motor = 2 };
+
+// Linear kinematics of one transmission mode restricted to the three machines:
+//   speed_k = per_wheel[k] * w_wheels + per_engine[k] * w_engine
+// By virtual power the same numbers give the generalized torques of a torque tau_k:
+//   Q_wheels = sum_k per_wheel[k] tau_k,  Q_engine = sum_k per_engine[k] tau_k.
+// One-degree-of-freedom modes (lock-up, electric) have per_engine = 0 and the engine
+// row of per_wheel set by the mode (1/Itot in lock-up, 0 with the engine held).
+struct ModeKinematics {
+  std::array<double, 3> per_wheel{};
+  std::array<double, 3> per_engine{};
+  bool engine_coordinate = false;  // the engine speed is a free coordinate (CVT mode)
+
+  double speed(int k, double w_wheels, double w_engine) const {
+    return per_wheel[k] * w_wheels + per_engine[k] * w_engine;
+  }
+};
+
+struct PlantFigures {
+  // Transmission, engine free: mode 1, mode 2, mode 3 (lock-up); engine held: electric 1, 2.
+  std::array<ModeKinematics, 3> hybrid{};
+  std::array<ModeKinematics, 2> electric{};
+  double itot_shift_1_2 = 0.0;  // w_wheels / w_engine at the synchronous 1->2 shift
+  double itot_lockup = 0.0;     // w_wheels / w_engine in mode 3
+  double engine_inertia_at_engine_kgm2 = 0.0;  // reflected on the engine coordinate, mode 1
+
+  // Engine
+  numerics::Table1D engine_full_load_nm;  // against speed in rad/s
+  double engine_idle_rad_s = 0.0, engine_max_rad_s = 0.0, engine_firing_rad_s = 0.0;
+  double engine_max_power_rad_s = 0.0, engine_max_torque_rad_s = 0.0;
+
+  // Machines (peak and continuous ratings)
+  double generator_continuous_power_w = 0.0;
+  double generator_peak_torque_nm = 0.0;
+  double traction_motor_peak_torque_nm = 0.0;
+
+  // Road load on level road, for the calibration generator
+  double wheel_radius_m = 0.0, mass_kg = 0.0, cd_a_m2 = 0.0, rolling_coefficient = 0.0;
+  double air_density_kg_m3 = 0.0, gravity_m_s2 = 0.0;
+  double road_load_force_n(double speed_m_s, double grade = 0.0) const;
+};
+
+}  // namespace hevsim::control

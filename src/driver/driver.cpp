@@ -1,0 +1,65 @@
+#include "driver/driver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/toml_reader.h"
+
+namespace hevsim::driver {
+
+DriverParams load_driver(const std::filesystem::path& file) {
+  auto t = io::TomlReader::open(file);
+  DriverParams p;
+  p.look_ahead_s = t.number("look_ahead_s", io::between(0.0, 10.0));
+  p.kp_n_per_m_s = t.number("kp_n_per_m_s", io::non_negative);
+  p.ki_n_per_m = t.number("ki_n_per_m", io::non_negative);
+  p.full_pedal_force_n = t.number("full_pedal_force_n", io::positive);
+  p.full_pedal_power_w = t.number("full_pedal_power_kw", io::positive) * 1000.0;
+  p.coast_force_n = t.number("coast_force_n", io::Range{-1e5, 0.0});
+  p.standstill_brake = t.number("standstill_brake", io::fraction);
+  p.pedal_rate_per_s = t.number("pedal_rate_per_s", io::positive);
+  t.finish();
+  return p;
+}
+
+DriverCommand Driver::step(double target_now, double target_ahead, double accel_ahead, double v, double grade_ahead,
+                           double dt) {
+  DriverCommand c;
+  const double rest = 0.05;  // m/s: below this the car counts as standing
+  if (target_ahead < rest && target_now < rest && v < 0.5) {
+    // Stopping or standing: brake to hold, forget the integral.
+    integral_ = 0.0;
+    c.pedal = 0.0;
+    c.brake = std::max(p_.standstill_brake, brake_);
+    if (v < rest) c.brake = p_.standstill_brake;
+  } else {
+    const double road = feel_.road_load_a_n + feel_.road_load_c_n_s2_m2 * target_ahead * target_ahead +
+                        feel_.effective_mass_kg * 9.81 * grade_ahead;
+    const double error = target_now - v;
+    const double ff = feel_.effective_mass_kg * accel_ahead + road;
+    double force = ff + p_.kp_n_per_m_s * error + p_.ki_n_per_m * integral_;
+    const double full = std::min(p_.full_pedal_force_n, p_.full_pedal_power_w / std::max(v, 1.0));
+    double pedal = 0.0, brake = 0.0;
+    if (force >= 0.0) pedal = force / full;
+    else if (force < p_.coast_force_n) brake = (p_.coast_force_n - force) / feel_.brake_max_force_n;
+    const bool saturated = (pedal >= 1.0 && error > 0.0) || (brake >= 1.0 && error < 0.0);
+    if (!saturated) integral_ += error * dt;
+    c.pedal = std::clamp(pedal, 0.0, 1.0);
+    c.brake = std::clamp(brake, 0.0, 1.0);
+    c.force_demand_n = force;
+  }
+  if (override_) {
+    c.pedal = *override_;
+    c.brake = 0.0;
+  }
+  // Feet move at a finite rate.
+  const double max_step = p_.pedal_rate_per_s * dt;
+  c.pedal = std::clamp(c.pedal, pedal_ - max_step, pedal_ + max_step);
+  c.brake = std::clamp(c.brake, brake_ - max_step, brake_ + max_step);
+  if (c.brake > 0.0 && c.pedal > 0.0 && !override_) c.pedal = std::max(0.0, pedal_ - max_step);
+  pedal_ = c.pedal;
+  brake_ = c.brake;
+  return c;
+}
+
+}  // namespace hevsim::driver

@@ -1,0 +1,68 @@
+#pragma once
+// Driver model: follows a speed trace with accelerator and brake pedals.
+//
+// Each step the driver wants the force that the trace needs a look-ahead time from now,
+//   F = m_eff a_trace(t + t_look) + F_road(v_trace(t + t_look))      (feed-forward)
+//     + kp e + ki integral(e),  e = v_trace(t + t_look / 2) - v       (feedback)
+// and turns it into a pedal through a rough feel for the car's full-pedal force,
+// F_full(v) = min(F_max, P_max / v), or, when F is below what coasting gives, into
+// brake pedal, brake = (F_coast - F) / F_brake_max. At a standstill with the trace at
+// rest the driver holds the brake. The integral stops growing while a pedal saturates.
+// A manoeuvre can override the accelerator (full pedal, kickdown at a time).
+#include <filesystem>
+#include <optional>
+
+namespace hevsim::driver {
+
+struct DriverParams {
+  double look_ahead_s = 0.0;
+  double kp_n_per_m_s = 0.0;
+  double ki_n_per_m = 0.0;
+  double full_pedal_force_n = 0.0;   // the driver's feel: force at full pedal at low speed
+  double full_pedal_power_w = 0.0;   // ... and the power at full pedal
+  double coast_force_n = 0.0;        // below this force demand (negative) the brake is used
+  double standstill_brake = 0.0;     // brake pedal held at rest
+  double pedal_rate_per_s = 0.0;     // how fast the feet move (pedal units per second)
+};
+
+DriverParams load_driver(const std::filesystem::path& driver_toml);
+
+// What the driver knows of the car: its mass and road load (for the feed-forward).
+struct DriverVehicleFeel {
+  double effective_mass_kg = 0.0;  // mass plus rotating inertia
+  double road_load_a_n = 0.0;      // F_road = a + c v^2 on a level road
+  double road_load_c_n_s2_m2 = 0.0;
+  double brake_max_force_n = 0.0;
+};
+
+struct DriverCommand {
+  double pedal = 0.0;  // 0 ... 1
+  double brake = 0.0;  // 0 ... 1
+  double force_demand_n = 0.0;
+};
+
+class Driver {
+ public:
+  Driver(DriverParams params, DriverVehicleFeel feel) : p_(params), feel_(feel) {}
+
+  // target_now and target_ahead: trace speeds (m/s) at t + t_look/2 and t + t_look;
+  // accel_ahead: the trace's acceleration at t + t_look.
+  DriverCommand step(double target_now_m_s, double target_ahead_m_s, double accel_ahead_m_s2, double speed_m_s,
+                     double grade_ahead, double dt_s);
+
+  void override_pedal(std::optional<double> pedal) { override_ = pedal; }
+  void reset() {
+    integral_ = 0.0;
+    pedal_ = brake_ = 0.0;
+  }
+  const DriverParams& params() const { return p_; }
+
+ private:
+  DriverParams p_;
+  DriverVehicleFeel feel_;
+  std::optional<double> override_;
+  double integral_ = 0.0;
+  double pedal_ = 0.0, brake_ = 0.0;
+};
+
+}  // namespace hevsim::driver

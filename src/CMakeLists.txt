@@ -2,3 +2,6 @@
 add_subdirectory(numerics)
 add_subdirectory(io)
 add_subdirectory(cli)
+add_subdirectory(components)
+add_subdirectory(cycle)
+add_subdirectory(vehicle)

@@ -1,0 +1,116 @@
+#include "components/battery.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "numerics/units.h"
+
+namespace hevsim::components {
+
+const char* to_string(BatteryLimit limit) {
+  switch (limit) {
+    case BatteryLimit::none: return "none";
+    case BatteryLimit::power: return "power";
+    case BatteryLimit::current: return "current";
+    case BatteryLimit::voltage: return "voltage";
+    case BatteryLimit::matched_load: return "matched_load";
+    case BatteryLimit::soc_window: return "soc_window";
+  }
+  return "?";
+}
+
+Battery::Battery(BatteryParams params) : p_(std::move(params)), soc_(0.5 * (p_.soc_min + p_.soc_max)) {}
+
+double Battery::open_circuit_voltage_v() const { return p_.modules_in_series * p_.module_ocv_v(soc_); }
+double Battery::discharge_resistance_ohm() const {
+  return p_.module_r_discharge_ohm(soc_) * p_.modules_in_series / p_.parallel_strings;
+}
+double Battery::charge_resistance_ohm() const {
+  return p_.module_r_charge_ohm(soc_) * p_.modules_in_series / p_.parallel_strings;
+}
+double Battery::capacity_ah() const { return p_.module_capacity_ah * p_.parallel_strings; }
+double Battery::nominal_voltage_v() const { return p_.module_nominal_voltage_v * p_.modules_in_series; }
+double Battery::energy_nominal_j() const { return nominal_voltage_v() * capacity_ah() * units::ah_to_c; }
+
+// The largest current allowed by the current, voltage and (discharge) matched-load limits, turned
+// into power, then capped by the power limit. P(I) rises with I up to the matched load, so the
+// smallest current bound is the binding one.
+Battery::Bound Battery::discharge_bound() const {
+  if (soc_ <= p_.soc_min) return {0.0, BatteryLimit::soc_window};
+  const double voc = open_circuit_voltage_v();
+  const double r = discharge_resistance_ohm();
+  double i_cap = voc / (2.0 * r);
+  BatteryLimit limit = BatteryLimit::matched_load;
+  if (const double i = p_.max_discharge_current_per_string_a * p_.parallel_strings; i < i_cap) {
+    i_cap = i;
+    limit = BatteryLimit::current;
+  }
+  if (const double i = (voc - p_.module_min_voltage_v * p_.modules_in_series) / r; i < i_cap) {
+    i_cap = std::max(0.0, i);
+    limit = BatteryLimit::voltage;
+  }
+  const double p = (voc - i_cap * r) * i_cap;
+  if (p_.max_discharge_power_w <= p) return {p_.max_discharge_power_w, BatteryLimit::power};
+  return {p, limit};
+}
+
+Battery::Bound Battery::charge_bound() const {
+  if (soc_ >= p_.soc_max) return {0.0, BatteryLimit::soc_window};
+  const double voc = open_circuit_voltage_v();
+  const double r = charge_resistance_ohm();
+  double i_cap = p_.max_charge_current_per_string_a * p_.parallel_strings;  // magnitude
+  BatteryLimit limit = BatteryLimit::current;
+  if (const double i = (p_.module_max_voltage_v * p_.modules_in_series - voc) / r; i < i_cap) {
+    i_cap = std::max(0.0, i);
+    limit = BatteryLimit::voltage;
+  }
+  const double p = (voc + i_cap * r) * i_cap;
+  if (p_.max_charge_power_w <= p) return {p_.max_charge_power_w, BatteryLimit::power};
+  return {p, limit};
+}
+
+double Battery::max_discharge_power_w() const { return discharge_bound().power_w; }
+double Battery::max_charge_power_w() const { return charge_bound().power_w; }
+
+BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
+  BatteryOutput out;
+  double p = terminal_power_request_w;
+  if (p > 0) {
+    const Bound b = discharge_bound();
+    if (p > b.power_w) {
+      p = b.power_w;
+      out.limit = b.limit;
+    }
+  } else if (p < 0) {
+    const Bound b = charge_bound();
+    if (-p > b.power_w) {
+      p = -b.power_w;
+      out.limit = b.limit;
+    }
+  }
+  const double voc = open_circuit_voltage_v();
+  const double r = p >= 0 ? discharge_resistance_ohm() : charge_resistance_ohm();
+  // At the matched load the discriminant is zero up to rounding: never negative.
+  const double disc = std::max(0.0, voc * voc - 4.0 * r * p);
+  const double i = 2.0 * p / (voc + std::sqrt(disc));
+  out.terminal_power_w = p;
+  out.current_a = i;
+  out.open_circuit_voltage_v = voc;
+  out.terminal_voltage_v = voc - i * r;
+  out.resistive_loss_w = i * i * r;
+  if (i >= 0) {
+    out.stored_power_w = -voc * i;
+    out.coulombic_loss_w = 0;
+  } else {
+    out.stored_power_w = -p_.coulombic_efficiency_charge * voc * i;
+    out.coulombic_loss_w = -(1.0 - p_.coulombic_efficiency_charge) * voc * i;
+  }
+  return out;
+}
+
+void Battery::advance(double dt_s, const BatteryOutput& out) {
+  const double i_eff = out.current_a >= 0 ? out.current_a : p_.coulombic_efficiency_charge * out.current_a;
+  soc_ = std::clamp(soc_ - i_eff * dt_s / (capacity_ah() * units::ah_to_c), 0.0, 1.0);
+}
+
+}  // namespace hevsim::components

@@ -1,0 +1,93 @@
+#pragma once
+// Battery pack: N_s modules in series per string, N_p parallel strings, internal-resistance model.
+//
+// Input per step: terminal power request P_req [W] (> 0 discharge, < 0 charge).
+// Outputs: BatteryOutput. State: state of charge SOC (0..1).
+//
+// Pack quantities from module tables at the pack SOC:
+//   V_oc = N_s v_oc(SOC),  R = (N_s / N_p) r(SOC), r = r_discharge for I > 0, r_charge for I < 0,
+//   Q = N_p q_module [A h].
+// Terminal power P = (V_oc - I R) I, solved exactly for the root nearer open circuit
+//   I = 2 P / (V_oc + sqrt(V_oc^2 - 4 R P))   (the physically meaningful, high-voltage root).
+// Limits on discharge: I <= I_dis_max, V >= V_min, I <= V_oc / (2R) (matched load), P <= P_dis_max,
+// SOC > SOC_min; on charge: -I <= I_chg_max, V <= V_max, -P <= P_chg_max, SOC < SOC_max. A request
+// outside them returns the nearest feasible power and names the binding limit.
+// Energy flows (exact identity P = -P_stored - P_resistive - P_coulombic):
+//   P_resistive = I^2 R;
+//   discharge: P_stored = -V_oc I, P_coulombic = 0;
+//   charge:    P_stored = -eta V_oc I (> 0), P_coulombic = -(1 - eta) V_oc I.
+// SOC: dSOC/dt = -I_eff / Q, I_eff = I (discharge), eta I (charge); explicit Euler.
+// evaluate() and advance() neither allocate nor do I/O.
+#include <string>
+
+#include "numerics/table.h"
+
+namespace hevsim::components {
+
+struct BatteryParams {
+  std::string name;
+  int modules_in_series = 0;
+  int parallel_strings = 0;
+  numerics::Table1D module_ocv_v;            // over SOC
+  numerics::Table1D module_r_discharge_ohm;  // over SOC
+  numerics::Table1D module_r_charge_ohm;     // over SOC
+  double module_capacity_ah = 0;
+  double module_nominal_voltage_v = 0;
+  double coulombic_efficiency_charge = 1;  // eta
+  double module_min_voltage_v = 0;
+  double module_max_voltage_v = 0;
+  double max_discharge_current_per_string_a = 0;
+  double max_charge_current_per_string_a = 0;  // magnitude
+  double max_discharge_power_w = 0;
+  double max_charge_power_w = 0;  // magnitude
+  double soc_min = 0;
+  double soc_max = 1;
+};
+
+enum class BatteryLimit { none, power, current, voltage, matched_load, soc_window };
+const char* to_string(BatteryLimit limit);
+
+struct BatteryOutput {
+  double terminal_power_w = 0;  // > 0 discharge
+  double current_a = 0;         // > 0 discharge
+  double terminal_voltage_v = 0;
+  double open_circuit_voltage_v = 0;
+  double resistive_loss_w = 0;
+  double coulombic_loss_w = 0;
+  double stored_power_w = 0;  // rate of change of stored chemical energy (< 0 discharging)
+  BatteryLimit limit = BatteryLimit::none;
+};
+
+class Battery {
+ public:
+  explicit Battery(BatteryParams params);  // SOC starts at the middle of the window
+
+  const BatteryParams& params() const { return p_; }
+  BatteryOutput evaluate(double terminal_power_request_w) const;
+  // Largest terminal powers at the present SOC, both as positive magnitudes.
+  double max_discharge_power_w() const;
+  double max_charge_power_w() const;
+  void advance(double dt_s, const BatteryOutput& out);
+
+  double soc() const { return soc_; }
+  void set_soc(double soc) { soc_ = soc; }
+
+  double open_circuit_voltage_v() const;
+  double discharge_resistance_ohm() const;
+  double charge_resistance_ohm() const;
+  double capacity_ah() const;
+  double nominal_voltage_v() const;
+  double energy_nominal_j() const;  // nominal voltage x capacity
+
+ private:
+  struct Bound {
+    double power_w;
+    BatteryLimit limit;
+  };
+  Bound discharge_bound() const;
+  Bound charge_bound() const;  // power magnitude
+  BatteryParams p_;
+  double soc_;
+};
+
+}  // namespace hevsim::components

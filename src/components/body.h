@@ -1,0 +1,34 @@
+#pragma once
+// Vehicle body and road load.
+//
+// Inputs: vehicle speed v [m/s] (> 0 forward), road grade g (rise / run, > 0 uphill), mass m [kg].
+// Outputs: resisting forces [N] (> 0 oppose forward motion) and road-load power F v [W].
+// State: none.
+//   F_aero  = 1/2 rho c_d A v |v|
+//   F_roll  = c_r m g_n cos(atan g) sign(v)     (0 at v = 0: rolling resistance acts only when
+//             moving; at standstill the caller holds the car with the brakes)
+//   F_grade = m g_n sin(atan g)
+// Pure functions: no allocation, no I/O.
+namespace hevsim::components {
+
+struct BodyParams {
+  double test_mass_kg = 0;
+  double gross_vehicle_mass_kg = 0;
+  double drag_coefficient = 0;
+  double frontal_area_m2 = 0;
+  double rolling_resistance_coefficient = 0;
+  double wheel_radius_m = 0;             // dynamic rolling radius
+  double wheel_inertia_kg_m2 = 0;        // all wheels, tyres and brakes, at the wheel speed
+  double air_density_kg_m3 = 0;
+  double gravity_m_s2 = 0;
+  double auxiliary_load_w = 0;           // electrical, drawn from the battery
+  double friction_brake_max_torque_nm = 0;  // all wheels together
+};
+
+double aerodynamic_force_n(const BodyParams& b, double speed_m_s);
+double rolling_force_n(const BodyParams& b, double speed_m_s, double grade, double mass_kg);
+double grade_force_n(const BodyParams& b, double grade, double mass_kg);
+double road_load_force_n(const BodyParams& b, double speed_m_s, double grade, double mass_kg);
+double road_load_power_w(const BodyParams& b, double speed_m_s, double grade, double mass_kg);
+
+}  // namespace hevsim::components

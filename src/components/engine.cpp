@@ -1,0 +1,87 @@
+#include "components/engine.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "numerics/units.h"
+
+namespace hevsim::components {
+
+void derive_engine_figures(EngineParams& p) {
+  p.max_power_w = 0;
+  p.peak_torque_nm = 0;
+  auto visit = [&p](double w) {
+    const double t = p.max_torque_nm(w);
+    if (t * w > p.max_power_w) {
+      p.max_power_w = t * w;
+      p.max_power_speed_rad_s = w;
+    }
+    if (t > p.peak_torque_nm) {
+      p.peak_torque_nm = t;
+      p.peak_torque_speed_rad_s = w;
+    }
+  };
+  for (double w : p.max_torque_nm.x())
+    if (w >= p.idle_speed_rad_s && w <= p.max_speed_rad_s) visit(w);
+  for (double w = p.idle_speed_rad_s; w <= p.max_speed_rad_s; w += units::rpm(1.0)) visit(w);
+}
+
+Engine::Engine(EngineParams params) : p_(std::move(params)), coolant_temp_c_(p_.thermal.ambient_temp_c) {}
+
+double Engine::max_torque_nm(double speed_rad_s) const { return std::max(0.0, p_.max_torque_nm(speed_rad_s)); }
+
+double Engine::motoring_torque_nm(double speed_rad_s) const {
+  return std::min(0.0, p_.motoring_torque_nm(std::max(0.0, speed_rad_s)));
+}
+
+double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm) const {
+  const double t = std::clamp(torque_nm, 0.0, max_torque_nm(speed_rad_s));
+  return std::max(0.0, p_.fuel_rate_hot_g_s(speed_rad_s, t));
+}
+
+double Engine::cold_factor(double speed_rad_s, double torque_nm) const {
+  const ColdStartParams& c = p_.cold_start;
+  const double t_stat = p_.thermal.thermostat_temp_c;
+  switch (c.model) {
+    case ColdStartModel::off:
+      return 1.0;
+    case ColdStartModel::equation: {
+      const double lambda = std::clamp((t_stat - coolant_temp_c_) / (t_stat - c.reference_temp_c), 0.0, 1.0);
+      return 1.0 + c.coefficient * std::pow(lambda, c.exponent);
+    }
+    case ColdStartModel::map: {
+      const double lambda = std::clamp((t_stat - coolant_temp_c_) / (t_stat - c.map_cold_temp_c), 0.0, 1.0);
+      const double ratio = c.cold_to_hot_ratio(speed_rad_s, std::max(0.0, torque_nm) * c.map_torque_scale);
+      return 1.0 + (ratio - 1.0) * lambda;
+    }
+  }
+  return 1.0;
+}
+
+EngineOutput Engine::evaluate(double speed_rad_s, double torque_request_nm, bool fuel_on) const {
+  EngineOutput out;
+  const double t_mot = motoring_torque_nm(speed_rad_s);
+  if (!fuel_on || speed_rad_s < p_.firing_speed_rad_s || torque_request_nm <= t_mot) {
+    out.torque_nm = t_mot;
+    out.fuel_cut = true;
+    return out;
+  }
+  const double t_max = max_torque_nm(speed_rad_s);
+  out.torque_limited = torque_request_nm > t_max;
+  out.torque_nm = std::min(torque_request_nm, t_max);
+  out.cold_factor = cold_factor(speed_rad_s, out.torque_nm);
+  out.fuel_rate_g_s = fuel_rate_hot_g_s(speed_rad_s, out.torque_nm) * out.cold_factor;
+  out.fuel_power_w = out.fuel_rate_g_s * p_.fuel_lhv_j_per_g;
+  return out;
+}
+
+void Engine::advance(double dt_s, const EngineOutput& out, double speed_rad_s) {
+  const EngineThermalParams& th = p_.thermal;
+  const double heat_w = th.waste_heat_to_coolant_fraction * (out.fuel_power_w - out.torque_nm * speed_rad_s);
+  const double loss_w = th.ambient_conductance_w_per_k * (coolant_temp_c_ - th.ambient_temp_c);
+  const double next = coolant_temp_c_ + dt_s * (heat_w - loss_w) / th.thermal_mass_j_per_k;
+  // The thermostat opens at T_tstat: warming stops there (and never exceeds a higher start value).
+  coolant_temp_c_ = std::min(next, std::max(coolant_temp_c_, th.thermostat_temp_c));
+}
+
+}  // namespace hevsim::components

@@ -1,0 +1,30 @@
+#pragma once
+// Loaders: component parameter files (TOML naming CSV tables) into parameter structs.
+//
+// Each loader reads every key strictly (io::TomlReader: unknown keys, wrong types and values out
+// of range are errors "file:line: key: expected ..., found ..."), reads the tables it names
+// through io::read_csv / io::read_grid_csv, converts to SI and derives what the physics needs.
+// The file formats are described in data/vehicles/reference-hev/*.toml.
+#include <filesystem>
+
+#include "components/battery.h"
+#include "components/body.h"
+#include "components/engine.h"
+#include "components/machine.h"
+#include "io/toml_reader.h"
+
+namespace hevsim::components {
+
+EngineParams load_engine(const std::filesystem::path& file);
+EngineParams load_engine(io::TomlReader& toml);
+
+MachineParams load_machine(const std::filesystem::path& file);
+MachineParams load_machine(io::TomlReader& toml);
+
+BatteryParams load_battery(const std::filesystem::path& file);
+BatteryParams load_battery(io::TomlReader& toml);
+
+// The [body] table of a vehicle file.
+BodyParams load_body(io::TomlReader& table);
+
+}  // namespace hevsim::components

@@ -1,0 +1,130 @@
+// Battery data: module tables "quantity,temp_C,soc=0,soc=0.1,..." (ADVISOR per-module export).
+// The rows of data_temp_c are used; voc_V, r_discharge_ohm and r_charge_ohm are required.
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "components/load.h"
+#include "io/error.h"
+
+namespace hevsim::components {
+
+namespace {
+
+std::vector<std::string> split_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) {
+    const auto b = cell.find_first_not_of(" \t\r");
+    const auto e = cell.find_last_not_of(" \t\r");
+    cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+  }
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+double parse_number(const std::filesystem::path& file, int line, const std::string& column, const std::string& s) {
+  if (s.empty()) io::fail(file, line, column, "expected a number, found an empty cell");
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size()) io::fail(file, line, column, "expected a number, found \"" + s + "\"");
+  if (!std::isfinite(v)) io::fail(file, line, column, "expected a finite number, found \"" + s + "\"");
+  return v;
+}
+
+struct ModuleTables {
+  std::vector<double> soc;
+  std::map<std::string, std::vector<double>> rows;
+};
+
+ModuleTables read_module_csv(const std::filesystem::path& file, double temp_c) {
+  std::ifstream in(file);
+  if (!in) io::fail(file, 0, "", "cannot open the file (expected an existing, readable CSV file)");
+  ModuleTables out;
+  std::string text;
+  int n = 0;
+  bool header = false;
+  std::vector<std::string> head;
+  while (std::getline(in, text)) {
+    ++n;
+    const auto first = text.find_first_not_of(" \t\r");
+    if (first == std::string::npos || text[first] == '#') continue;
+    const auto cells = split_cells(text);
+    if (!header) {
+      header = true;
+      head = cells;
+      if (cells.size() < 4 || cells[0] != "quantity" || cells[1] != "temp_C")
+        io::fail(file, n, "", "expected the header \"quantity,temp_C,soc=0,...,soc=1\", found \"" + text + "\"");
+      for (std::size_t j = 2; j < cells.size(); ++j) {
+        if (cells[j].rfind("soc=", 0) != 0)
+          io::fail(file, n, "column " + std::to_string(j + 1), "expected \"soc=<fraction>\", found \"" + cells[j] + "\"");
+        const double s = parse_number(file, n, "column " + std::to_string(j + 1), cells[j].substr(4));
+        if (s < 0 || s > 1 || (!out.soc.empty() && !(s > out.soc.back())))
+          io::fail(file, n, "column " + std::to_string(j + 1),
+                   "expected SOC values in [0, 1], strictly increasing, found " + cells[j]);
+        out.soc.push_back(s);
+      }
+      continue;
+    }
+    if (cells.size() != head.size())
+      io::fail(file, n, "", "expected " + std::to_string(head.size()) + " cells as in the header, found " +
+                                std::to_string(cells.size()));
+    const double t = parse_number(file, n, "column 2 (temp_C)", cells[1]);
+    if (t != temp_c) continue;
+    const std::string& q = cells[0];
+    if (out.rows.contains(q)) io::fail(file, n, q, "appears twice for temp_C = " + std::to_string(temp_c));
+    std::vector<double> values;
+    for (std::size_t j = 2; j < cells.size(); ++j)
+      values.push_back(parse_number(file, n, "column " + std::to_string(j + 1) + " (" + head[j] + ")", cells[j]));
+    for (double v : values)
+      if (!(v > 0)) io::fail(file, n, q, "expected positive values, found " + std::to_string(v));
+    out.rows[q] = std::move(values);
+  }
+  if (!header) io::fail(file, 0, "", "expected a header row and data rows, found an empty file");
+  for (const char* q : {"voc_V", "r_discharge_ohm", "r_charge_ohm"})
+    if (!out.rows.contains(q))
+      io::fail(file, 0, q, "missing row (expected a row \"" + std::string(q) + "\" at temp_C = " + std::to_string(temp_c) + ")");
+  return out;
+}
+
+}  // namespace
+
+BatteryParams load_battery(const std::filesystem::path& file) {
+  auto toml = io::TomlReader::open(file);
+  return load_battery(toml);
+}
+
+BatteryParams load_battery(io::TomlReader& t) {
+  BatteryParams p;
+  p.name = t.string("name");
+  const auto module_file = t.file_path("module_data");
+  const double temp_c = t.number("data_temp_c", io::between(-40, 80));
+  p.modules_in_series = static_cast<int>(t.integer("modules_in_series", 1, 10000));
+  p.parallel_strings = static_cast<int>(t.integer("parallel_strings", 1, 1000));
+  p.module_capacity_ah = t.number("module_capacity_ah", io::positive);
+  p.module_nominal_voltage_v = t.number("module_nominal_voltage_v", io::positive);
+  p.coulombic_efficiency_charge = t.number("coulombic_efficiency_charge", io::Range{0, 1, true, false});
+  p.module_min_voltage_v = t.number("module_min_voltage_v", io::non_negative);
+  p.module_max_voltage_v = t.number("module_max_voltage_v", io::Range{p.module_min_voltage_v, 1e6, true, false});
+  p.max_discharge_current_per_string_a = t.number("max_discharge_current_per_string_a", io::positive);
+  p.max_charge_current_per_string_a = t.number("max_charge_current_per_string_a", io::positive);
+  p.max_discharge_power_w = t.number("max_discharge_power_kw", io::positive) * 1e3;
+  p.max_charge_power_w = t.number("max_charge_power_kw", io::positive) * 1e3;
+  p.soc_min = t.number("soc_min", io::fraction);
+  p.soc_max = t.number("soc_max", io::Range{p.soc_min, 1, true, false});
+  t.finish();
+
+  const ModuleTables m = read_module_csv(module_file, temp_c);
+  auto table = [&](const char* q) {
+    return numerics::Table1D(m.soc, m.rows.at(q), numerics::Extrapolation::clamp, module_file.filename().string() + ":" + q);
+  };
+  p.module_ocv_v = table("voc_V");
+  p.module_r_discharge_ohm = table("r_discharge_ohm");
+  p.module_r_charge_ohm = table("r_charge_ohm");
+  return p;
+}
+
+}  // namespace hevsim::components

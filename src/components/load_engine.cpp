@@ -1,0 +1,154 @@
+// Engine data: the hot fuel map and torque curves, extended to idle and maximum speed.
+//
+// Extension rules (documented in data/components/README.md, "Extensions made by hevsim"):
+//  1. Full-load torque: points below full_load_valid_from_rpm are map artefacts and dropped; the
+//     first valid segment is extended linearly down to idle. Above the last map speed the torque
+//     falls linearly to zero at max_speed_rpm (governor).
+//  2. Fuel map below its first speed: constant fuel per revolution at the same torque,
+//     m_dot(w, T) = m_dot(w_1, T) w / w_1, written as one added row at idle.
+//  3. Motoring torque below its first speed: proportional to speed (zero at standstill, the
+//     dominant linear term of ADVISOR's correlation); above the last speed: linear extrapolation.
+//  4. Torque below the map's first column: the fuel rate of the first column (clamp).
+#include <cmath>
+#include <stdexcept>
+
+#include "components/load.h"
+#include "io/csv.h"
+#include "io/error.h"
+#include "numerics/units.h"
+
+namespace hevsim::components {
+
+namespace {
+
+std::vector<double> to_rad_s(const std::vector<double>& rpm) {
+  std::vector<double> out;
+  for (double v : rpm) out.push_back(units::rpm(v));
+  return out;
+}
+
+ColdStartParams read_cold_start(io::TomlReader& c, double thermostat_c) {
+  ColdStartParams p;
+  const std::string model = c.choice("model", {"off", "equation", "map"});
+  p.model = model == "off" ? ColdStartModel::off : model == "map" ? ColdStartModel::map : ColdStartModel::equation;
+  p.coefficient = c.number("fuel_coefficient", io::non_negative);
+  p.exponent = c.number("fuel_exponent", io::positive);
+  p.reference_temp_c = c.number("reference_temp_c", io::between(-40, thermostat_c - 1));
+  if (auto m = c.optional_table("measured_map")) {
+    const auto file = m->file_path("cold_to_hot_ratio_map");
+    const io::CsvGrid g = io::read_grid_csv(file, "speed_rpm/torque_Nm");
+    p.cold_to_hot_ratio = numerics::Table2D(to_rad_s(g.row_axis), g.column_axis, g.values,
+                                            numerics::Extrapolation::clamp, file.filename().string());
+    p.map_cold_temp_c = m->number("map_cold_temp_c", io::between(-40, thermostat_c - 1));
+    p.map_torque_scale = m->number("map_torque_scale", io::positive);
+    m->finish();
+  } else if (p.model == ColdStartModel::map) {
+    c.fail("measured_map", "missing table (expected [cold_start.measured_map] when model = \"map\")");
+  }
+  c.finish();
+  return p;
+}
+
+}  // namespace
+
+EngineParams load_engine(const std::filesystem::path& file) {
+  auto toml = io::TomlReader::open(file);
+  return load_engine(toml);
+}
+
+EngineParams load_engine(io::TomlReader& t) {
+  EngineParams p;
+  p.name = t.string("name");
+  const double idle_rpm = t.number("idle_speed_rpm", io::positive);
+  const double max_rpm = t.number("max_speed_rpm", io::Range{idle_rpm, 1e5, true, false});
+  const double firing_rpm = t.number("firing_speed_rpm", io::between(0, idle_rpm));
+  p.idle_speed_rad_s = units::rpm(idle_rpm);
+  p.max_speed_rad_s = units::rpm(max_rpm);
+  p.firing_speed_rad_s = units::rpm(firing_rpm);
+  p.inertia_kg_m2 = t.number("inertia_kg_m2", io::positive);
+
+  // Torque curves.
+  const auto curves_file = t.file_path("torque_curves");
+  const double valid_from_rpm = t.number("full_load_valid_from_rpm", io::non_negative);
+  const io::CsvTable curves = io::read_csv(curves_file);
+  const auto speed = curves.column("speed_rpm");
+  const auto full = curves.column("max_torque_Nm");
+  const auto motoring = curves.column("closed_throttle_torque_Nm");
+  for (std::size_t i = 1; i < speed.size(); ++i)
+    if (!(speed[i] > speed[i - 1]))
+      io::fail(curves_file, curves.lines[i], "speed_rpm", "expected strictly increasing values, found " +
+                                                             std::to_string(speed[i]) + " after " +
+                                                             std::to_string(speed[i - 1]));
+  std::vector<double> fx, fy;
+  for (std::size_t i = 0; i < speed.size(); ++i) {
+    if (speed[i] < valid_from_rpm) continue;
+    if (fx.empty() && idle_rpm < speed[i]) {
+      if (i + 1 >= speed.size()) break;
+      const double slope = (full[i + 1] - full[i]) / (speed[i + 1] - speed[i]);
+      const double at_idle = full[i] + slope * (idle_rpm - speed[i]);
+      if (!(at_idle > 0))
+        t.fail("full_load_valid_from_rpm", "expected a full-load curve that extends to a positive torque at idle, found " +
+                                               std::to_string(at_idle) + " N m");
+      fx.push_back(idle_rpm);
+      fy.push_back(at_idle);
+    }
+    if (speed[i] > max_rpm) break;
+    fx.push_back(speed[i]);
+    fy.push_back(full[i]);
+  }
+  if (fx.size() < 2)
+    t.fail("full_load_valid_from_rpm", "expected at least 2 full-load points at or above it in " + curves_file.string());
+  if (max_rpm > fx.back()) {
+    fx.push_back(max_rpm);
+    fy.push_back(0.0);
+  }
+  p.max_torque_nm = numerics::Table1D(to_rad_s(fx), fy, numerics::Extrapolation::clamp, "full-load torque");
+  std::vector<double> mx = speed, my = motoring;
+  for (std::size_t i = 0; i < my.size(); ++i)
+    if (my[i] > 0)
+      io::fail(curves_file, curves.lines[i], "closed_throttle_torque_Nm",
+               "expected a torque <= 0 (drag), found " + std::to_string(my[i]));
+  if (mx.front() > 0) {
+    mx.insert(mx.begin(), 0.0);
+    my.insert(my.begin(), 0.0);
+  }
+  p.motoring_torque_nm = numerics::Table1D(to_rad_s(mx), my, numerics::Extrapolation::linear, "motoring torque");
+
+  // Hot fuel map.
+  const auto fuel_file = t.file_path("fuel_rate_map");
+  io::CsvGrid g = io::read_grid_csv(fuel_file, "speed_rpm/torque_Nm");
+  for (std::size_t k = 0; k < g.values.size(); ++k)
+    if (g.values[k] < 0)
+      io::fail(fuel_file, 0, "", "expected fuel rates >= 0 g/s, found " + std::to_string(g.values[k]));
+  if (idle_rpm < g.row_axis.front()) {
+    const double ratio = idle_rpm / g.row_axis.front();
+    std::vector<double> row(g.values.begin(), g.values.begin() + static_cast<std::ptrdiff_t>(g.column_axis.size()));
+    for (double& v : row) v *= ratio;
+    g.values.insert(g.values.begin(), row.begin(), row.end());
+    g.row_axis.insert(g.row_axis.begin(), idle_rpm);
+  }
+  p.fuel_rate_hot_g_s = numerics::Table2D(to_rad_s(g.row_axis), g.column_axis, g.values,
+                                          numerics::Extrapolation::clamp, fuel_file.filename().string());
+
+  auto fuel = t.table("fuel");
+  p.fuel_density_g_per_l = fuel.number("density_g_per_l", io::between(500, 1200));
+  p.fuel_lhv_j_per_g = fuel.number("lower_heating_value_mj_per_kg", io::between(10, 150)) * 1e3;
+  p.co2_kg_per_l = fuel.number("co2_kg_per_l", io::positive);
+  fuel.finish();
+
+  auto th = t.table("thermal");
+  p.thermal.thermal_mass_j_per_k = th.number("thermal_mass_j_per_k", io::positive);
+  p.thermal.waste_heat_to_coolant_fraction = th.number("waste_heat_to_coolant_fraction", io::fraction);
+  p.thermal.ambient_conductance_w_per_k = th.number("ambient_conductance_w_per_k", io::non_negative);
+  p.thermal.thermostat_temp_c = th.number("thermostat_temp_c", io::between(40, 130));
+  p.thermal.ambient_temp_c = th.number("ambient_temp_c", io::between(-40, p.thermal.thermostat_temp_c));
+  th.finish();
+
+  auto cold = t.table("cold_start");
+  p.cold_start = read_cold_start(cold, p.thermal.thermostat_temp_c);
+  t.finish();
+  derive_engine_figures(p);
+  return p;
+}
+
+}  // namespace hevsim::components

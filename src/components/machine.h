@@ -1,0 +1,79 @@
+#pragma once
+// Electric machine with its inverter (used as generator PG and traction motor TM).
+//
+// Inputs per step: shaft speed w [rad/s] (either sign), torque request T_req [N m].
+// Outputs: MachineOutput (torque, mechanical and DC electric power, loss, limited flag).
+// State: none (limits_lifted is a run-time switch).
+//
+// Sign convention: mechanical power out of the machine into the shaft P_m = w * T; at w > 0
+// positive torque is motoring, negative generating. P_e (DC power drawn) > 0 when motoring.
+//
+// Losses come from a normalized measured map (ADVISOR practice) of DC input power P_map over
+// (w_map >= 0, T_map), turned into a loss map L_map = P_map - w_map T_map when loading (the loss
+// is smooth and defined at zero torque and zero speed, where an efficiency map is not), and
+// scaled in speed by k_w and torque by k_T:
+//   loss(w, T) = L_map(|w| / k_w, sign(w) T / k_T) * k_w * k_T,   sign(0) = +1,
+//   P_e = w T + loss(w, T).
+// Outside the map the loss extrapolates linearly.
+//
+// Limits (constant torque, then constant power):
+//   T_max(w) = min(T_peak, P_peak / |w|),  T_min(w) = -T_max(w);
+//   continuous: the same curve scaled by P_cont / P_peak (torque and power).
+// With limits_lifted the torque is not limited (dimensioning runs; the losses extrapolate).
+//
+// evaluate() and the inverse neither allocate nor do I/O.
+#include <string>
+
+#include "numerics/table.h"
+
+namespace hevsim::components {
+
+struct MachineParams {
+  std::string name;
+  numerics::Table2D map_loss_w;  // L_map over (map speed rad/s, map torque N m), linear extrapolation
+  double speed_scale = 1;        // k_w = max speed / map max speed
+  double torque_scale = 1;       // k_T = peak torque / map peak torque
+  double peak_torque_nm = 0;
+  double peak_power_w = 0;
+  double continuous_power_w = 0;
+  double max_speed_rad_s = 0;
+  double inertia_kg_m2 = 0;
+  bool limits_lifted = false;
+};
+
+struct MachineOutput {
+  double torque_nm = 0;
+  double mechanical_power_w = 0;  // w * T
+  double electric_power_w = 0;    // DC, > 0 drawn (motoring)
+  double loss_w = 0;
+  bool limited = false;  // the request was outside the peak limits
+};
+
+class Machine {
+ public:
+  explicit Machine(MachineParams params);
+
+  const MachineParams& params() const { return p_; }
+  bool limits_lifted() const { return limits_lifted_; }
+  void set_limits_lifted(bool lifted) { limits_lifted_ = lifted; }
+
+  double max_torque_nm(double speed_rad_s) const;  // > 0 (infinite when limits are lifted)
+  double min_torque_nm(double speed_rad_s) const;  // < 0
+  double max_continuous_torque_nm(double speed_rad_s) const;
+  double min_continuous_torque_nm(double speed_rad_s) const;
+
+  double loss_w(double speed_rad_s, double torque_nm) const;
+  double electric_power_w(double speed_rad_s, double torque_nm) const;
+  MachineOutput evaluate(double speed_rad_s, double torque_request_nm) const;
+
+  // Torque (within the limits) whose DC power equals electric_power_w; bisection on the
+  // monotonic P_e(T) at |w| > 0 (the nearest limit when the power is out of reach). At
+  // standstill no torque converts power: returns 0.
+  double torque_for_electric_power_nm(double speed_rad_s, double electric_power_w) const;
+
+ private:
+  MachineParams p_;
+  bool limits_lifted_;
+};
+
+}  // namespace hevsim::components

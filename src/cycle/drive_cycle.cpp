@@ -1,0 +1,84 @@
+#include "cycle/drive_cycle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "io/csv.h"
+#include "io/error.h"
+#include "numerics/table.h"
+#include "numerics/units.h"
+
+namespace hevsim::cycle {
+
+double DriveCycle::duration_s() const { return time_s.back() - time_s.front(); }
+
+double DriveCycle::distance_m() const {
+  double d = 0;
+  for (std::size_t i = 1; i < time_s.size(); ++i) d += 0.5 * (speed_m_s[i] + speed_m_s[i - 1]) * (time_s[i] - time_s[i - 1]);
+  return d;
+}
+
+double DriveCycle::max_speed_m_s() const { return *std::max_element(speed_m_s.begin(), speed_m_s.end()); }
+
+namespace {
+double interpolate(const std::vector<double>& t, const std::vector<double>& y, double at) {
+  if (at <= t.front()) return y.front();
+  if (at >= t.back()) return y.back();
+  const auto s = numerics::locate(t, at);
+  return y[s.i] + s.t * (y[s.i + 1] - y[s.i]);
+}
+}  // namespace
+
+double DriveCycle::speed_at(double t_s) const { return interpolate(time_s, speed_m_s, t_s); }
+
+double DriveCycle::grade_at(double t_s) const { return grade.empty() ? 0.0 : interpolate(time_s, grade, t_s); }
+
+double DriveCycle::accel_at(double t_s) const {
+  if (t_s < time_s.front() || t_s >= time_s.back()) return 0.0;
+  const auto s = numerics::locate(time_s, t_s);
+  return (speed_m_s[s.i + 1] - speed_m_s[s.i]) / (time_s[s.i + 1] - time_s[s.i]);
+}
+
+DriveCycle DriveCycle::resample(double dt_s) const {
+  if (!(dt_s > 0) || !std::isfinite(dt_s)) throw std::invalid_argument("resample: expected a positive step, found " + std::to_string(dt_s));
+  DriveCycle out{name, {}, {}, {}};
+  const double end = time_s.back();
+  const auto n = static_cast<std::size_t>(std::floor(end / dt_s + 1e-9));
+  for (std::size_t k = 0; k <= n; ++k) out.time_s.push_back(static_cast<double>(k) * dt_s);
+  if (end - out.time_s.back() > 1e-9 * std::max(1.0, end)) out.time_s.push_back(end);
+  for (double t : out.time_s) {
+    out.speed_m_s.push_back(speed_at(t));
+    if (!grade.empty()) out.grade.push_back(grade_at(t));
+  }
+  return out;
+}
+
+DriveCycle load_cycle(const std::filesystem::path& file) {
+  const io::CsvTable csv = io::read_csv(file);
+  DriveCycle c;
+  c.name = file.stem().string();
+  c.time_s = csv.column("time_s");
+  const auto speed_kmh = csv.column("speed_kmh");
+  const bool has_grade = csv.has_column("grade_percent");
+  for (const auto& h : csv.header)
+    if (h != "time_s" && h != "speed_kmh" && h != "grade_percent")
+      io::fail(file, 1, h, "unknown column (expected time_s, speed_kmh and optionally grade_percent)");
+  if (c.time_s.size() < 2) io::fail(file, csv.lines[0], "", "expected at least 2 rows, found 1");
+  if (c.time_s[0] != 0.0)
+    io::fail(file, csv.lines[0], "time_s", "expected the cycle to start at 0 s, found " + std::to_string(c.time_s[0]));
+  for (std::size_t i = 0; i < c.time_s.size(); ++i) {
+    if (i > 0 && !(c.time_s[i] > c.time_s[i - 1]))
+      io::fail(file, csv.lines[i], "time_s",
+               "expected strictly increasing times, found " + std::to_string(c.time_s[i]) + " after " +
+                   std::to_string(c.time_s[i - 1]));
+    if (speed_kmh[i] < 0)
+      io::fail(file, csv.lines[i], "speed_kmh", "expected a speed >= 0, found " + std::to_string(speed_kmh[i]));
+    c.speed_m_s.push_back(speed_kmh[i] * units::kmh_to_m_s);
+  }
+  if (has_grade)
+    for (double g : csv.column("grade_percent")) c.grade.push_back(g / 100.0);
+  return c;
+}
+
+}  // namespace hevsim::cycle

@@ -1,0 +1,35 @@
+#pragma once
+// Drive cycle: a speed trace (and optionally a grade trace) against time.
+//
+// Files are CSV with the columns time_s,speed_kmh and optionally grade_percent (100 x rise/run).
+// Rules: at least 2 rows, time starts at 0 and rises strictly, speeds are >= 0 (the CSV reader
+// already refuses empty cells and NaN); errors name the file and line.
+// Inside, speeds are m/s and grades are fractions (rise/run).
+//   speed_at(t): linear interpolation, clamped to the ends;
+//   accel_at(t): slope of the segment [t_i, t_i+1) holding t (0 outside the cycle);
+//   distance_m(): trapezoidal integral of the speed.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace hevsim::cycle {
+
+struct DriveCycle {
+  std::string name;
+  std::vector<double> time_s;
+  std::vector<double> speed_m_s;
+  std::vector<double> grade;  // rise/run per sample; empty when the cycle is level
+
+  double duration_s() const;
+  double distance_m() const;
+  double max_speed_m_s() const;
+  double speed_at(double t_s) const;
+  double accel_at(double t_s) const;
+  double grade_at(double t_s) const;  // 0 for a level cycle
+  // The cycle sampled at 0, dt, 2 dt, ... and at its end (when the duration is not a multiple of dt).
+  DriveCycle resample(double dt_s) const;
+};
+
+DriveCycle load_cycle(const std::filesystem::path& file);
+
+}  // namespace hevsim::cycle

@@ -1,0 +1,1 @@
+hevsim_add_tests(transmission_tests SOURCES transmission_test.cpp loader_test.cpp LIBS hevsim_transmission)

@@ -1,0 +1,88 @@
+// hevsim cycle VEHICLE CYCLE: one drive-cycle run of a hybrid, with its summary, energy
+// audit and (with --out) the time series.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "cli/command.h"
+#include "cycle/drive_cycle.h"
+#include "io/csv.h"
+#include "io/data_paths.h"
+#include "io/error.h"
+#include "sim/simulation.h"
+#include "vehicle/vehicle.h"
+
+namespace hevsim::cli {
+namespace {
+
+struct CycleArgs {
+  std::string vehicle, cycle, out_dir;
+  double soc_start = 0.6, engine_temp_c = 20.0, dt_s = sim::default_step_s, mass_kg = 0.0;
+  int repeat = 1;
+  bool json = false;
+};
+
+void print_text(const sim::RunSummary& s) {
+  std::cout << fmt::format("{} on {}: {:.1f} km in {:.0f} s, dt {:.3f} s, mass {:.0f} kg\n", s.vehicle, s.cycle,
+                           s.distance_m / 1000.0, s.duration_s, s.dt_s, s.mass_kg);
+  std::cout << fmt::format("  fuel            {:8.1f} g   {:6.2f} l/100 km   {:6.1f} g CO2/km\n", s.fuel_g,
+                           s.fuel_l_per_100km, s.co2_g_per_km);
+  std::cout << fmt::format("  SOC             {:8.3f} -> {:.3f}   battery energy change {:+.0f} kJ\n", s.soc_start,
+                           s.soc_end, s.battery_energy_change_kj);
+  std::cout << fmt::format("  engine          {:.0f} C -> {:.0f} C, {} starts\n", s.engine_temp_start_c,
+                           s.engine_temp_end_c, s.engine_starts);
+  std::cout << fmt::format("  trace error     max {:.2f} km/h, rms {:.2f} km/h, {:.1f} s outside +-2 km/h\n",
+                           s.trace_error_max_kmh, s.trace_error_rms_kmh, s.missed_s);
+  std::cout << "  time in mode   ";
+  for (int m = 0; m < control::operating_mode_count; ++m)
+    std::cout << fmt::format(" {} {:.0f} s", control::name(static_cast<control::OperatingMode>(m)),
+                             s.mode_time_s[static_cast<std::size_t>(m)]);
+  std::cout << "\n  energy audit (kJ):\n";
+  const auto audit = s.audit.to_json();
+  for (const auto& [k, val] : audit.items()) {
+    if (k == "residual_relative") continue;
+    std::cout << fmt::format("    {:28s} {:10.1f}\n", k, val.get<double>());
+  }
+  std::cout << fmt::format("    residual                     {:+.4f} %\n", 100.0 * s.audit.residual_relative());
+}
+
+const CommandRegistration reg(30, [](CLI::App& app) {
+  auto args = std::make_shared<CycleArgs>();
+  auto* cmd = app.add_subcommand("cycle", "Run one drive cycle (or a multicycle) and report fuel, SOC, trace error and the energy audit");
+  cmd->add_option("vehicle", args->vehicle, "Vehicle: a shipped name (reference-hev) or a path")->required();
+  cmd->add_option("cycle", args->cycle, "Cycle: a shipped name (nedc, ece15x4, eudc, ftp75, udds, hwfet, us06, wltc3b) or a CSV with time_s,speed_kmh")
+      ->required();
+  cmd->add_option("--soc-start", args->soc_start, "Battery SOC at the start (0..1)")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--engine-temp-c", args->engine_temp_c, "Engine coolant temperature at the start, C")
+      ->check(CLI::Range(-40.0, 130.0));
+  cmd->add_option("--repeat", args->repeat, "Run the cycle this many times back to back")->check(CLI::Range(1, 1000));
+  cmd->add_option("--dt-s", args->dt_s, "Fixed step, s")->check(CLI::Range(1e-4, 1.0));
+  cmd->add_option("--mass-kg", args->mass_kg, "Vehicle mass, kg (default: the vehicle's test mass)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--out", args->out_dir, "Write timeseries.csv and summary.json to this folder");
+  cmd->add_flag("--json", args->json, "Print the summary as JSON");
+  cmd->callback([args] {
+    const auto spec = vehicle::load_vehicle(io::resolve_vehicle(args->vehicle));
+    const auto trace = cycle::load_cycle(io::resolve_cycle(args->cycle));
+    sim::BuildOptions build;
+    if (args->mass_kg > 0) build.mass_kg = args->mass_kg;
+    auto car = sim::HybridVehicle::build(spec, build);
+    sim::RunOptions run;
+    run.soc_start = args->soc_start;
+    run.engine_temp_c = args->engine_temp_c;
+    run.repeat = args->repeat;
+    run.dt_s = args->dt_s;
+    run.record = !args->out_dir.empty();
+    const auto result = sim::run_cycle(*car, trace, run);
+    if (!args->out_dir.empty()) {
+      const std::filesystem::path dir = args->out_dir;
+      result.series.write_csv(dir / "timeseries.csv");
+      io::write_file_atomic(dir / "summary.json", result.summary.to_json().dump(2) + "\n");
+    }
+    if (args->json) print_json(result.summary.to_json());
+    else print_text(result.summary);
+  });
+});
+
+}  // namespace
+}  // namespace hevsim::cli

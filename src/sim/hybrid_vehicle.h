@@ -1,0 +1,94 @@
+#pragma once
+// A runnable power-split hybrid: the components, the transmission and the control unit
+// of one vehicle, assembled from its data. Components own their parameters and state;
+// the step loop (simulation.h) wires them together.
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "components/battery.h"
+#include "components/body.h"
+#include "components/engine.h"
+#include "components/machine.h"
+#include "control/calibration.h"
+#include "control/control_unit.h"
+#include "control/plant.h"
+#include "control/variogram.h"
+#include "driver/driver.h"
+#include "transmission/transmission.h"
+#include "vehicle/vehicle.h"
+
+namespace hevsim::sim {
+
+struct BuildOptions {
+  std::optional<double> mass_kg;            // overrides the vehicle's test mass
+  bool lift_machine_limits = false;         // dimensioning runs: no machine torque limits
+  std::filesystem::path driver_file;        // default: data/drivers/default.toml
+};
+
+// The ECU's access to the machine maps, through the component models.
+class ComponentMaps final : public control::MachineMaps {
+ public:
+  ComponentMaps(const components::Machine& generator, const components::Machine& traction_motor)
+      : gen_(generator), tm_(traction_motor) {}
+  double generator_min_torque_nm(double w) const override { return gen_.min_torque_nm(w); }
+  double generator_max_torque_nm(double w) const override { return gen_.max_torque_nm(w); }
+  double traction_motor_min_torque_nm(double w) const override { return tm_.min_torque_nm(w); }
+  double traction_motor_max_torque_nm(double w) const override { return tm_.max_torque_nm(w); }
+  double generator_torque_for_power_nm(double w, double p) const override { return gen_.torque_for_electric_power_nm(w, p); }
+  double traction_motor_torque_for_power_nm(double w, double p) const override {
+    return tm_.torque_for_electric_power_nm(w, p);
+  }
+  double generator_electric_power_w(double w, double t) const override { return gen_.electric_power_w(w, t); }
+  double traction_motor_electric_power_w(double w, double t) const override { return tm_.electric_power_w(w, t); }
+
+ private:
+  const components::Machine& gen_;
+  const components::Machine& tm_;
+};
+
+class HybridVehicle {
+ public:
+  static std::unique_ptr<HybridVehicle> build(const vehicle::VehicleSpec& spec, const BuildOptions& options = {});
+
+  HybridVehicle(const HybridVehicle&) = delete;
+  HybridVehicle& operator=(const HybridVehicle&) = delete;
+
+  const vehicle::VehicleSpec& spec() const { return spec_; }
+  double mass_kg() const { return mass_kg_; }
+  const components::BodyParams& body() const { return spec_.body; }
+
+  components::Engine engine;
+  components::Machine generator;
+  components::Machine traction_motor;
+  components::Battery battery;
+  transmission::Transmission transmission;
+  control::ControlCalibration calibration;
+  control::PlantFigures plant;
+  control::Variogram variogram;
+  driver::DriverParams driver_params;
+
+  // Transmission members by role, and the transmission modes 1, 2, 3 by name.
+  std::size_t m_engine = 0, m_generator = 0, m_traction_motor = 0, m_wheels = 0;
+  std::array<std::size_t, 3> mode_index{};
+
+  control::ControlUnit& control_unit() { return *control_unit_; }
+  driver::DriverVehicleFeel driver_feel() const;
+  // Transmission mode index (0, 1, 2 for modes 1, 2, 3) of a transmission mode.
+  int control_mode_of(std::size_t transmission_mode) const;
+
+ private:
+  HybridVehicle(vehicle::VehicleSpec spec, const BuildOptions& options);
+  vehicle::VehicleSpec spec_;
+  double mass_kg_ = 0.0;
+  std::unique_ptr<ComponentMaps> maps_;
+  std::unique_ptr<control::ControlUnit> control_unit_;
+};
+
+// The control unit's figures, derived from the transmission and the components.
+control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, double mass_kg,
+                                           const transmission::Transmission& t, const components::Engine& engine,
+                                           const components::Machine& generator, const components::Machine& tm,
+                                           const std::array<std::size_t, 3>& mode_index);
+
+}  // namespace hevsim::sim

@@ -1,6 +1,10 @@
 # One library per job; the command-line front end sits on top.
 add_subdirectory(numerics)
 add_subdirectory(io)
+add_subdirectory(transmission)
+add_subdirectory(control)
+add_subdirectory(driver)
+add_subdirectory(sim)
 add_subdirectory(cli)
 add_subdirectory(components)
 add_subdirectory(cycle)

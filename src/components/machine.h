@@ -66,9 +66,11 @@ class Machine {
   double electric_power_w(double speed_rad_s, double torque_nm) const;
   MachineOutput evaluate(double speed_rad_s, double torque_request_nm) const;
 
-  // Torque (within the limits) whose DC power equals electric_power_w; bisection on the
-  // monotonic P_e(T) at |w| > 0 (the nearest limit when the power is out of reach). At
-  // standstill no torque converts power: returns 0.
+  // Torque (within the limits) whose DC power equals electric_power_w: bisection on P_e(T), which
+  // rises with T for w > 0 (falls for w < 0) wherever |w| exceeds the slope of the loss in torque,
+  // i.e. above a few hundred rpm of the map; below that (generating near standstill draws power)
+  // the result is a root or the nearest limit, not necessarily unique. Out of reach: the nearest
+  // limit. At w = 0 no torque converts power: returns 0.
   double torque_for_electric_power_nm(double speed_rad_s, double electric_power_w) const;
 
  private:

@@ -54,7 +54,7 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
 
   {
     auto t = root.table("pedal_map");
-    c.pedal_full_load_fraction = curve(t, "pedal", "full_load_fraction", io::between(0.0, 1.1), io::fraction);
+    c.pedal_peak_torque_fraction = curve(t, "pedal", "peak_torque_fraction", io::between(0.0, 1.1), io::fraction);
     t.finish();
   }
   {

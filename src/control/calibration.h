@@ -55,7 +55,9 @@ struct Socogram {
 
 struct ControlCalibration {
   std::filesystem::path file;
-  numerics::Table1D pedal_full_load_fraction;  // engine torque request = f(pedal) * full load
+  // Engine torque request in hybrid modes = min(f(pedal) * peak torque, full load at the speed):
+  // a torque-demand pedal map, so that a steady pedal levels the car in lock-up.
+  numerics::Table1D pedal_peak_torque_fraction;
   VariogramRules variogram;
   ModeControlRules mode;
   ElectricPropulsionRules electric;

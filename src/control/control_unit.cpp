@@ -68,12 +68,14 @@ ControlUnit::ControlUnit(const PlantFigures& plant, const ControlCalibration& ca
       const double sp = variogram_.engine_speed_rad_s(p, w);
       const int m = (w / sp) < plant_.itot_shift_1_2 ? 0 : 1;
       const auto& k = plant_.hybrid[m];
-      const double t_engine = cal_.pedal_full_load_fraction(p) * plant_.engine_full_load_nm(sp);
+      const double t_engine = std::min(cal_.pedal_peak_torque_fraction(p) * plant_.engine_peak_torque_nm, plant_.engine_full_load_nm(sp));
       const double t_gen = -k.per_engine[engine] * t_engine / k.per_engine[generator];
       const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_gen;
       const double per = plant_.electric[e].per_wheel[traction_motor];
       if (std::abs(per) < 1e-12) throw std::invalid_argument("electric mode without traction-motor drive");
-      torque.push_back(std::clamp(wheel / per, 0.0, cal_.electric.traction_motor_max_torque_nm));
+      // The motor may turn backwards in an electric mode (mode 2): the sign follows the gearing.
+      const double t = wheel / per, cap = cal_.electric.traction_motor_max_torque_nm;
+      torque.push_back(std::clamp(t, -cap, cap));
     }
     ev_torque_[e] = numerics::Table1D(pedals, torque, numerics::Extrapolation::clamp, "electric propulsion torque");
   }
@@ -204,38 +206,73 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
 
     // 5. Charge control, 7. brakes, 6. engine-speed PI.
     const double t_full = plant_.engine_full_load_nm(in.engine_rad_s);
-    const double t_pedal = braking ? 0.0 : cal_.pedal_full_load_fraction(std::min(pedal, 1.0)) * t_full;
-    double p_set = braking ? regen_line_w : cal_.socogram.power_w[tmode](pedal, in.soc);
+    const double t_pedal =
+        braking ? 0.0 : std::min(cal_.pedal_peak_torque_fraction(std::min(pedal, 1.0)) * plant_.engine_peak_torque_nm, t_full);
+    double p_set = regen_possible ? regen_line_w : cal_.socogram.power_w[tmode](braking ? 0.0 : pedal, in.soc);
     p_set = std::clamp(p_set, in.battery_max_charge_w, in.battery_max_discharge_w);
     out.battery_power_set_w = p_set;
     const double aux = in.auxiliary_power_w;
+    const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
     if (tmode < 2) {
-      const auto& k = plant_.hybrid[tmode];
-      const double t_tm_neutral = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, -gen_power_w_ - aux);
-      double t_tm_est = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_set - gen_power_w_ - aux);
-      double delta = 0.0;
-      if (!braking && p_set < 0.0) delta = compensation_[tmode] * (t_tm_est - t_tm_neutral);
-      t_engine = std::min(t_pedal + delta, t_full);
+      // Torque compensation while charging: the engine supplies the charging power, so
+      // the wheel torque stays what the pedal asked for (by virtual power, with the engine
+      // speed held: delta_T_engine = -P_charge / w_engine).
+      t_engine = t_pedal;
+      if (!regen_possible && p_set < 0.0) t_engine = std::min(t_pedal - p_set / w_engine, t_full);
       out.compensation_torque_nm = t_engine - t_pedal;
-      t_tm_est = std::clamp(t_tm_est, tm_min, tm_max);
-      t_gen = pi_.step(sp, in.engine_rad_s, k, t_engine, t_tm_est, gen_min, gen_max, dt_s).generator_torque_nm;
-      const double gen_power_now = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
-      t_tm = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_set - gen_power_now - aux);
-      if (regen_possible) {
-        const double f = motor_wheel_factor(tmode);
-        if (f > 1e-9) t_tm = std::max(t_tm, -brake_demand_nm / f);
+      const auto& k = plant_.hybrid[tmode];
+      const double u = pi_.step(sp, in.engine_rad_s, dt_s);
+      // Generator and motor torques that give the engine coordinate u and the battery p_set;
+      // the losses are taken from the maps in a second pass.
+      double p_mech = p_set - aux;
+      if (regen_possible) p_mech = std::max(p_mech, -brake_demand_nm * w);  // no more regen than braking asks
+      double t_g = 0.0, t_m = 0.0;
+      for (int pass = 0; pass < 2; ++pass) {
+        const double rhs = u - k.per_engine[engine] * t_engine;
+        const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+        const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
+        const double det = a6 * w8 - a8 * w6;
+        if (std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0})) {
+          t_g = (rhs * w8 - a8 * p_mech) / det;
+          t_m = (a6 * p_mech - w6 * rhs) / det;
+        } else {
+          t_m = 0.0;
+          t_g = std::abs(a6) > 1e-12 ? rhs / a6 : 0.0;
+        }
+        // Speed control has priority: a saturated machine leaves the other to hold the engine speed.
+        if (t_g < gen_min || t_g > gen_max) {
+          t_g = std::clamp(t_g, gen_min, gen_max);
+          if (std::abs(a8) > 1e-9) t_m = (rhs - a6 * t_g) / a8;
+        }
+        if (t_m < tm_min || t_m > tm_max) {
+          t_m = std::clamp(t_m, tm_min, tm_max);
+          if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
+        }
+        if (pass == 0) {
+          const double loss = maps_.generator_electric_power_w(w6, t_g) - w6 * t_g +
+                              maps_.traction_motor_electric_power_w(w8, t_m) - w8 * t_m;
+          p_mech = p_set - aux - loss;
+          if (regen_possible) p_mech = std::max(p_mech, -brake_demand_nm * w);
+        }
       }
-      t_tm = std::clamp(t_tm, tm_min, tm_max);
-      if (braking) regen_wheel = std::max(0.0, -(motor_wheel_factor(tmode) * (t_tm - t_tm_neutral)));
+      t_gen = t_g;
+      t_tm = t_m;
+      const double achieved = k.per_engine[engine] * t_engine + k.per_engine[generator] * t_gen +
+                              k.per_engine[traction_motor] * t_tm;
+      if (std::abs(achieved - u) > 1e-6) pi_.saturated(achieved);
+      if (braking) {
+        // Wheel torque of the machines (the engine gives none while braking), by virtual power.
+        const double q_wheels = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_gen +
+                                k.per_wheel[traction_motor] * t_tm;
+        regen_wheel = std::max(0.0, -q_wheels);
+      }
     } else {
       // Lock-up: the traction motor stands still; the generator turns with the engine and charges.
       const double tm_standby = maps_.traction_motor_electric_power_w(0.0, 0.0);
-      const double t_gen_neutral = maps_.generator_torque_for_power_nm(in.generator_rad_s, -tm_standby - aux);
       t_gen = maps_.generator_torque_for_power_nm(in.generator_rad_s, p_set - tm_standby - aux);
       t_gen = std::clamp(t_gen, gen_min, gen_max);
-      double delta = 0.0;
-      if (!braking && p_set < 0.0) delta = compensation_[2] * (t_gen - t_gen_neutral);
-      t_engine = std::min(t_pedal + delta, t_full);
+      t_engine = t_pedal;
+      if (!regen_possible && p_set < 0.0) t_engine = std::min(t_pedal - in.generator_rad_s * t_gen / w_engine, t_full);
       out.compensation_torque_nm = t_engine - t_pedal;
       t_tm = 0.0;
     }
@@ -243,32 +280,65 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
     // Electric propulsion (engine off, cranking or stopping): the engine is not fuelled.
     const int e = std::min(tmode, 1);
     wanted = engine_state_ == EngineState::off ? electric_mode_ : e;
-    const auto& k_el = plant_.electric[e];
     t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0));
-    if (engine_state_ == EngineState::cranking || engine_state_ == EngineState::stopping) {
+    if (engine_state_ == EngineState::cranking ||
+        (engine_state_ == EngineState::stopping && in.engine_rad_s >= cal_.start.stop_below_rad_s)) {
+      // The generator spins the engine up (or down) while the pair keeps the electric
+      // traction: Q_engine = u from the PI, Q_wheels = the electric drive torque. When the
+      // machines saturate, the engine start keeps priority and the traction dips (thesis 5.1.1).
       const double target = engine_state_ == EngineState::cranking ? cal_.start.crank_target_rad_s : 0.0;
-      if (engine_state_ == EngineState::stopping && in.engine_rad_s < cal_.start.stop_below_rad_s) {
-        t_gen = 0.0;
-      } else {
-        t_gen = pi_.step(target, in.engine_rad_s, plant_.hybrid[e], 0.0, t_tm, gen_min, gen_max, dt_s)
-                    .generator_torque_nm;
-      }
       out.set_point_rad_s = target;
+      const auto& k = plant_.hybrid[e];
+      const double u = pi_.step(target, in.engine_rad_s, dt_s);
+      const double q_drive = plant_.electric[e].per_wheel[traction_motor] * t_tm;
+      const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+      const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
+      const double det = a6 * b8 - a8 * b6;
+      double t6 = (u * b8 - a8 * q_drive) / det, t8 = (a6 * q_drive - b6 * u) / det;
+      if (t6 < gen_min || t6 > gen_max) {
+        t6 = std::clamp(t6, gen_min, gen_max);
+        if (std::abs(a8) > 1e-9) t8 = (u - a6 * t6) / a8;
+        else if (std::abs(b8) > 1e-9) t8 = (q_drive - b6 * t6) / b8;
+      }
+      t8 = std::clamp(t8, tm_min, tm_max);
+      t_gen = t6;
+      t_tm = t8;
+      const double achieved = a6 * t_gen + a8 * t_tm;
+      if (std::abs(achieved - u) > 1e-6) pi_.saturated(achieved);
     }
-    const double gen_power_now = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
-    if (regen_possible) {
-      const double f = k_el.per_wheel[traction_motor];
-      const double t_regen_battery =
-          maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, regen_line_w - gen_power_now - in.auxiliary_power_w);
-      if (f > 1e-9) t_tm = std::max(-brake_demand_nm / f, std::min(0.0, t_regen_battery));
+    if (regen_possible && engine_state_ == EngineState::off) {
+      // Regenerative braking with the engine at rest: the generator and the motor share the
+      // braking torque so that the engine coordinate feels none (Q_engine = 0) and the
+      // one-way clutch stays engaged (in mode 2 the motor alone would spin the engine up).
+      const auto& k = plant_.hybrid[e];
+      const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+      const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
+      const double det = a6 * b8 - a8 * b6;
+      if (std::abs(det) > 1e-9) {
+        const double q = -brake_demand_nm;
+        const double qe = -1.0;  // a little holding torque, so that the one-way clutch stays engaged
+        double t6 = (qe * b8 - a8 * q) / det, t8 = (a6 * q - b6 * qe) / det;
+        // Bounded by the regen line's power and by the machines' limits (same scale on both).
+        const double p_floor = regen_line_w - in.auxiliary_power_w;
+        const double p_mech = t6 * in.generator_rad_s + t8 * in.traction_motor_rad_s;
+        double scale = p_mech < p_floor && p_mech < 0.0 ? p_floor / p_mech : 1.0;
+        if (t6 * scale < gen_min) scale = std::min(scale, gen_min / t6);
+        if (t6 * scale > gen_max) scale = std::min(scale, gen_max / t6);
+        if (t8 * scale < tm_min) scale = std::min(scale, tm_min / t8);
+        if (t8 * scale > tm_max) scale = std::min(scale, tm_max / t8);
+        scale = std::clamp(scale, 0.0, 1.0);
+        t_gen = t6 * scale;
+        t_tm = t8 * scale;
+        regen_wheel = brake_demand_nm * scale;
+      }
       out.battery_power_set_w = regen_line_w;
     }
     // The battery's limits bound the motor's share of the bus.
+    const double gen_power_now = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
     const double p_max = in.battery_max_discharge_w - gen_power_now - in.auxiliary_power_w;
     const double t_tm_max_batt = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
     if (maps_.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max) t_tm = t_tm_max_batt;
     t_tm = std::clamp(t_tm, tm_min, tm_max);
-    if (braking) regen_wheel = std::max(0.0, -k_el.per_wheel[traction_motor] * t_tm);
   }
 
   out.engine_torque_nm = t_engine;

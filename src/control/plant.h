@@ -38,7 +38,7 @@ struct PlantFigures {
   // Engine
   numerics::Table1D engine_full_load_nm;  // against speed in rad/s
   double engine_idle_rad_s = 0.0, engine_max_rad_s = 0.0, engine_firing_rad_s = 0.0;
-  double engine_max_power_rad_s = 0.0, engine_max_torque_rad_s = 0.0;
+  double engine_max_power_rad_s = 0.0, engine_max_torque_rad_s = 0.0, engine_peak_torque_nm = 0.0;
 
   // Machines (peak and continuous ratings)
   double generator_continuous_power_w = 0.0;

@@ -21,21 +21,30 @@ Variogram::Variogram(numerics::Table2D lines, double itot_shift_1_2, double itot
 
 double level_out_wheel_speed(const PlantFigures& p, const ControlCalibration& cal, double pedal) {
   const auto& lock = p.hybrid[2];
-  const double frac = cal.pedal_full_load_fraction(pedal);
+  const double demand = cal.pedal_peak_torque_fraction(pedal) * p.engine_peak_torque_nm;
   // Wheel force surplus of the engine alone in lock-up at wheel speed w.
   auto surplus = [&](double w) {
-    const double w_engine = w / p.itot_lockup;
-    const double torque = frac * p.engine_full_load_nm(w_engine);
+    const double torque = std::min(demand, p.engine_full_load_nm(w / p.itot_lockup));
     return lock.per_wheel[engine] * torque / p.wheel_radius_m - p.road_load_force_n(w * p.wheel_radius_m);
   };
-  double lo = p.engine_idle_rad_s * p.itot_lockup;
-  double hi = std::min(p.engine_max_rad_s * p.itot_lockup, cal.variogram.grid_max_speed_m_s / p.wheel_radius_m);
-  if (surplus(lo) <= 0.0 || surplus(hi) >= 0.0) return -1.0;
-  for (int i = 0; i < 100; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (surplus(mid) > 0.0 ? lo : hi) = mid;
+  const double lo = p.engine_idle_rad_s * p.itot_lockup;
+  const double hi = std::min(p.engine_max_rad_s * p.itot_lockup, cal.variogram.grid_max_speed_m_s / p.wheel_radius_m);
+  // The stable level-out point: the highest speed where the surplus turns from + to -.
+  const int n = 400;
+  double a = -1.0;
+  for (int i = n; i > 0; --i) {
+    const double w0 = lo + (hi - lo) * (i - 1) / n, w1 = lo + (hi - lo) * i / n;
+    if (surplus(w0) > 0.0 && surplus(w1) <= 0.0) {
+      a = w0;
+      double b = w1;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (a + b);
+        (surplus(mid) > 0.0 ? a : b) = mid;
+      }
+      return 0.5 * (a + b);
+    }
   }
-  return 0.5 * (lo + hi);
+  return -1.0;
 }
 
 Variogram build_variogram(const PlantFigures& p, const ControlCalibration& cal) {

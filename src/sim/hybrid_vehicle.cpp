@@ -72,6 +72,7 @@ control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, dou
   p.engine_firing_rad_s = ep.firing_speed_rad_s;
   p.engine_max_power_rad_s = ep.max_power_speed_rad_s;
   p.engine_max_torque_rad_s = ep.peak_torque_speed_rad_s;
+  p.engine_peak_torque_nm = ep.peak_torque_nm;
   p.generator_continuous_power_w = generator.params().continuous_power_w;
   p.generator_peak_torque_nm = generator.params().peak_torque_nm;
   p.traction_motor_peak_torque_nm = tm.params().peak_torque_nm;

@@ -45,7 +45,7 @@ class Driver {
  public:
   Driver(DriverParams params, DriverVehicleFeel feel) : p_(params), feel_(feel) {}
 
-  // target_now and target_ahead: trace speeds (m/s) at t + t_look/2 and t + t_look;
+  // target_now and target_ahead: trace speeds (m/s) at the end of this step and at t + t_look;
   // accel_ahead: the trace's acceleration at t + t_look.
   DriverCommand step(double target_now_m_s, double target_ahead_m_s, double accel_ahead_m_s2, double speed_m_s,
                      double grade_ahead, double dt_s);

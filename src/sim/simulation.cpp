@@ -88,7 +88,7 @@ RunResult run_cycle(HybridVehicle& v, const cycle::DriveCycle& cycle_once, const
     const double grade_ahead = trace.grade_at(t + look);
 
     // 2. Driver.
-    const auto cmd = driver.step(trace.speed_at(t + 0.5 * look), trace.speed_at(t + look), trace.accel_at(t + look),
+    const auto cmd = driver.step(trace.speed_at(t + h), trace.speed_at(t + look), trace.accel_at(t + look),
                                  speed, grade_ahead, h);
 
     // 3. Control unit.

@@ -119,7 +119,8 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
   const bool wants_engine = in.pedal >= 0.999 || !soc_ok || v > cal_.electric.max_speed_m_s(in.pedal);
   switch (engine_state_) {
     case EngineState::off:
-      if (standstill && in.pedal > 0.0) electric_mode_ = in.pedal > cal_.electric.mode_1_pedal_min ? 0 : 1;
+      if (standstill && (in.pedal > 0.0 || !soc_ok))
+        electric_mode_ = (in.pedal > cal_.electric.mode_1_pedal_min || !soc_ok) ? 0 : 1;
       if (wants_engine || !electric_allowed_) engine_state_ = EngineState::cranking;
       break;
     case EngineState::cranking:
@@ -130,7 +131,12 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       }
       break;
     case EngineState::running:
-      if (electric_allowed_ && !wants_engine && in.soc > cal_.electric.soc_min + 0.02 && tmode != 2) {
+      if (standstill && tmode == 1) {
+        // Stopped in mode 2 with the engine running: no synchronous way back to mode 1.
+        // Stop the engine, shift at rest, start again in mode 1.
+        engine_state_ = EngineState::stopping;
+        electric_mode_ = 0;
+      } else if (electric_allowed_ && !wants_engine && in.soc > cal_.electric.soc_min + 0.02 && tmode != 2) {
         engine_state_ = EngineState::stopping;
         electric_mode_ = std::min(tmode, 1);
       }
@@ -171,8 +177,12 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
         if (itot_raw > i12 * (1.0 + z12)) wanted = 1;
       }
     } else if (tmode == 1) {
-      if (w / i12 < plant_.engine_idle_rad_s) {
-        wanted = 0;  // the 1-2 line lies below idle: only mode 1 can run the engine here
+      if (w / i12 < 1.2 * plant_.engine_idle_rad_s) {
+        // Slowing down in mode 2: meet the 1-2 line while it is still above idle, and shift
+        // down there; below it only mode 1 can run the engine.
+        sp = w / i12;
+        hold = 1;
+        wanted = 0;
       } else if (itot_raw < i12) {
         sp = w / i12;
         hold = 1;

@@ -8,12 +8,192 @@
 
 namespace hevsim::sim {
 
-namespace {
-
 using units::m_s_to_kmh;
 using units::rad_s_to_rpm;
 
-// The cycle driven `n` times back to back (the shared standstill sample once).
+Simulation::Simulation(HybridVehicle& v, const InitialState& init) : v_(v) {
+  const auto& tx = v_.transmission;
+  ie_ = static_cast<Eigen::Index>(v_.m_engine);
+  ig_ = static_cast<Eigen::Index>(v_.m_generator);
+  it_ = static_cast<Eigen::Index>(v_.m_traction_motor);
+  iw_ = static_cast<Eigen::Index>(v_.m_wheels);
+  v_.battery.set_soc(init.soc);
+  v_.engine.set_coolant_temp_c(init.engine_temp_c);
+  auto& ecu = v_.control_unit();
+  const double w_wheels = init.speed_m_s / v_.body().wheel_radius_m;
+  if (w_wheels > 0.0) {
+    // Rolling start: hybrid mode 2 with the engine at the lock-up line (or idle).
+    const double w_engine = std::max(w_wheels / v_.plant.itot_lockup, v_.plant.engine_idle_rad_s);
+    state_ = tx.state_at(v_.mode_index[1], w_wheels, w_engine);
+    ecu.reset(true, 1);
+    last_engine_state_ = control::EngineState::running;
+  } else {
+    // At rest, engine stopped and held, electric mode 2 (the take-off chooses).
+    state_ = tx.state_at(v_.mode_index[1], 0.0, 0.0);
+    ecu.reset(false, 1);
+  }
+  applied_ = transmission::MemberVector::Zero(static_cast<Eigen::Index>(tx.member_count()));
+  ke_start_ = tx.kinetic_energy_j(state_);
+}
+
+double Simulation::speed_m_s() const { return state_.speed_rad_s(iw_) * v_.body().wheel_radius_m; }
+
+int Simulation::transmission_mode() const { return v_.control_mode_of(state_.mode) + 1; }
+
+EnergyAudit Simulation::audit() const {
+  EnergyAudit a = totals_.audit;
+  a.kinetic_change_j = v_.transmission.kinetic_energy_j(state_) - ke_start_;
+  return a;
+}
+
+void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) {
+  const auto& tx = v_.transmission;
+  const auto& body = v_.body();
+  const double r = body.wheel_radius_m;
+  const double mass = v_.mass_kg();
+  auto& a = totals_.audit;
+  cmd_ = cmd;
+  grade_ = grade;
+
+  // 1. Sensors.
+  const double w_engine = state_.speed_rad_s(ie_), w_gen = state_.speed_rad_s(ig_), w_tm = state_.speed_rad_s(it_),
+               w_wheels = state_.speed_rad_s(iw_);
+  const double speed = w_wheels * r;
+
+  // 3. Control unit.
+  control::ControlInputs in;
+  in.pedal = cmd.pedal;
+  in.brake = cmd.brake;
+  in.wheel_rad_s = w_wheels;
+  in.engine_rad_s = w_engine;
+  in.generator_rad_s = w_gen;
+  in.traction_motor_rad_s = w_tm;
+  in.acceleration_m_s2 = accel_;
+  in.soc = v_.battery.soc();
+  in.battery_max_discharge_w = v_.battery.max_discharge_power_w();
+  in.battery_max_charge_w = -v_.battery.max_charge_power_w();
+  in.auxiliary_power_w = body.auxiliary_load_w;
+  in.brake_max_torque_nm = body.friction_brake_max_torque_nm;
+  in.transmission_mode = v_.control_mode_of(state_.mode);
+  in.engine_held = state_.engine_held;
+  out_ = v_.control_unit().step(in, h);
+
+  // 4. Mode shift on synchronous clutches.
+  const std::size_t wanted = v_.mode_index[static_cast<std::size_t>(out_.wanted_transmission_mode)];
+  if (wanted != state_.mode && tx.synchronous_slip(state_, wanted).ok) {
+    const auto done = tx.shift(state_, wanted);
+    ++totals_.mode_shifts;
+    totals_.max_shift_slip_relative = std::max(totals_.max_shift_slip_relative, done.worst_relative_slip);
+    a.engagement_loss_j += done.kinetic_energy_loss_j;
+  }
+
+  // 5. Component limits; the battery bounds the bus.
+  eng_ = v_.engine.evaluate(w_engine, out_.engine_torque_nm, out_.fuel_on);
+  gen_ = v_.generator.evaluate(w_gen, out_.generator_torque_nm);
+  tm_ = v_.traction_motor.evaluate(w_tm, out_.traction_motor_torque_nm);
+  double bus = gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w;
+  batt_ = v_.battery.evaluate(bus);
+  if (std::abs(batt_.terminal_power_w - bus) > 1e-6) {
+    ++totals_.battery_limited_steps;
+    const double allowed = batt_.terminal_power_w;
+    tm_ = v_.traction_motor.evaluate(
+        w_tm, v_.traction_motor.torque_for_electric_power_nm(w_tm, allowed - gen_.electric_power_w - body.auxiliary_load_w));
+    bus = gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w;
+    if (std::abs(bus - allowed) > 1.0) {
+      gen_ = v_.generator.evaluate(
+          w_gen, v_.generator.torque_for_electric_power_nm(w_gen, allowed - tm_.electric_power_w - body.auxiliary_load_w));
+      bus = gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w;
+    }
+    batt_ = v_.battery.evaluate(bus);
+  }
+
+  // 6. Transmission dynamics.
+  const double f_aero = components::aerodynamic_force_n(body, speed);
+  const double f_roll = components::rolling_force_n(body, speed, grade, mass);
+  const double f_grade = components::grade_force_n(body, grade, mass);
+  applied_(ie_) = eng_.torque_nm;
+  applied_(ig_) = gen_.torque_nm;
+  applied_(it_) = tm_.torque_nm;
+  applied_(iw_) = -(f_aero + f_roll + f_grade) * r;
+  const transmission::MemberVector old_speeds = state_.speed_rad_s;
+  res_ = tx.advance(state_, applied_, h, out_.friction_brake_torque_nm);
+
+  // 7. Integrate component states; energy audit at mid-step speeds.
+  v_.engine.advance(h, eng_, w_engine);
+  v_.battery.advance(h, batt_);
+  auto mid = [&](Eigen::Index i) { return 0.5 * (old_speeds(i) + state_.speed_rad_s(i)); };
+  const double v_mid = mid(iw_) * r;
+  a.fuel_j += eng_.fuel_power_w * h;
+  a.engine_work_j += eng_.torque_nm * mid(ie_) * h;
+  a.generator_loss_j += (gen_.electric_power_w - gen_.torque_nm * mid(ig_)) * h;
+  a.traction_motor_loss_j += (tm_.electric_power_w - tm_.torque_nm * mid(it_)) * h;
+  a.battery_terminal_j += batt_.terminal_power_w * h;
+  a.battery_stored_change_j += batt_.stored_power_w * h;
+  a.battery_resistive_loss_j += batt_.resistive_loss_w * h;
+  a.battery_coulombic_loss_j += batt_.coulombic_loss_w * h;
+  a.auxiliary_j += body.auxiliary_load_w * h;
+  a.transmission_drag_j += res_.drag_loss_w * h;
+  a.friction_brake_j += res_.brake_loss_w * h;
+  a.engagement_loss_j += res_.impact_loss_j;
+  a.aerodynamic_j += f_aero * v_mid * h;
+  a.rolling_j += f_roll * v_mid * h;
+  a.potential_change_j += f_grade * v_mid * h;
+  totals_.fuel_g += eng_.fuel_rate_g_s * h;
+  accel_ = (speed_m_s() - speed) / h;
+  totals_.distance_m += v_mid * h;
+  totals_.time_s += h;
+  totals_.mode_time_s[static_cast<std::size_t>(out_.mode)] += h;
+  if (out_.engine_state == control::EngineState::running && last_engine_state_ == control::EngineState::cranking)
+    ++totals_.engine_starts;
+  last_engine_state_ = out_.engine_state;
+}
+
+Sample Simulation::sample(double target_speed_m_s) const {
+  const double r = v_.body().wheel_radius_m;
+  const double wheel_inertia = v_.transmission.inertia_kgm2()(iw_);
+  const double w_torque =
+      wheel_inertia * res_.acceleration_rad_s2(iw_) - applied_(iw_) - res_.wheel_brake_nm - res_.drag_nm(iw_);
+  Sample x{};
+  x.time_s = totals_.time_s;
+  x.target_speed_kmh = target_speed_m_s * m_s_to_kmh;
+  x.speed_kmh = speed_m_s() * m_s_to_kmh;
+  x.acceleration_m_s2 = accel_;
+  x.distance_m = totals_.distance_m;
+  x.grade_percent = grade_ * 100.0;
+  x.pedal = cmd_.pedal;
+  x.brake = cmd_.brake;
+  x.effective_pedal = out_.effective_pedal;
+  x.operating_mode = static_cast<double>(out_.mode);
+  x.engine_state = static_cast<double>(out_.engine_state);
+  x.transmission_mode = static_cast<double>(transmission_mode());
+  x.holding_line = out_.holding_line;
+  x.engine_speed_rpm = state_.speed_rad_s(ie_) * rad_s_to_rpm;
+  x.engine_set_point_rpm = out_.set_point_rad_s * rad_s_to_rpm;
+  x.engine_raw_set_point_rpm = out_.raw_set_point_rad_s * rad_s_to_rpm;
+  x.engine_torque_nm = eng_.torque_nm;
+  x.fuel_rate_g_s = eng_.fuel_rate_g_s;
+  x.coolant_temp_c = v_.engine.coolant_temp_c();
+  x.cold_factor = eng_.cold_factor;
+  x.generator_speed_rpm = state_.speed_rad_s(ig_) * rad_s_to_rpm;
+  x.generator_torque_nm = gen_.torque_nm;
+  x.generator_electric_power_w = gen_.electric_power_w;
+  x.traction_motor_speed_rpm = state_.speed_rad_s(it_) * rad_s_to_rpm;
+  x.traction_motor_torque_nm = tm_.torque_nm;
+  x.traction_motor_electric_power_w = tm_.electric_power_w;
+  x.battery_power_w = batt_.terminal_power_w;
+  x.battery_power_set_w = out_.battery_power_set_w;
+  x.battery_current_a = batt_.current_a;
+  x.battery_voltage_v = batt_.terminal_voltage_v;
+  x.soc = v_.battery.soc();
+  x.compensation_torque_nm = out_.compensation_torque_nm;
+  x.friction_brake_torque_nm = std::abs(res_.wheel_brake_nm);
+  x.regen_wheel_torque_nm = out_.regen_wheel_torque_nm;
+  x.wheel_torque_nm = w_torque;
+  x.traction_force_n = w_torque / r;
+  x.transmission_drag_w = res_.drag_loss_w;
+  return x;
+}
+
 cycle::DriveCycle repeated(const cycle::DriveCycle& c, int n) {
   if (n <= 1) return c;
   cycle::DriveCycle r;
@@ -28,30 +208,16 @@ cycle::DriveCycle repeated(const cycle::DriveCycle& c, int n) {
   return r;
 }
 
-}  // namespace
-
 RunResult run_cycle(HybridVehicle& v, const cycle::DriveCycle& cycle_once, const RunOptions& o) {
   const cycle::DriveCycle trace = repeated(cycle_once, o.repeat);
   const double dt = o.dt_s;
   const double duration = trace.duration_s();
   const auto steps = static_cast<long>(std::ceil(duration / dt - 1e-9));
-  const auto& body = v.body();
-  const double r = body.wheel_radius_m;
-  const double mass = v.mass_kg();
   const double look = v.driver_params.look_ahead_s;
   const double fuel_density = v.engine.params().fuel_density_g_per_l;
   const double co2_per_l_g = v.engine.params().co2_kg_per_l * 1000.0;
-  const auto& tx = v.transmission;
-  const auto ie = static_cast<Eigen::Index>(v.m_engine), ig = static_cast<Eigen::Index>(v.m_generator),
-             it = static_cast<Eigen::Index>(v.m_traction_motor), iw = static_cast<Eigen::Index>(v.m_wheels);
-  const double wheel_inertia = tx.inertia_kgm2()(iw);
 
-  // Initial state: at rest, engine stopped and held, electric mode 2 (the take-off chooses).
-  v.battery.set_soc(o.soc_start);
-  v.engine.set_coolant_temp_c(o.engine_temp_c);
-  auto state = tx.state_at(v.mode_index[1], 0.0, 0.0);
-  auto& ecu = v.control_unit();
-  ecu.reset(false, 1);
+  Simulation sim(v, {o.soc_start, o.engine_temp_c, 0.0});
   driver::Driver driver(v.driver_params, v.driver_feel());
 
   RunResult result;
@@ -59,19 +225,15 @@ RunResult run_cycle(HybridVehicle& v, const cycle::DriveCycle& cycle_once, const
   s.vehicle = v.spec().name;
   s.cycle = trace.name;
   s.dt_s = dt;
-  s.mass_kg = mass;
+  s.mass_kg = v.mass_kg();
   s.cycle_distance_m = trace.distance_m();
   s.soc_start = o.soc_start;
   s.engine_temp_start_c = o.engine_temp_c;
   const long record_every = std::max(1L, std::lround(o.record_interval_s / dt));
   if (o.record) result.series.samples.reserve(static_cast<std::size_t>(steps / record_every + 2));
 
-  EnergyAudit& a = s.audit;
-  const double ke_start = tx.kinetic_energy_j(state);
-  transmission::MemberVector applied = transmission::MemberVector::Zero(static_cast<Eigen::Index>(tx.member_count()));
-  double accel = 0.0, distance = 0.0, err_sq = 0.0;
+  double err_sq = 0.0;
   bool in_miss = false;
-  control::EngineState last_engine_state = control::EngineState::off;
   const double rep_T = cycle_once.duration_s();
   RepetitionSummary rep{0, 0, o.soc_start, 0, 0, 0};
   double rep_fuel0 = 0, rep_dist0 = 0;
@@ -80,104 +242,14 @@ RunResult run_cycle(HybridVehicle& v, const cycle::DriveCycle& cycle_once, const
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const double h = std::min(dt, duration - t);
-
-    // 1. Sensors.
-    const double w_engine = state.speed_rad_s(ie), w_gen = state.speed_rad_s(ig), w_tm = state.speed_rad_s(it),
-                 w_wheels = state.speed_rad_s(iw);
-    const double speed = w_wheels * r;
-    const double grade_ahead = trace.grade_at(t + look);
-
-    // 2. Driver.
+    // 2. Driver: feedback on the trace at the end of this step, feed-forward from ahead.
     const auto cmd = driver.step(trace.speed_at(t + h), trace.speed_at(t + look), trace.accel_at(t + look),
-                                 speed, grade_ahead, h);
+                                 sim.speed_m_s(), trace.grade_at(t + look), h);
+    sim.step(cmd, trace.grade_at(t), h);
 
-    // 3. Control unit.
-    control::ControlInputs in;
-    in.pedal = cmd.pedal;
-    in.brake = cmd.brake;
-    in.wheel_rad_s = w_wheels;
-    in.engine_rad_s = w_engine;
-    in.generator_rad_s = w_gen;
-    in.traction_motor_rad_s = w_tm;
-    in.acceleration_m_s2 = accel;
-    in.soc = v.battery.soc();
-    in.battery_max_discharge_w = v.battery.max_discharge_power_w();
-    in.battery_max_charge_w = -v.battery.max_charge_power_w();
-    in.auxiliary_power_w = body.auxiliary_load_w;
-    in.brake_max_torque_nm = body.friction_brake_max_torque_nm;
-    in.transmission_mode = v.control_mode_of(state.mode);
-    in.engine_held = state.engine_held;
-    const auto out = ecu.step(in, h);
-
-    // 4. Mode shift on synchronous clutches.
-    const std::size_t wanted = v.mode_index[static_cast<std::size_t>(out.wanted_transmission_mode)];
-    if (wanted != state.mode) {
-      const auto slip = tx.synchronous_slip(state, wanted);
-      if (slip.ok) {
-        const auto done = tx.shift(state, wanted);
-        ++s.mode_shifts;
-        s.max_shift_slip_relative = std::max(s.max_shift_slip_relative, done.worst_relative_slip);
-        a.engagement_loss_j += done.kinetic_energy_loss_j;
-      }
-    }
-
-    // 5. Component limits; the battery bounds the bus.
-    const auto eng = v.engine.evaluate(w_engine, out.engine_torque_nm, out.fuel_on);
-    auto gen = v.generator.evaluate(w_gen, out.generator_torque_nm);
-    auto tm = v.traction_motor.evaluate(w_tm, out.traction_motor_torque_nm);
-    double bus = gen.electric_power_w + tm.electric_power_w + body.auxiliary_load_w;
-    auto batt = v.battery.evaluate(bus);
-    if (std::abs(batt.terminal_power_w - bus) > 1e-6) {
-      ++s.battery_limited_steps;
-      const double allowed = batt.terminal_power_w;
-      tm = v.traction_motor.evaluate(
-          w_tm, v.traction_motor.torque_for_electric_power_nm(w_tm, allowed - gen.electric_power_w - body.auxiliary_load_w));
-      bus = gen.electric_power_w + tm.electric_power_w + body.auxiliary_load_w;
-      if (std::abs(bus - allowed) > 1.0) {
-        gen = v.generator.evaluate(
-            w_gen, v.generator.torque_for_electric_power_nm(w_gen, allowed - tm.electric_power_w - body.auxiliary_load_w));
-        bus = gen.electric_power_w + tm.electric_power_w + body.auxiliary_load_w;
-      }
-      batt = v.battery.evaluate(bus);
-    }
-
-    // 6. Transmission dynamics.
-    const double f_aero = components::aerodynamic_force_n(body, speed);
-    const double f_roll = components::rolling_force_n(body, speed, trace.grade_at(t), mass);
-    const double f_grade = components::grade_force_n(body, trace.grade_at(t), mass);
-    applied(ie) = eng.torque_nm;
-    applied(ig) = gen.torque_nm;
-    applied(it) = tm.torque_nm;
-    applied(iw) = -(f_aero + f_roll + f_grade) * r;
-    const auto old_speeds = state.speed_rad_s;
-    const auto res = tx.advance(state, applied, h, out.friction_brake_torque_nm);
-
-    // 7. Integrate component states; energy audit at mid-step speeds.
-    v.engine.advance(h, eng, w_engine);
-    v.battery.advance(h, batt);
-    auto mid = [&](Eigen::Index i) { return 0.5 * (old_speeds(i) + state.speed_rad_s(i)); };
-    const double v_mid = mid(iw) * r;
-    a.fuel_j += eng.fuel_power_w * h;
-    a.engine_work_j += eng.torque_nm * mid(ie) * h;
-    a.generator_loss_j += (gen.electric_power_w - gen.torque_nm * mid(ig)) * h;
-    a.traction_motor_loss_j += (tm.electric_power_w - tm.torque_nm * mid(it)) * h;
-    a.battery_terminal_j += batt.terminal_power_w * h;
-    a.battery_stored_change_j += batt.stored_power_w * h;
-    a.battery_resistive_loss_j += batt.resistive_loss_w * h;
-    a.battery_coulombic_loss_j += batt.coulombic_loss_w * h;
-    a.auxiliary_j += body.auxiliary_load_w * h;
-    a.transmission_drag_j += res.drag_loss_w * h;
-    a.friction_brake_j += res.brake_loss_w * h;
-    a.engagement_loss_j += res.impact_loss_j;
-    a.aerodynamic_j += f_aero * v_mid * h;
-    a.rolling_j += f_roll * v_mid * h;
-    a.potential_change_j += f_grade * v_mid * h;
-    s.fuel_g += eng.fuel_rate_g_s * h;
-
-    const double speed_new = state.speed_rad_s(iw) * r;
-    accel = (speed_new - speed) / h;
-    distance += v_mid * h;
-    const double err_kmh = (speed_new - trace.speed_at(t + h)) * m_s_to_kmh;
+    // Trace following.
+    const double target = trace.speed_at(t + h);
+    const double err_kmh = (sim.speed_m_s() - target) * m_s_to_kmh;
     err_sq += err_kmh * err_kmh * h;
     s.trace_error_max_kmh = std::max(s.trace_error_max_kmh, std::abs(err_kmh));
     const bool miss = std::abs(err_kmh) > o.trace_tolerance_kmh;
@@ -187,81 +259,43 @@ RunResult run_cycle(HybridVehicle& v, const cycle::DriveCycle& cycle_once, const
       else s.missed_intervals_s.back().second = t + h;
     }
     in_miss = miss;
-    s.mode_time_s[static_cast<std::size_t>(out.mode)] += h;
-    if (out.engine_state == control::EngineState::running && last_engine_state == control::EngineState::cranking)
-      ++s.engine_starts;
-    last_engine_state = out.engine_state;
 
     // Repetition boundaries (multicycle).
+    const auto& tot = sim.totals();
     if (o.repeat > 1 && (t + h >= (rep_index + 1) * rep_T - 1e-9 || k == steps - 1)) {
-      rep.fuel_g = s.fuel_g - rep_fuel0;
-      rep.distance_m = distance - rep_dist0;
-      rep.soc_end = v.battery.soc();
+      rep.fuel_g = tot.fuel_g - rep_fuel0;
+      rep.distance_m = tot.distance_m - rep_dist0;
+      rep.soc_end = sim.soc();
       rep.fuel_l_per_100km = rep.distance_m > 0 ? rep.fuel_g / fuel_density / (rep.distance_m / 1e5) : 0.0;
       rep.engine_temp_end_c = v.engine.coolant_temp_c();
       s.repetitions.push_back(rep);
-      rep = RepetitionSummary{0, 0, v.battery.soc(), 0, 0, 0};
-      rep_fuel0 = s.fuel_g;
-      rep_dist0 = distance;
+      rep = RepetitionSummary{0, 0, sim.soc(), 0, 0, 0};
+      rep_fuel0 = tot.fuel_g;
+      rep_dist0 = tot.distance_m;
       ++rep_index;
     }
 
     // 8. Record.
-    if (o.record && (k % record_every == 0 || k == steps - 1)) {
-      const double w_torque = wheel_inertia * res.acceleration_rad_s2(iw) - applied(iw) - res.wheel_brake_nm -
-                              res.drag_nm(iw);
-      Sample x{};
-      x.time_s = t + h;
-      x.target_speed_kmh = trace.speed_at(t + h) * m_s_to_kmh;
-      x.speed_kmh = speed_new * m_s_to_kmh;
-      x.acceleration_m_s2 = accel;
-      x.distance_m = distance;
-      x.grade_percent = trace.grade_at(t) * 100.0;
-      x.pedal = cmd.pedal;
-      x.brake = cmd.brake;
-      x.effective_pedal = out.effective_pedal;
-      x.operating_mode = static_cast<double>(out.mode);
-      x.engine_state = static_cast<double>(out.engine_state);
-      x.transmission_mode = static_cast<double>(v.control_mode_of(state.mode) + 1);
-      x.holding_line = out.holding_line;
-      x.engine_speed_rpm = state.speed_rad_s(ie) * rad_s_to_rpm;
-      x.engine_set_point_rpm = out.set_point_rad_s * rad_s_to_rpm;
-      x.engine_raw_set_point_rpm = out.raw_set_point_rad_s * rad_s_to_rpm;
-      x.engine_torque_nm = eng.torque_nm;
-      x.fuel_rate_g_s = eng.fuel_rate_g_s;
-      x.coolant_temp_c = v.engine.coolant_temp_c();
-      x.cold_factor = eng.cold_factor;
-      x.generator_speed_rpm = state.speed_rad_s(ig) * rad_s_to_rpm;
-      x.generator_torque_nm = gen.torque_nm;
-      x.generator_electric_power_w = gen.electric_power_w;
-      x.traction_motor_speed_rpm = state.speed_rad_s(it) * rad_s_to_rpm;
-      x.traction_motor_torque_nm = tm.torque_nm;
-      x.traction_motor_electric_power_w = tm.electric_power_w;
-      x.battery_power_w = batt.terminal_power_w;
-      x.battery_power_set_w = out.battery_power_set_w;
-      x.battery_current_a = batt.current_a;
-      x.battery_voltage_v = batt.terminal_voltage_v;
-      x.soc = v.battery.soc();
-      x.compensation_torque_nm = out.compensation_torque_nm;
-      x.friction_brake_torque_nm = std::abs(res.wheel_brake_nm);
-      x.regen_wheel_torque_nm = out.regen_wheel_torque_nm;
-      x.wheel_torque_nm = w_torque;
-      x.traction_force_n = w_torque / r;
-      x.transmission_drag_w = res.drag_loss_w;
-      result.series.samples.push_back(x);
-    }
+    if (o.record && (k % record_every == 0 || k == steps - 1)) result.series.samples.push_back(sim.sample(target));
   }
 
-  a.kinetic_change_j = tx.kinetic_energy_j(state) - ke_start;
+  const auto& tot = sim.totals();
+  s.audit = sim.audit();
   s.duration_s = duration;
-  s.distance_m = distance;
+  s.distance_m = tot.distance_m;
+  s.fuel_g = tot.fuel_g;
   s.fuel_l = s.fuel_g / fuel_density;
-  s.fuel_l_per_100km = distance > 0 ? s.fuel_l / (distance / 1e5) : 0.0;
-  s.co2_g_per_km = distance > 0 ? s.fuel_l * co2_per_l_g / (distance / 1000.0) : 0.0;
-  s.soc_end = v.battery.soc();
-  s.battery_energy_change_kj = a.battery_stored_change_j / 1000.0;
+  s.fuel_l_per_100km = s.distance_m > 0 ? s.fuel_l / (s.distance_m / 1e5) : 0.0;
+  s.co2_g_per_km = s.distance_m > 0 ? s.fuel_l * co2_per_l_g / (s.distance_m / 1000.0) : 0.0;
+  s.soc_end = sim.soc();
+  s.battery_energy_change_kj = s.audit.battery_stored_change_j / 1000.0;
   s.engine_temp_end_c = v.engine.coolant_temp_c();
   s.trace_error_rms_kmh = duration > 0 ? std::sqrt(err_sq / duration) : 0.0;
+  s.mode_time_s = tot.mode_time_s;
+  s.engine_starts = tot.engine_starts;
+  s.mode_shifts = tot.mode_shifts;
+  s.max_shift_slip_relative = tot.max_shift_slip_relative;
+  s.battery_limited_steps = tot.battery_limited_steps;
   return result;
 }
 

@@ -1,0 +1,16 @@
+#pragma once
+// Common pieces of the scenarios: loading a vehicle for a scenario run.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "sim/hybrid_vehicle.h"
+#include "vehicle/vehicle.h"
+
+namespace hevsim::scenarios {
+
+// Builds a fresh hybrid from a spec (every scenario run starts from a fresh vehicle so
+// that runs are independent and deterministic).
+std::unique_ptr<sim::HybridVehicle> build_hybrid(const vehicle::VehicleSpec& spec, std::optional<double> mass_kg = {});
+
+}  // namespace hevsim::scenarios

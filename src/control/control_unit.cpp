@@ -224,23 +224,15 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
     const double aux = in.auxiliary_power_w;
     const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
     if (tmode < 2) {
-      // Torque compensation while charging: the engine supplies the charging power, so
-      // the wheel torque stays what the pedal asked for (by virtual power, with the engine
-      // speed held: delta_T_engine = -P_charge / w_engine).
-      t_engine = t_pedal;
-      if (!regen_possible && p_set < 0.0) t_engine = std::min(t_pedal - p_set / w_engine, t_full);
-      out.compensation_torque_nm = t_engine - t_pedal;
       const auto& k = plant_.hybrid[tmode];
       const double u = pi_.step(sp, in.engine_rad_s, dt_s);
-      // Generator and motor torques that give the engine coordinate u and the battery p_set;
-      // the losses are taken from the maps in a second pass.
-      double p_mech = p_set - aux;
-      if (regen_possible) p_mech = std::max(p_mech, -brake_demand_nm * w);  // no more regen than braking asks
+      const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+      const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
+      // Generator and motor torques that give the engine coordinate u and put p_mech into
+      // the machines' shafts, for a given engine torque; returns the machines' losses.
       double t_g = 0.0, t_m = 0.0;
-      for (int pass = 0; pass < 2; ++pass) {
-        const double rhs = u - k.per_engine[engine] * t_engine;
-        const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
-        const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
+      auto split = [&](double t_eng, double p_mech) {
+        const double rhs = u - k.per_engine[engine] * t_eng;
         const double det = a6 * w8 - a8 * w6;
         if (std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0})) {
           t_g = (rhs * w8 - a8 * p_mech) / det;
@@ -258,13 +250,35 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
           t_m = std::clamp(t_m, tm_min, tm_max);
           if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
         }
-        if (pass == 0) {
-          const double loss = maps_.generator_electric_power_w(w6, t_g) - w6 * t_g +
-                              maps_.traction_motor_electric_power_w(w8, t_m) - w8 * t_m;
-          p_mech = p_set - aux - loss;
-          if (regen_possible) p_mech = std::max(p_mech, -brake_demand_nm * w);
+        // Near standstill the motor cannot take the power the battery target asks for; it
+        // must then never turn the driving torque at the wheels into a braking one.
+        const double q_wheels = k.per_wheel[engine] * t_eng + k.per_wheel[generator] * t_g +
+                                k.per_wheel[traction_motor] * t_m;
+        if (!braking && q_wheels < 0.0 && std::abs(k.per_wheel[traction_motor]) > 1e-9) {
+          t_m = std::clamp(t_m - q_wheels / k.per_wheel[traction_motor], tm_min, tm_max);
+          if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
+        }
+        return maps_.generator_electric_power_w(w6, t_g) - w6 * t_g + maps_.traction_motor_electric_power_w(w8, t_m) -
+               w8 * t_m;
+      };
+      const double regen_floor = regen_possible ? -brake_demand_nm * w : -1e300;  // no more regen than braking asks
+      // Neutral split (battery power zero): the wheel torque the pedal asks for.
+      double loss = split(t_pedal, -aux);
+      loss = split(t_pedal, -aux - loss);
+      const double p_mech_neutral = -aux - loss;
+      t_engine = t_pedal;
+      if (p_set != 0.0 || regen_possible) {
+        const bool compensate = !regen_possible && p_set < 0.0;
+        for (int pass = 0; pass < 3; ++pass) {
+          const double p_mech = std::max(p_set - aux - loss, regen_floor);
+          // Torque compensation while charging (thesis 4.4.5): by virtual power, with the
+          // engine speed held, the engine supplies the extra mechanical power the machines
+          // take, so the wheel torque stays what the pedal asked for.
+          if (compensate) t_engine = std::min(t_pedal - (p_mech - p_mech_neutral) / w_engine, t_full);
+          loss = split(t_engine, p_mech);
         }
       }
+      out.compensation_torque_nm = t_engine - t_pedal;
       t_gen = t_g;
       t_tm = t_m;
       const double achieved = k.per_engine[engine] * t_engine + k.per_engine[generator] * t_gen +

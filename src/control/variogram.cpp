@@ -104,6 +104,11 @@ Variogram build_variogram(const PlantFigures& p, const ControlCalibration& cal) 
     return clamp_engine(t(w));
   };
 
+  // The level-out points are grid points, so the lines pass exactly through them.
+  for (const auto& pt : points) wheel.push_back(pt.wheel_rad_s);
+  std::sort(wheel.begin(), wheel.end());
+  wheel.erase(std::unique(wheel.begin(), wheel.end(), [](double a, double b) { return b - a < 1e-9; }), wheel.end());
+
   std::vector<double> pedals = rules.cruise_pedals;
   pedals.push_back(1.0);
   pedals.push_back(1.1);

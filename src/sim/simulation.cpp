@@ -84,6 +84,8 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
     const auto done = tx.shift(state_, wanted);
     ++totals_.mode_shifts;
     totals_.max_shift_slip_relative = std::max(totals_.max_shift_slip_relative, done.worst_relative_slip);
+    for (const auto& c : done.slips())
+      totals_.max_shift_slip_rad_s = std::max(totals_.max_shift_slip_rad_s, std::abs(c.slip_rad_s));
     a.engagement_loss_j += done.kinetic_energy_loss_j;
   }
 
@@ -295,6 +297,7 @@ RunResult run_cycle(HybridVehicle& v, const cycle::DriveCycle& cycle_once, const
   s.engine_starts = tot.engine_starts;
   s.mode_shifts = tot.mode_shifts;
   s.max_shift_slip_relative = tot.max_shift_slip_relative;
+  s.max_shift_slip_rad_s = tot.max_shift_slip_rad_s;
   s.battery_limited_steps = tot.battery_limited_steps;
   return result;
 }
@@ -341,6 +344,7 @@ nlohmann::json RunSummary::to_json() const {
       {"engine_starts", engine_starts},
       {"mode_shifts", mode_shifts},
       {"max_shift_slip_relative", max_shift_slip_relative},
+      {"max_shift_slip_rad_s", max_shift_slip_rad_s},
       {"battery_limited_steps", battery_limited_steps},
       {"repetitions", reps},
   };

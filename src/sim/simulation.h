@@ -45,7 +45,7 @@ struct RunTotals {
   double time_s = 0, distance_m = 0, fuel_g = 0;
   std::array<double, control::operating_mode_count> mode_time_s{};
   int engine_starts = 0, mode_shifts = 0, battery_limited_steps = 0;
-  double max_shift_slip_relative = 0;
+  double max_shift_slip_relative = 0, max_shift_slip_rad_s = 0;  // at engagement
   EnergyAudit audit;
 };
 
@@ -111,7 +111,7 @@ struct RunSummary {
   std::vector<std::pair<double, double>> missed_intervals_s;  // [from, to) of the trace
   std::array<double, control::operating_mode_count> mode_time_s{};
   int engine_starts = 0, mode_shifts = 0;
-  double max_shift_slip_relative = 0;
+  double max_shift_slip_relative = 0, max_shift_slip_rad_s = 0;  // at clutch engagement
   int battery_limited_steps = 0;
   EnergyAudit audit;
   std::vector<RepetitionSummary> repetitions;

@@ -1,0 +1,181 @@
+// Whole-vehicle behaviour of the reference hybrid: cycle following, energy audit,
+// mode logic in closed loop, SOC window, determinism and an allocation-free step.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <new>
+
+#include "cycle/drive_cycle.h"
+#include "sim/simulation.h"
+#include "vehicle/vehicle.h"
+
+namespace fs = std::filesystem;
+using namespace hevsim;
+
+// Counts heap allocations made while `counting` is set (the step loop must make none).
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+// The replacements pair malloc with free on purpose; GCC cannot see that through gtest.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+const fs::path kData = HEVSIM_TEST_DATA_DIR;
+
+const vehicle::VehicleSpec& spec() {
+  static const auto s = vehicle::load_vehicle(kData / "vehicles" / "reference-hev" / "vehicle.toml");
+  return s;
+}
+
+sim::RunResult run(const std::string& cycle, double soc = 0.6, int repeat = 1, bool record = false) {
+  auto car = sim::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.soc_start = soc;
+  o.repeat = repeat;
+  o.record = record;
+  return sim::run_cycle(*car, cycle::load_cycle(kData / "cycles" / (cycle + ".csv")), o);
+}
+
+}  // namespace
+
+class ReferenceCycle : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ReferenceCycle, FollowsTheTraceAndClosesTheEnergyAudit) {
+  const auto r = run(GetParam()).summary;
+  // Distance within 0.5 % of the cycle's (issue criterion).
+  EXPECT_NEAR(r.distance_m, r.cycle_distance_m, 0.005 * r.cycle_distance_m);
+  // Trace following within 2 km/h everywhere on these cycles (the reference car's limits
+  // allow it; measured max 0.98, 1.92, 0.72 km/h), and the report is consistent with it.
+  EXPECT_LT(r.trace_error_max_kmh, 2.0);
+  EXPECT_EQ(r.missed_s, 0.0);
+  EXPECT_TRUE(r.missed_intervals_s.empty());
+  // The audit closes to integration rounding: every flow is accounted at mid-step speeds,
+  // so anything above 1e-5 of the energy turnover is a leak in the bookkeeping.
+  EXPECT_LT(std::abs(r.audit.residual_relative()), 1e-5);
+  EXPECT_GT(r.audit.fuel_j, 0.0);
+  // Mode times cover the run; the engine was started and the battery stayed in its window.
+  double total = 0;
+  for (double t : r.mode_time_s) total += t;
+  EXPECT_NEAR(total, r.duration_s, 1e-6);
+  EXPECT_GE(r.engine_starts, 1);
+  EXPECT_GT(r.soc_end, spec().battery->soc_min);
+  EXPECT_LT(r.soc_end, spec().battery->soc_max);
+  // Shifts only at synchronous clutches: within the transmission data's tolerance
+  // (1 rad/s absolute, or 0.2 % relative at speed).
+  EXPECT_GT(r.mode_shifts, 0);
+  EXPECT_LE(r.max_shift_slip_rad_s, 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cycles, ReferenceCycle, ::testing::Values("nedc", "ftp75", "hwfet"));
+
+TEST(Simulation, SameInputsSameResultsBitForBit) {
+  const auto a = run("eudc").summary;
+  const auto b = run("eudc").summary;
+  EXPECT_EQ(a.fuel_g, b.fuel_g);
+  EXPECT_EQ(a.soc_end, b.soc_end);
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_EQ(a.audit.residual_j(), b.audit.residual_j());
+}
+
+TEST(Simulation, SocogramKeepsTheSocInItsWindowOverARepeatedCityCycle) {
+  const auto r = run("ece15x4", 0.6, 3, true);
+  double lo = 1, hi = 0;
+  for (const auto& s : r.series.samples) {
+    lo = std::min(lo, s.soc);
+    hi = std::max(hi, s.soc);
+  }
+  const auto& cal = spec();
+  EXPECT_GT(lo, cal.battery->soc_min + 0.1);  // the SOCogram charges long before the floor
+  EXPECT_LT(hi, cal.battery->soc_max);
+  ASSERT_EQ(r.summary.repetitions.size(), 3u);
+  // Electric driving is used: the city cycle is mostly electric at this SOC (thesis 5.2).
+  EXPECT_GT(r.summary.mode_time_s[0] + r.summary.mode_time_s[1], 0.5 * r.summary.duration_s);
+}
+
+TEST(Simulation, NoElectricDrivingBelowTheSocLimit) {
+  const auto r = run("ece15x4", 0.40, 1, true);
+  auto car = sim::HybridVehicle::build(spec());
+  const double soc_min = car->calibration.electric.soc_min;
+  int electric_below = 0;
+  for (const auto& s : r.series.samples) {
+    const bool electric_drive = s.engine_state == 0.0 && s.speed_kmh > 1.0;
+    if (electric_drive && s.soc < soc_min - 1e-3) ++electric_below;
+  }
+  EXPECT_EQ(electric_below, 0);
+  EXPECT_GT(r.summary.soc_end, r.summary.soc_start);  // the SOCogram charges from below the limit
+}
+
+namespace {
+// A synthetic trace: accelerate to 90 km/h, hold; grade of `grade` from t_grade on.
+cycle::DriveCycle hold_90(double t_grade, double grade, double t_end) {
+  cycle::DriveCycle c;
+  c.name = "hold-90";
+  for (double t = 0; t <= t_end + 1e-9; t += 1.0) {
+    c.time_s.push_back(t);
+    c.speed_m_s.push_back(std::min(t / 30.0, 1.0) * 90.0 / 3.6);
+    c.grade.push_back(t >= t_grade ? grade : 0.0);
+  }
+  return c;
+}
+}  // namespace
+
+TEST(Simulation, LockupEngagesWhenLevelledAt90AndReleasesOnATwoPercentGradient) {
+  auto car = sim::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = true;
+  o.record_interval_s = 1.0;
+  const auto r = sim::run_cycle(*car, hold_90(100.0, 0.02, 160.0), o);
+  auto mode_at = [&](double t) {
+    for (const auto& s : r.series.samples)
+      if (s.time_s >= t - 1e-9) return static_cast<int>(s.transmission_mode);
+    return -1;
+  };
+  EXPECT_EQ(mode_at(95.0), 3);   // levelled on the flat: lock-up
+  EXPECT_NE(mode_at(150.0), 3);  // on 2 %: the pedal leaves the lock-up zone (thesis table 4.1: 1.6 % at 90)
+  EXPECT_LT(r.summary.trace_error_max_kmh, 3.0);
+}
+
+TEST(Simulation, TimeSeriesRecordsEveryModulesState) {
+  const auto r = run("nedc", 0.6, 1, true);
+  const auto csv = r.series.to_csv();
+  const std::string header = csv.substr(0, csv.find('\n'));
+  for (const char* col : {"time_s", "speed_kmh", "target_speed_kmh", "pedal", "brake", "operating_mode", "engine_state",
+                          "transmission_mode", "holding_line", "engine_speed_rpm", "engine_set_point_rpm",
+                          "fuel_rate_g_s", "coolant_temp_c", "generator_torque_nm", "traction_motor_torque_nm",
+                          "battery_power_w", "battery_power_set_w", "soc", "compensation_torque_nm",
+                          "friction_brake_torque_nm", "regen_wheel_torque_nm"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  // The engine warms up over the cycle and each operating mode but electric 1 shows up.
+  EXPECT_GT(r.series.samples.back().coolant_temp_c, r.series.samples.front().coolant_temp_c + 30.0);
+  bool seen[5] = {};
+  for (const auto& s : r.series.samples) seen[static_cast<int>(s.operating_mode)] = true;
+  EXPECT_TRUE(seen[1] && seen[3] && seen[4]);
+}
+
+TEST(Simulation, TheStepAllocatesNothing) {
+  auto car = sim::HybridVehicle::build(spec());
+  sim::Simulation s(*car, {0.6, 20.0, 0.0});
+  driver::DriverCommand cmd{0.5, 0.0, 0.0};
+  for (int i = 0; i < 200; ++i) s.step(cmd, 0.0, 0.01);  // warm up: engine start, first shifts
+  counting = true;
+  for (int i = 0; i < 2000; ++i) {
+    cmd.pedal = i < 1000 ? 0.6 : 0.0;
+    cmd.brake = i < 1000 ? 0.0 : 0.2;
+    s.step(cmd, 0.01, 0.01);
+  }
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_GT(s.totals().distance_m, 10.0);  // the car did drive
+}

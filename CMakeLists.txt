@@ -31,3 +31,6 @@ endif()
 set(HEVSIM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(src)
+if(HEVSIM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

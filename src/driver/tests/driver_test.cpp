@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "driver/driver.h"
+#include "io/error.h"
+#include "testing/test_files.h"
+
+using namespace hevsim::driver;
+
+namespace {
+
+DriverParams params() {
+  DriverParams p;
+  p.look_ahead_s = 0.5;
+  p.kp_n_per_m_s = 8000;
+  p.ki_n_per_m = 2000;
+  p.full_pedal_force_n = 6000;
+  p.full_pedal_power_w = 90000;
+  p.coast_force_n = -150;
+  p.standstill_brake = 0.3;
+  p.pedal_rate_per_s = 5.0;
+  return p;
+}
+DriverVehicleFeel feel() { return {1736.0, 158.4, 0.3828, 18987.0}; }
+
+// A point mass driven by the pedal as the driver imagines it (force = pedal * full force,
+// brake = brake * brake force), to check the closed loop.
+struct PointMass {
+  double v = 0;
+  void step(const DriverCommand& c, double dt) {
+    const auto f = feel();
+    const double full = std::min(6000.0, 90000.0 / std::max(v, 1.0));
+    const double force = c.pedal * full - c.brake * f.brake_max_force_n - (v > 0 ? f.road_load_a_n + f.road_load_c_n_s2_m2 * v * v : 0);
+    v = std::max(0.0, v + force / f.effective_mass_kg * dt);
+  }
+};
+
+}  // namespace
+
+TEST(Driver, HoldsTheBrakeAtRestAndReleasesItToMoveOff) {
+  Driver d(params(), feel());
+  for (int i = 0; i < 100; ++i) {
+    const auto c = d.step(0.0, 0.0, 0.0, 0.0, 0.0, 0.01);
+    EXPECT_EQ(c.pedal, 0.0);
+    if (i > 10) {
+      EXPECT_DOUBLE_EQ(c.brake, 0.3);
+    }
+  }
+  DriverCommand c{};
+  for (int i = 0; i < 100; ++i) c = d.step(1.0, 2.0, 1.0, 0.0, 0.0, 0.01);
+  EXPECT_GT(c.pedal, 0.3);
+  EXPECT_EQ(c.brake, 0.0);
+}
+
+TEST(Driver, FollowsARampAndAHoldOnAPointMass) {
+  Driver d(params(), feel());
+  PointMass car;
+  double worst = 0;
+  const double dt = 0.01;
+  auto target = [](double t) { return std::min(t, 15.0) * (25.0 / 15.0); };  // 0 -> 90 km/h in 15 s, hold
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * dt;
+    const auto c = d.step(target(t + dt), target(t + 0.5), (target(t + 0.51) - target(t + 0.49)) / 0.02, car.v, 0.0, dt);
+    car.step(c, dt);
+    if (t > 1.0) worst = std::max(worst, std::abs(car.v - target(t + dt)));
+  }
+  // Within the cycle tolerance band (2 km/h) once under way; the corner at the end of the
+  // ramp is the worst point (about 1 km/h).
+  EXPECT_LT(worst * 3.6, 2.0);
+  EXPECT_NEAR(car.v, 25.0, 0.05);  // settled on the hold
+}
+
+TEST(Driver, PedalsMoveAtAFiniteRate) {
+  Driver d(params(), feel());
+  const auto c = d.step(30.0, 30.0, 3.0, 0.0, 0.0, 0.01);
+  EXPECT_NEAR(c.pedal, 0.05, 1e-12);  // 5 per second for 0.01 s
+}
+
+TEST(Driver, OverrideGivesTheManoeuvresPedal) {
+  Driver d(params(), feel());
+  d.override_pedal(1.0);
+  DriverCommand c{};
+  for (int i = 0; i < 50; ++i) c = d.step(0.0, 0.0, 0.0, 10.0, 0.0, 0.01);
+  EXPECT_DOUBLE_EQ(c.pedal, 1.0);
+  EXPECT_EQ(c.brake, 0.0);
+}
+
+TEST(Driver, BadDriverFileIsRefusedWithTheKey) {
+  const auto p = hevsim::testing::write("driver.toml",
+                                        "look_ahead_s = 0.5\nkp_n_per_m_s = -1\nki_n_per_m = 1\nfull_pedal_force_n = 1\n"
+                                        "full_pedal_power_kw = 1\ncoast_force_n = -1\nstandstill_brake = 0.3\npedal_rate_per_s = 5\n");
+  const auto msg = hevsim::testing::error_of([&] { load_driver(p); });
+  EXPECT_NE(msg.find("driver.toml:2: kp_n_per_m_s: expected a number >= 0, found the integer -1"), std::string::npos) << msg;
+}

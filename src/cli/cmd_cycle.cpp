@@ -9,6 +9,7 @@
 #include "io/csv.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "sim/conventional_simulation.h"
 #include "sim/simulation.h"
 #include "vehicle/vehicle.h"
 
@@ -66,14 +67,15 @@ const CommandRegistration reg(30, [](CLI::App& app) {
     const auto trace = cycle::load_cycle(io::resolve_cycle(args->cycle));
     sim::BuildOptions build;
     if (args->mass_kg > 0) build.mass_kg = args->mass_kg;
-    auto car = sim::HybridVehicle::build(spec, build);
     sim::RunOptions run;
     run.soc_start = args->soc_start;
     run.engine_temp_c = args->engine_temp_c;
     run.repeat = args->repeat;
     run.dt_s = args->dt_s;
     run.record = !args->out_dir.empty();
-    const auto result = sim::run_cycle(*car, trace, run);
+    const auto result = spec.architecture == vehicle::Architecture::conventional
+                            ? sim::run_cycle(*sim::ConventionalVehicle::build(spec, build), trace, run)
+                            : sim::run_cycle(*sim::HybridVehicle::build(spec, build), trace, run);
     if (!args->out_dir.empty()) {
       const std::filesystem::path dir = args->out_dir;
       result.series.write_csv(dir / "timeseries.csv");

@@ -9,6 +9,12 @@
 //  3. Motoring torque below its first speed: proportional to speed (zero at standstill, the
 //     dominant linear term of ADVISOR's correlation); above the last speed: linear extrapolation.
 //  4. Torque below the map's first column: the fuel rate of the first column (clamp).
+//
+// Scaling (optional keys, ADVISOR's fc_trq_scale practice; absent = the measured engine):
+//  torque_scale = s multiplies the full-load and motoring torques and the fuel map's torque
+//  axis, and the fuel rates by s, so BSFC at (w, s T) equals the map's at (w, T).
+//  max_power_kw caps the full-load curve at P / w (nodes added every 25 rpm where it binds).
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -102,8 +108,25 @@ EngineParams load_engine(io::TomlReader& t) {
     fx.push_back(max_rpm);
     fy.push_back(0.0);
   }
+  const double scale = t.number_or("torque_scale", 1.0, io::positive);
+  for (double& y : fy) y *= scale;
+  if (t.has("max_power_kw")) {
+    const double cap_w = t.number("max_power_kw", io::positive) * 1e3;
+    std::vector<double> cx, cy;
+    for (std::size_t i = 0; i + 1 < fx.size(); ++i)
+      for (double x = fx[i]; x < fx[i + 1]; x += 25.0) {
+        cx.push_back(x);
+        cy.push_back(fy[i] + (fy[i + 1] - fy[i]) * (x - fx[i]) / (fx[i + 1] - fx[i]));
+      }
+    cx.push_back(fx.back());
+    cy.push_back(fy.back());
+    for (std::size_t i = 0; i < cx.size(); ++i) cy[i] = std::min(cy[i], cap_w / units::rpm(cx[i]));
+    fx = std::move(cx);
+    fy = std::move(cy);
+  }
   p.max_torque_nm = numerics::Table1D(to_rad_s(fx), fy, numerics::Extrapolation::clamp, "full-load torque");
   std::vector<double> mx = speed, my = motoring;
+  for (double& y : my) y *= scale;
   for (std::size_t i = 0; i < my.size(); ++i)
     if (my[i] > 0)
       io::fail(curves_file, curves.lines[i], "closed_throttle_torque_Nm",
@@ -127,6 +150,8 @@ EngineParams load_engine(io::TomlReader& t) {
     g.values.insert(g.values.begin(), row.begin(), row.end());
     g.row_axis.insert(g.row_axis.begin(), idle_rpm);
   }
+  for (double& c : g.column_axis) c *= scale;
+  for (double& v : g.values) v *= scale;
   p.fuel_rate_hot_g_s = numerics::Table2D(to_rad_s(g.row_axis), g.column_axis, g.values,
                                           numerics::Extrapolation::clamp, fuel_file.filename().string());
 

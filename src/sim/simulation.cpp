@@ -120,10 +120,15 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   const transmission::MemberVector old_speeds = state_.speed_rad_s;
   res_ = tx.advance(state_, applied_, h, out_.friction_brake_torque_nm);
 
-  // 7. Integrate component states; energy audit at mid-step speeds.
+  // 7. Integrate component states; energy audit at mid-step speeds. The machines' electric
+  // power over the step is taken at the mid-step speeds too, so that the battery sees the
+  // same energy the shafts exchanged (second-order accurate, and the audit closes).
+  auto mid = [&](Eigen::Index i) { return 0.5 * (old_speeds(i) + state_.speed_rad_s(i)); };
+  gen_ = v_.generator.evaluate(mid(ig_), gen_.torque_nm);
+  tm_ = v_.traction_motor.evaluate(mid(it_), tm_.torque_nm);
+  batt_ = v_.battery.evaluate(gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w);
   v_.engine.advance(h, eng_, w_engine);
   v_.battery.advance(h, batt_);
-  auto mid = [&](Eigen::Index i) { return 0.5 * (old_speeds(i) + state_.speed_rad_s(i)); };
   const double v_mid = mid(iw_) * r;
   a.fuel_j += eng_.fuel_power_w * h;
   a.engine_work_j += eng_.torque_nm * mid(ie_) * h;
@@ -211,95 +216,7 @@ cycle::DriveCycle repeated(const cycle::DriveCycle& c, int n) {
 }
 
 RunResult run_cycle(HybridVehicle& v, const cycle::DriveCycle& cycle_once, const RunOptions& o) {
-  const cycle::DriveCycle trace = repeated(cycle_once, o.repeat);
-  const double dt = o.dt_s;
-  const double duration = trace.duration_s();
-  const auto steps = static_cast<long>(std::ceil(duration / dt - 1e-9));
-  const double look = v.driver_params.look_ahead_s;
-  const double fuel_density = v.engine.params().fuel_density_g_per_l;
-  const double co2_per_l_g = v.engine.params().co2_kg_per_l * 1000.0;
-
-  Simulation sim(v, {o.soc_start, o.engine_temp_c, 0.0});
-  driver::Driver driver(v.driver_params, v.driver_feel());
-
-  RunResult result;
-  RunSummary& s = result.summary;
-  s.vehicle = v.spec().name;
-  s.cycle = trace.name;
-  s.dt_s = dt;
-  s.mass_kg = v.mass_kg();
-  s.cycle_distance_m = trace.distance_m();
-  s.soc_start = o.soc_start;
-  s.engine_temp_start_c = o.engine_temp_c;
-  const long record_every = std::max(1L, std::lround(o.record_interval_s / dt));
-  if (o.record) result.series.samples.reserve(static_cast<std::size_t>(steps / record_every + 2));
-
-  double err_sq = 0.0;
-  bool in_miss = false;
-  const double rep_T = cycle_once.duration_s();
-  RepetitionSummary rep{0, 0, o.soc_start, 0, 0, 0};
-  double rep_fuel0 = 0, rep_dist0 = 0;
-  int rep_index = 0;
-
-  for (long k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const double h = std::min(dt, duration - t);
-    // 2. Driver: feedback on the trace at the end of this step, feed-forward from ahead.
-    const auto cmd = driver.step(trace.speed_at(t + h), trace.speed_at(t + look), trace.accel_at(t + look),
-                                 sim.speed_m_s(), trace.grade_at(t + look), h);
-    sim.step(cmd, trace.grade_at(t), h);
-
-    // Trace following.
-    const double target = trace.speed_at(t + h);
-    const double err_kmh = (sim.speed_m_s() - target) * m_s_to_kmh;
-    err_sq += err_kmh * err_kmh * h;
-    s.trace_error_max_kmh = std::max(s.trace_error_max_kmh, std::abs(err_kmh));
-    const bool miss = std::abs(err_kmh) > o.trace_tolerance_kmh;
-    if (miss) {
-      s.missed_s += h;
-      if (!in_miss) s.missed_intervals_s.emplace_back(t, t + h);
-      else s.missed_intervals_s.back().second = t + h;
-    }
-    in_miss = miss;
-
-    // Repetition boundaries (multicycle).
-    const auto& tot = sim.totals();
-    if (o.repeat > 1 && (t + h >= (rep_index + 1) * rep_T - 1e-9 || k == steps - 1)) {
-      rep.fuel_g = tot.fuel_g - rep_fuel0;
-      rep.distance_m = tot.distance_m - rep_dist0;
-      rep.soc_end = sim.soc();
-      rep.fuel_l_per_100km = rep.distance_m > 0 ? rep.fuel_g / fuel_density / (rep.distance_m / 1e5) : 0.0;
-      rep.engine_temp_end_c = v.engine.coolant_temp_c();
-      s.repetitions.push_back(rep);
-      rep = RepetitionSummary{0, 0, sim.soc(), 0, 0, 0};
-      rep_fuel0 = tot.fuel_g;
-      rep_dist0 = tot.distance_m;
-      ++rep_index;
-    }
-
-    // 8. Record.
-    if (o.record && (k % record_every == 0 || k == steps - 1)) result.series.samples.push_back(sim.sample(target));
-  }
-
-  const auto& tot = sim.totals();
-  s.audit = sim.audit();
-  s.duration_s = duration;
-  s.distance_m = tot.distance_m;
-  s.fuel_g = tot.fuel_g;
-  s.fuel_l = s.fuel_g / fuel_density;
-  s.fuel_l_per_100km = s.distance_m > 0 ? s.fuel_l / (s.distance_m / 1e5) : 0.0;
-  s.co2_g_per_km = s.distance_m > 0 ? s.fuel_l * co2_per_l_g / (s.distance_m / 1000.0) : 0.0;
-  s.soc_end = sim.soc();
-  s.battery_energy_change_kj = s.audit.battery_stored_change_j / 1000.0;
-  s.engine_temp_end_c = v.engine.coolant_temp_c();
-  s.trace_error_rms_kmh = duration > 0 ? std::sqrt(err_sq / duration) : 0.0;
-  s.mode_time_s = tot.mode_time_s;
-  s.engine_starts = tot.engine_starts;
-  s.mode_shifts = tot.mode_shifts;
-  s.max_shift_slip_relative = tot.max_shift_slip_relative;
-  s.max_shift_slip_rad_s = tot.max_shift_slip_rad_s;
-  s.battery_limited_steps = tot.battery_limited_steps;
-  return result;
+  return run_cycle_with<Simulation>(v, cycle_once, o);
 }
 
 nlohmann::json RunSummary::to_json() const {
@@ -316,7 +233,7 @@ nlohmann::json RunSummary::to_json() const {
                     {"soc_start", r.soc_start},
                     {"soc_end", r.soc_end},
                     {"engine_temp_end_c", r.engine_temp_end_c}});
-  return {
+  nlohmann::json j = {
       {"vehicle", vehicle},
       {"cycle", cycle},
       {"dt_s", dt_s},
@@ -348,6 +265,8 @@ nlohmann::json RunSummary::to_json() const {
       {"battery_limited_steps", battery_limited_steps},
       {"repetitions", reps},
   };
+  if (!details.is_null()) j["details"] = details;
+  return j;
 }
 
 }  // namespace hevsim::sim

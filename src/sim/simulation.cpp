@@ -124,8 +124,9 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   // power over the step is taken at the mid-step speeds too, so that the battery sees the
   // same energy the shafts exchanged (second-order accurate, and the audit closes).
   auto mid = [&](Eigen::Index i) { return 0.5 * (old_speeds(i) + state_.speed_rad_s(i)); };
-  gen_ = v_.generator.evaluate(mid(ig_), gen_.torque_nm);
-  tm_ = v_.traction_motor.evaluate(mid(it_), tm_.torque_nm);
+  // (The torques stay as applied: no re-limiting at the mid-step speed.)
+  gen_.electric_power_w = v_.generator.electric_power_w(mid(ig_), gen_.torque_nm);
+  tm_.electric_power_w = v_.traction_motor.electric_power_w(mid(it_), tm_.torque_nm);
   batt_ = v_.battery.evaluate(gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w);
   v_.engine.advance(h, eng_, w_engine);
   v_.battery.advance(h, batt_);

@@ -279,11 +279,19 @@ BalancedResult find_balanced(const std::function<FuelPoint(double)>& run, std::v
   auto [lo, hi] = *br;
   double f_lo = lo.delta_soc, f_hi = hi.delta_soc;
   int side = 0;  // Illinois: halve the stale end's value when the same end is kept twice
+  double width_ref = hi.soc_start - lo.soc_start;
+  int since_halved = 0;
   for (int it = 0; it < st.max_runs; ++it) {
     const double w = hi.soc_start - lo.soc_start;
     double s = lo.soc_start - f_lo * w / (f_hi - f_lo);
-    // Bisect when the secant step falls near an end (slow shrinking, or a jump in delta SOC).
-    if (!(s > lo.soc_start + 0.05 * w && s < hi.soc_start - 0.05 * w)) s = 0.5 * (lo.soc_start + hi.soc_start);
+    // Bisect when the secant leaves the bracket, or when two secant steps have not halved
+    // it (a jump in delta SOC: secant steps would crawl along one end).
+    if (w <= 0.5 * width_ref) width_ref = w, since_halved = 0;
+    if (!(s > lo.soc_start && s < hi.soc_start) || ++since_halved > 2) {
+      s = 0.5 * (lo.soc_start + hi.soc_start);
+      width_ref = w;
+      since_halved = 0;
+    }
     const auto p = evaluate(s);
     if (done(p)) break;
     if ((p.delta_soc > 0) == (lo.delta_soc > 0)) {

@@ -151,7 +151,7 @@ void run(const PerfArgs& a, CLI::App& perf) {
         if (p.traction_force_n > peak) peak = p.traction_force_n, peak_v = p.speed_kmh;
       const double v_end = cu.points.empty() ? 0.0 : cu.points.back().speed_kmh;
       const double f_end = cu.points.empty() ? 0.0 : cu.points.back().traction_force_n;
-      std::cout << fmt::format("  {} pedal {:.1f} SOC {:.2f}: peak {:6.0f} N at {:5.1f} km/h, last {:6.0f} N at {:5.1f} km/h ({}), {} points\n",
+      std::cout << fmt::format("  {} {:.1f} SOC {:.2f}: peak {:6.0f} N at {:5.1f} km/h, last {:6.0f} N at {:5.1f} km/h ({}), {} points\n",
                                label, cu.pedal, cu.soc_start, peak, peak_v, f_end, v_end, cu.end, cu.points.size());
     };
     for (const auto& cu : r.pedal_curves) show(cu, "pedal");

@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "numerics/units.h"
 #include "transmission/description.h"
 #include "transmission/figures.h"
 #include "transmission/transmission.h"
@@ -34,6 +35,16 @@ void run(const Options& o) {
   in.lockup_vehicle_speed_kmh = o.vehicle_kmh;
   const auto figures = derived_figures(t, in);
 
+  // Modes with a fixed engine/wheels ratio (gears, lock-up): overall ratio and km/h per 1000 rpm.
+  nlohmann::json fixed_ratios = nlohmann::json::array();
+  if (t.find_role(Role::engine) != npos && t.wheels() != npos)
+    for (std::size_t m = 0; m < t.mode_count(); ++m) {
+      const double itot = t.member_ratio(m, t.wheels(), t.role_index(Role::engine));
+      if (!std::isfinite(itot) || itot == 0.0) continue;
+      nlohmann::json f = {{"mode", t.description().modes[m].name}, {"engine_over_wheels", 1.0 / itot}};
+      if (std::isfinite(in.wheel_radius_m)) f["kmh_per_1000_rpm"] = units::rpm(1000.0) * itot * in.wheel_radius_m * units::m_s_to_kmh;
+      fixed_ratios.push_back(f);
+    }
   auto mode_json = [&](std::size_t m) {
     const auto& md = t.description().modes[m];
     nlohmann::json engaged = nlohmann::json::array();
@@ -61,6 +72,7 @@ void run(const Options& o) {
     j["shift_engine_speed_rpm"] = in.shift_engine_speed_rpm;
     j["lockup_vehicle_speed_kmh"] = in.lockup_vehicle_speed_kmh;
     for (const auto& f : figures) j[f.key] = f.value;
+    if (!fixed_ratios.empty()) j["fixed_ratio_modes"] = fixed_ratios;
     nlohmann::json members = nlohmann::json::array();
     for (const auto& m : t.description().members)
       members.push_back({{"name", m.name}, {"symbol", m.symbol}, {"inertia_kgm2", m.inertia_kgm2}, {"role", role_name(m.role)}});
@@ -98,6 +110,12 @@ void run(const Options& o) {
     const bool percent = f.unit == "1 (relative)";
     const std::string value = percent ? fmt::format("{:+.4f} %", 100.0 * f.value) : fmt::format("{:.5f} {}", f.value, f.unit);
     std::cout << fmt::format("  {:<32} {:>16}  {}\n", f.key, value, f.description);
+  }
+  if (!fixed_ratios.empty()) {
+    std::cout << "\nfixed-ratio modes (w_engine / w_wheels; vehicle speed per 1000 engine rpm):\n";
+    for (const auto& f : fixed_ratios)
+      std::cout << fmt::format("  {:<14} {:>9.4f}  {}\n", f["mode"].get<std::string>(), f["engine_over_wheels"].get<double>(),
+                               f.contains("kmh_per_1000_rpm") ? fmt::format("{:.2f} km/h", f["kmh_per_1000_rpm"].get<double>()) : "");
   }
   if (o.diagram) {
     std::cout << "\nspeed-ratio diagram (fig. 3.3): Itot = w_wheels/w_engine against Ivar = w_TM/w_PG\n";

@@ -13,7 +13,7 @@
 // Scaling (optional keys, ADVISOR's fc_trq_scale practice; absent = the measured engine):
 //  torque_scale = s multiplies the full-load and motoring torques and the fuel map's torque
 //  axis, and the fuel rates by s, so BSFC at (w, s T) equals the map's at (w, T).
-//  max_power_kw caps the full-load curve at P / w (nodes added every 25 rpm where it binds).
+//  max_power_kw caps the full-load curve at P / w (on nodes every 25 rpm: within 0.01 % between).
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>

@@ -124,7 +124,9 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
     case ClutchPhase::engaging: {
       const bool light = in.pedal <= c_.engage_pedal;
       const double w_launch = c_.launch_speed_rad_s + in.pedal * (c_.launch_full_pedal_speed_rad_s - c_.launch_speed_rad_s);
-      o.engine_target_rad_s = light ? w_in : std::max(w_in, w_launch);
+      // A launch holds the engine up while the input shaft is below idle; rolling (after a
+      // shift) the engine is matched to the input shaft so the clutch closes at once.
+      o.engine_target_rad_s = light || w_in >= ep.idle_speed_rad_s ? w_in : std::max(w_in, w_launch);
       o.clutch_torque_nm =
           light ? 0.0 : std::min(c_.clutch_capacity_nm, c_.launch_torque_fraction * in.pedal * e_.max_torque_nm(w_e));
       const double slip = w_e - w_in;

@@ -1,1 +1,2 @@
 hevsim_add_tests(components_tests SOURCES engine_test.cpp machine_test.cpp battery_test.cpp body_test.cpp LIBS hevsim_components)
+hevsim_add_tests(components_engine_scale_tests SOURCES engine_scale_test.cpp LIBS hevsim_components)

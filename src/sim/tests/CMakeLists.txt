@@ -1,1 +1,2 @@
 hevsim_add_tests(sim_tests SOURCES simulation_test.cpp LIBS hevsim_sim)
+hevsim_add_tests(sim_conventional_tests SOURCES conventional_test.cpp LIBS hevsim_sim)

@@ -1,0 +1,47 @@
+// Engine loader: the optional torque_scale and max_power_kw keys (conventional comparison car).
+#include <gtest/gtest.h>
+
+#include "components/load.h"
+#include "numerics/units.h"
+#include "shipped.h"
+
+namespace {
+
+using namespace hevsim;
+using hevsim::testing::edited_component;
+
+components::EngineParams scaled(const std::string& keys) {
+  return components::load_engine(edited_component("engine.toml", {{"idle_speed_rpm = 800.0", keys + "\nidle_speed_rpm = 800.0"}}));
+}
+
+TEST(EngineScale, AbsentKeysLeaveTheEngineUnchanged) {
+  const auto a = components::load_engine(edited_component("engine.toml"));
+  const auto b = scaled("torque_scale = 1.0");
+  EXPECT_EQ(a.peak_torque_nm, b.peak_torque_nm);
+  EXPECT_EQ(a.max_power_w, b.max_power_w);
+  EXPECT_EQ(a.fuel_rate_hot_g_s(units::rpm(2000), 150.0), b.fuel_rate_hot_g_s(units::rpm(2000), 150.0));
+}
+
+TEST(EngineScale, TorqueScaleScalesCurvesAndFuelAtTheSameBsfc) {
+  const auto a = components::load_engine(edited_component("engine.toml"));
+  const double s = 1.125;  // exact in binary and in the file
+  const auto b = scaled("torque_scale = 1.125");
+  EXPECT_NEAR(b.peak_torque_nm, s * a.peak_torque_nm, 1e-9);
+  EXPECT_NEAR(b.max_power_w, s * a.max_power_w, 1e-6);
+  for (double rpm : {1000.0, 2000.0, 3500.0}) {
+    const double w = units::rpm(rpm);
+    EXPECT_NEAR(b.motoring_torque_nm(w), s * a.motoring_torque_nm(w), 1e-9);
+    EXPECT_NEAR(b.fuel_rate_hot_g_s(w, s * 120.0), s * a.fuel_rate_hot_g_s(w, 120.0), 1e-9);
+  }
+}
+
+TEST(EngineScale, MaxPowerCapsTheFullLoadCurve) {
+  const auto b = scaled("max_power_kw = 80.0");
+  EXPECT_LE(b.max_power_w, 80e3 * 1.0001);  // linear between nodes every 25 rpm: within 0.01 %
+  EXPECT_GT(b.max_power_w, 79e3);
+  EXPECT_NEAR(b.peak_torque_nm, 307.9, 0.1);  // at 2000 rpm the cap (382 Nm) does not bind
+  EXPECT_NE(hevsim::testing::error_of([] { scaled("max_power_kw = -1.0"); }).find("max_power_kw"), std::string::npos);
+  EXPECT_NE(hevsim::testing::error_of([] { scaled("torque_scale = 0.0"); }).find("torque_scale"), std::string::npos);
+}
+
+}  // namespace

@@ -11,6 +11,7 @@
 #include "io/error.h"
 #include "numerics/units.h"
 #include "scenarios/fuel.h"
+#include "scenarios/performance.h"
 #include "sim/conventional_simulation.h"
 
 namespace hevsim::scenarios {
@@ -162,13 +163,25 @@ PerformanceFigures conventional_performance(const vehicle::VehicleSpec& spec, co
   return p;
 }
 
-PerformanceFigures hybrid_performance(const vehicle::VehicleSpec& spec, const CompareSettings&) {
-  // TO BE WIRED: scenarios/performance.h (hevsim perf) had not landed when compare was
-  // written; call its run_acceleration / run_top_speed / run_grade_at_speed / run_takeoff
-  // with default_conditions(spec, load_performance_definition(default_performance_file())).
+PerformanceFigures hybrid_performance(const vehicle::VehicleSpec& spec, const CompareSettings& s) {
+  // The hybrid's own tests (scenarios/performance.h, hevsim perf) with its data file's
+  // definitions and default conditions (test mass, its start SOC and engine temperature).
+  const auto def = load_performance_definition(default_performance_file());
+  auto c = default_conditions(spec, def);
+  c.dt_s = s.dt_s;
   PerformanceFigures p;
-  p.mass_kg = spec.body.test_mass_kg;
-  p.source = "hybrid: not wired yet (scenarios/performance.h pending)";
+  p.mass_kg = c.mass_kg > 0 ? c.mass_kg : spec.body.test_mass_kg;
+  p.source = "hybrid: scenarios/performance.h (" + def.file.filename().string() + ")";
+  auto accel = [&](double from, double to) -> std::optional<double> {
+    const auto r = run_acceleration(spec, def, c, from, to);
+    return r.reached ? std::optional<double>(r.time_s) : std::nullopt;
+  };
+  p.accel_0_100_s = accel(def.acceleration.standing_from_kmh, def.acceleration.standing_to_kmh);
+  p.accel_80_120_s = accel(def.acceleration.rolling_from_kmh, def.acceleration.rolling_to_kmh);
+  const auto top = run_top_speed(spec, def, c);
+  if (top.sustained) p.top_speed_kmh = top.top_speed_kmh;
+  p.grade_at_90_percent = run_grade_at_speed(spec, def, c, s.grade_speed_kmh).grade_percent;
+  p.takeoff_grade_percent = run_takeoff(spec, def, c).grade_percent;
   return p;
 }
 

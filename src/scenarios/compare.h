@@ -15,8 +15,8 @@
 //    the gearbox solver with its drag, still does not decelerate the car in the best gear
 //    (sustained by construction); take-off grade: bisection on simulated full-pedal starts
 //    that must reach takeoff_target_kmh within takeoff_within_s.
-//  - hybrid: hybrid_performance() below, to be wired to scenarios/performance.h (hevsim perf)
-//    when it lands; until then its figures are absent (null in JSON, "n/a" in the table).
+//  - hybrid: hybrid_performance(), the tests of scenarios/performance.h (hevsim perf) with
+//    data/tests/performance.toml; a figure not reached is absent (null / "n/a").
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,7 +65,6 @@ struct VehicleComparison {
 
 VehicleComparison compare_vehicle(const vehicle::VehicleSpec& spec, const CompareSettings& settings);
 PerformanceFigures conventional_performance(const vehicle::VehicleSpec& spec, const CompareSettings& settings);
-// To be wired to scenarios/performance.h (hevsim perf): returns absent figures until then.
 PerformanceFigures hybrid_performance(const vehicle::VehicleSpec& spec, const CompareSettings& settings);
 
 // The table: one row per figure, one column per vehicle, then the difference of each

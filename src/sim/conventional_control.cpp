@@ -22,6 +22,7 @@ void ConventionalControl::reset(int gear, ClutchPhase phase) {
   shift_timer_s_ = 0;
   shifts_ = 0;
   cursor_ = 0;
+  launch_ = phase == ClutchPhase::open;
 }
 
 int ConventionalControl::scheduled_gear(double t) const {
@@ -95,13 +96,19 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
         gear_ = want;
         time_in_gear_s_ = 0;
       }
-      if (sched != 0 && in.pedal > c_.engage_pedal && in.brake <= 0.0) phase_ = ClutchPhase::engaging;
+      if (sched != 0 && in.pedal > c_.engage_pedal && in.brake <= 0.0) {
+        phase_ = ClutchPhase::engaging;
+        launch_ = w_in < ep.idle_speed_rad_s;
+      }
       break;
     }
     case ClutchPhase::shifting:
       shift_timer_s_ -= h;
       if (sched == 0) phase_ = ClutchPhase::open;
-      else if (shift_timer_s_ <= 0.0) phase_ = ClutchPhase::engaging;
+      else if (shift_timer_s_ <= 0.0) {
+        phase_ = ClutchPhase::engaging;
+        launch_ = false;
+      }
       break;
     case ClutchPhase::engaging: {
       const bool light = in.pedal <= c_.engage_pedal;
@@ -124,9 +131,9 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
     case ClutchPhase::engaging: {
       const bool light = in.pedal <= c_.engage_pedal;
       const double w_launch = c_.launch_speed_rad_s + in.pedal * (c_.launch_full_pedal_speed_rad_s - c_.launch_speed_rad_s);
-      // A launch holds the engine up while the input shaft is below idle; rolling (after a
-      // shift) the engine is matched to the input shaft so the clutch closes at once.
-      o.engine_target_rad_s = light || w_in >= ep.idle_speed_rad_s ? w_in : std::max(w_in, w_launch);
+      // A launch (engaging begun below idle) holds the engine up until the clutch locks; a
+      // re-engagement while rolling matches the engine to the input shaft so it closes at once.
+      o.engine_target_rad_s = light || !launch_ ? w_in : std::max(w_in, w_launch);
       o.clutch_torque_nm =
           light ? 0.0 : std::min(c_.clutch_capacity_nm, c_.launch_torque_fraction * in.pedal * e_.max_torque_nm(w_e));
       const double slip = w_e - w_in;

@@ -16,8 +16,9 @@
 //             shift_open_time_s (the lever moves and the synchroniser matches the input shaft
 //             at its start), then engaging;
 //   engaging  the clutch slips with T_c = min(capacity, torque_fraction x pedal x T_max(w_e))
-//             and the engine follows w_target = max(w_input, w_launch(pedal)) while the input
-//             shaft is below idle (a launch), else (and at light pedal) w_target = w_input with T_e = +-T_c + T_alt + J_e k (w_target - w_e): a launch, or the
+//             and the engine follows w_target = max(w_input, w_launch(pedal)) in a launch
+//             (engaging begun with the input shaft below idle), else (and at light pedal)
+//             w_target = w_input with T_e = +-T_c + T_alt + J_e k (w_target - w_e): a launch, or the
 //             re-engagement after a shift; the simulation locks it when the slip crosses zero;
 //   locked    throttle T_e = T_mot(w) + pedal (T_max(w) - T_mot(w)) (pedal 0: fuel cut-off
 //             on overrun), the idle governor below idle unless braking.
@@ -82,6 +83,7 @@ class ConventionalControl {
   ClutchPhase phase_ = ClutchPhase::open;
   double time_in_gear_s_ = 0, shift_timer_s_ = 0;
   int shifts_ = 0;
+  bool launch_ = false;  // the present engagement began with the input shaft below idle
   mutable std::size_t cursor_ = 0;  // last interval found in the regulated table (monotone time)
 };
 

@@ -88,6 +88,7 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     auto t = root.table("electric_propulsion");
     auto& e = c.electric;
     e.soc_min = t.number("soc_min", io::fraction);
+    e.soc_stop_margin = t.number("soc_stop_margin", io::between(0.0, 0.5));
     e.mode_1_pedal_min = t.number("mode_1_pedal_min", io::fraction);
     e.max_speed_m_s = curve(t, "pedal", "max_speed_kmh", io::between(0.0, 1.1), io::non_negative, 1.0, kmh_to_m_s);
     e.reentry_speed_m_s = t.number("reentry_speed_kmh", io::non_negative) * kmh_to_m_s;

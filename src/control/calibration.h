@@ -29,6 +29,7 @@ struct ModeControlRules {
 
 struct ElectricPropulsionRules {
   double soc_min = 0.0;                    // electric modes only above this SOC
+  double soc_stop_margin = 0.0;            // a running engine stops only above soc_min + this
   double mode_1_pedal_min = 0.0;           // take-off pedal above this chooses electric mode 1
   numerics::Table1D max_speed_m_s;         // against pedal: the engine starts above it
   double reentry_speed_m_s = 0.0;          // pedal released below this speed: back to electric

@@ -131,12 +131,16 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       }
       break;
     case EngineState::running:
-      if (standstill && tmode == 1) {
+      if (in.engine_rad_s < 0.5 * plant_.engine_firing_rad_s) {
+        // Dragged down to (nearly) rest: it stalled; crank it again.
+        engine_state_ = EngineState::cranking;
+      } else if (standstill && tmode == 1) {
         // Stopped in mode 2 with the engine running: no synchronous way back to mode 1.
         // Stop the engine, shift at rest, start again in mode 1.
         engine_state_ = EngineState::stopping;
         electric_mode_ = 0;
-      } else if (electric_allowed_ && !wants_engine && in.soc > cal_.electric.soc_min + 0.02 && tmode != 2) {
+      } else if (electric_allowed_ && !wants_engine && in.soc > cal_.electric.soc_min + cal_.electric.soc_stop_margin &&
+                 tmode != 2) {
         engine_state_ = EngineState::stopping;
         electric_mode_ = std::min(tmode, 1);
       }
@@ -171,10 +175,12 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
     int hold = 0;
     const bool steady = std::abs(in.acceleration_m_s2) < cal_.mode.lockup_steady_accel_m_s2;
     if (tmode == 0) {
+      // The pedal's line lies in mode 2: follow the 1-2 line and shift as soon as the
+      // clutch is synchronous on it. The way back needs the far edge of the zone (below).
       if (itot_raw > i12) {
         sp = w / i12;
         hold = 1;
-        if (itot_raw > i12 * (1.0 + z12)) wanted = 1;
+        wanted = 1;
       }
     } else if (tmode == 1) {
       if (w / i12 < 1.2 * plant_.engine_idle_rad_s) {
@@ -231,6 +237,10 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       // Generator and motor torques that give the engine coordinate u and put p_mech into
       // the machines' shafts, for a given engine torque; returns the machines' losses.
       double t_g = 0.0, t_m = 0.0;
+      const int e_mode = std::min(tmode, 1);
+      const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
+      const double q_floor =
+          fade * plant_.electric[e_mode].per_wheel[traction_motor] * ev_torque_[e_mode](std::min(in.pedal, 1.0));
       auto split = [&](double t_eng, double p_mech) {
         const double rhs = u - k.per_engine[engine] * t_eng;
         const double det = a6 * w8 - a8 * w6;
@@ -250,12 +260,13 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
           t_m = std::clamp(t_m, tm_min, tm_max);
           if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
         }
-        // Near standstill the motor cannot take the power the battery target asks for; it
-        // must then never turn the driving torque at the wheels into a braking one.
+        // Near standstill the motor cannot take the power the battery target asks for (its
+        // speed is near zero): there it gives at least the electric take-off's wheel torque
+        // for this pedal, fading out by the match speed, and never a braking torque.
         const double q_wheels = k.per_wheel[engine] * t_eng + k.per_wheel[generator] * t_g +
                                 k.per_wheel[traction_motor] * t_m;
-        if (!braking && q_wheels < 0.0 && std::abs(k.per_wheel[traction_motor]) > 1e-9) {
-          t_m = std::clamp(t_m - q_wheels / k.per_wheel[traction_motor], tm_min, tm_max);
+        if (!braking && q_wheels < q_floor && std::abs(k.per_wheel[traction_motor]) > 1e-9) {
+          t_m = std::clamp(t_m + (q_floor - q_wheels) / k.per_wheel[traction_motor], tm_min, tm_max);
           if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
         }
         return maps_.generator_electric_power_w(w6, t_g) - w6 * t_g + maps_.traction_motor_electric_power_w(w8, t_m) -
@@ -303,9 +314,14 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
   } else {
     // Electric propulsion (engine off, cranking or stopping): the engine is not fuelled.
     const int e = std::min(tmode, 1);
-    wanted = engine_state_ == EngineState::off ? electric_mode_ : e;
+    // At rest with the engine held, the take-off mode is engaged first (all clutches are
+    // synchronous at rest); only then does the generator crank the engine.
+    const bool engaging = standstill && in.engine_held && tmode != electric_mode_;
+    wanted = (engine_state_ == EngineState::off || engaging) ? electric_mode_ : e;
     t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0));
-    if (engine_state_ == EngineState::cranking ||
+    if (engaging) {
+      t_tm = 0.0;
+    } else if (engine_state_ == EngineState::cranking ||
         (engine_state_ == EngineState::stopping && in.engine_rad_s >= cal_.start.stop_below_rad_s)) {
       // The generator spins the engine up (or down) while the pair keeps the electric
       // traction: Q_engine = u from the PI, Q_wheels = the electric drive torque. When the

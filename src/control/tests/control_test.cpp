@@ -127,7 +127,9 @@ TEST(ControlUnit, NoElectricPropulsionBelowTheSocLimit) {
   // Above the limit the same pedal drives electrically.
   cu.reset(false, 1);
   in.soc = v->calibration.electric.soc_min + 0.1;
+  in.transmission_mode = 1;  // a take-off pedal of 0.3 drives in electric mode 2
   const auto ev = cu.step(in, 0.01);
+  EXPECT_EQ(ev.wanted_transmission_mode, 1);
   EXPECT_EQ(ev.engine_state, control::EngineState::off);
   EXPECT_NE(ev.traction_motor_torque_nm, 0.0);
 }

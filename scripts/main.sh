@@ -1,10 +1,18 @@
 #!/usr/bin/env bash
-# The main job, from a fresh machine: set-up and build, then the reference hybrid checked and
-# run on the NEDC (results in results/). Extra arguments go to the cycle command.
+# The main job, from a fresh machine: set-up and build, then the reference study of the
+# reference hybrid: key figures, an NEDC run with its time series, the fuel test matrix
+# (battery-corrected), the performance summary, and the comparison with the conventional
+# cars. Everything is written to results/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
-mkdir -p results
-build/hevsim check reference-hev
-build/hevsim cycle reference-hev nedc --out results/nedc "$@"
-echo "results: results/nedc/summary.json, results/nedc/timeseries.csv"
+out=results
+mkdir -p "$out"
+hevsim=build/hevsim
+$hevsim check reference-hev
+$hevsim cycle reference-hev nedc --out "$out/nedc"
+$hevsim fuel reference-hev --matrix --out "$out/fuel"
+$hevsim perf reference-hev --out "$out/performance" summary
+$hevsim compare reference-hev conventional-120kw conventional-96kw | tee "$out/compare.txt"
+echo
+echo "results in $out/: nedc/ (summary.json, timeseries.csv), fuel/ (fuel.json, fuel_matrix.csv), performance/, compare.txt"

@@ -22,6 +22,16 @@ DriverParams load_driver(const std::filesystem::path& file) {
   return p;
 }
 
+DriverVehicleFeel feel_for(double mass_kg, double r, double wheel_inertia_kg_m2, double rolling_coefficient,
+                           double gravity_m_s2, double air_density_kg_m3, double cd_a_m2, double brake_max_torque_nm) {
+  DriverVehicleFeel f;
+  f.effective_mass_kg = mass_kg + wheel_inertia_kg_m2 / (r * r);
+  f.road_load_a_n = rolling_coefficient * mass_kg * gravity_m_s2;
+  f.road_load_c_n_s2_m2 = 0.5 * air_density_kg_m3 * cd_a_m2;
+  f.brake_max_force_n = brake_max_torque_nm / r;
+  return f;
+}
+
 DriverCommand Driver::step(double target_now, double target_ahead, double accel_ahead, double v, double grade_ahead,
                            double dt) {
   DriverCommand c;

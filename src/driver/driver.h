@@ -35,6 +35,10 @@ struct DriverVehicleFeel {
   double brake_max_force_n = 0.0;
 };
 
+// The feel for a car of this body and mass: its inertia, level road load and brakes.
+DriverVehicleFeel feel_for(double mass_kg, double wheel_radius_m, double wheel_inertia_kg_m2, double rolling_coefficient,
+                           double gravity_m_s2, double air_density_kg_m3, double cd_a_m2, double brake_max_torque_nm);
+
 struct DriverCommand {
   double pedal = 0.0;  // 0 ... 1
   double brake = 0.0;  // 0 ... 1

@@ -135,13 +135,9 @@ std::unique_ptr<HybridVehicle> HybridVehicle::build(const vehicle::VehicleSpec& 
 
 driver::DriverVehicleFeel HybridVehicle::driver_feel() const {
   const auto& b = spec_.body;
-  driver::DriverVehicleFeel f;
-  const double r = b.wheel_radius_m;
-  f.effective_mass_kg = mass_kg_ + b.wheel_inertia_kg_m2 / (r * r);
-  f.road_load_a_n = b.rolling_resistance_coefficient * mass_kg_ * b.gravity_m_s2;
-  f.road_load_c_n_s2_m2 = 0.5 * b.air_density_kg_m3 * b.drag_coefficient * b.frontal_area_m2;
-  f.brake_max_force_n = b.friction_brake_max_torque_nm / r;
-  return f;
+  return driver::feel_for(mass_kg_, b.wheel_radius_m, b.wheel_inertia_kg_m2, b.rolling_resistance_coefficient,
+                          b.gravity_m_s2, b.air_density_kg_m3, b.drag_coefficient * b.frontal_area_m2,
+                          b.friction_brake_max_torque_nm);
 }
 
 int HybridVehicle::control_mode_of(std::size_t tm) const {

@@ -13,6 +13,9 @@
 // Scaling (optional keys, ADVISOR's fc_trq_scale practice; absent = the measured engine):
 //  torque_scale = s multiplies the full-load and motoring torques and the fuel map's torque
 //  axis, and the fuel rates by s, so BSFC at (w, s T) equals the map's at (w, T).
+//  speed_scale = k multiplies the speed axes of the curves and of the fuel map (and
+//  full_load_valid_from_rpm, a property of the measured map), and the fuel rates by k, so
+//  fuel per revolution, and BSFC at (k w, T), equal the map's at (w, T).
 //  max_power_kw caps the full-load curve at P / w (on nodes every 25 rpm: within 0.01 % between).
 #include <algorithm>
 #include <cmath>
@@ -75,9 +78,11 @@ EngineParams load_engine(io::TomlReader& t) {
 
   // Torque curves.
   const auto curves_file = t.file_path("torque_curves");
-  const double valid_from_rpm = t.number("full_load_valid_from_rpm", io::non_negative);
+  const double speed_scale = t.number_or("speed_scale", 1.0, io::positive);
+  const double valid_from_rpm = t.number("full_load_valid_from_rpm", io::non_negative) * speed_scale;
   const io::CsvTable curves = io::read_csv(curves_file);
-  const auto speed = curves.column("speed_rpm");
+  auto speed = curves.column("speed_rpm");
+  for (double& w : speed) w *= speed_scale;
   const auto full = curves.column("max_torque_Nm");
   const auto motoring = curves.column("closed_throttle_torque_Nm");
   for (std::size_t i = 1; i < speed.size(); ++i)
@@ -143,6 +148,8 @@ EngineParams load_engine(io::TomlReader& t) {
   for (std::size_t k = 0; k < g.values.size(); ++k)
     if (g.values[k] < 0)
       io::fail(fuel_file, 0, "", "expected fuel rates >= 0 g/s, found " + std::to_string(g.values[k]));
+  for (double& w : g.row_axis) w *= speed_scale;
+  for (double& v : g.values) v *= speed_scale;
   if (idle_rpm < g.row_axis.front()) {
     const double ratio = idle_rpm / g.row_axis.front();
     std::vector<double> row(g.values.begin(), g.values.begin() + static_cast<std::ptrdiff_t>(g.column_axis.size()));

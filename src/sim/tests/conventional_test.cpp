@@ -57,8 +57,10 @@ TEST(ConventionalCar, ScaledEngineHas340NmAndTheHybridEngine308Nm) {
   auto small = sim::ConventionalVehicle::build(spec_of("conventional-96kw"));
   EXPECT_NEAR(big->engine.params().peak_torque_nm, 340.0, 0.5);
   EXPECT_NEAR(small->engine.params().peak_torque_nm, 307.9, 0.1);
-  // Torque scaling alone reaches about 106 kW (the 120 kW cap does not bind).
-  EXPECT_NEAR(big->engine.params().max_power_w / small->engine.params().max_power_w, 340.0 / 308.0, 2e-3);
+  // Scaled in torque (340/308) and speed (1.13) and capped: the rated 120 kW, at the
+  // OM611's peak-power speed times the speed scale.
+  EXPECT_NEAR(big->engine.params().max_power_w, 120e3, 0.005 * 120e3);
+  EXPECT_NEAR(big->engine.params().max_power_speed_rad_s / small->engine.params().max_power_speed_rad_s, 1.13, 0.01);
 }
 
 TEST(ConventionalCar, CyclesCloseTheEnergyAuditAndFollowTheTrace) {

@@ -35,6 +35,24 @@ TEST(EngineScale, TorqueScaleScalesCurvesAndFuelAtTheSameBsfc) {
   }
 }
 
+TEST(EngineScale, SpeedScaleStretchesTheSpeedAxesAtTheSameFuelPerRevolution) {
+  const auto a = components::load_engine(edited_component("engine.toml"));
+  const double k = 1.125;
+  // The governor's end is data of the scaled engine: keep it beyond the stretched map.
+  const auto b = components::load_engine(edited_component(
+      "engine.toml", {{"idle_speed_rpm = 800.0", "speed_scale = 1.125\nidle_speed_rpm = 800.0"},
+                      {"max_speed_rpm = 4500.0", "max_speed_rpm = 5062.5"}}));
+  EXPECT_NEAR(b.max_power_speed_rad_s, k * a.max_power_speed_rad_s, 1e-6);
+  EXPECT_NEAR(b.max_power_w, k * a.max_power_w, 1e-3 * a.max_power_w);
+  EXPECT_NEAR(b.peak_torque_nm, a.peak_torque_nm, 1e-9);
+  for (double rpm : {1500.0, 2000.0, 3500.0}) {
+    const double w = units::rpm(rpm);
+    EXPECT_NEAR(b.max_torque_nm(k * w), a.max_torque_nm(w), 1e-9) << rpm;
+    EXPECT_NEAR(b.fuel_rate_hot_g_s(k * w, 120.0), k * a.fuel_rate_hot_g_s(w, 120.0), 1e-9) << rpm;
+  }
+  EXPECT_NE(hevsim::testing::error_of([] { scaled("speed_scale = -2.0"); }).find("speed_scale"), std::string::npos);
+}
+
 TEST(EngineScale, MaxPowerCapsTheFullLoadCurve) {
   const auto b = scaled("max_power_kw = 80.0");
   EXPECT_LE(b.max_power_w, 80e3 * 1.0001);  // linear between nodes every 25 rpm: within 0.01 %

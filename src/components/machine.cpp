@@ -60,9 +60,47 @@ double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric
   // P_e rises with T for w > 0 and falls for w < 0: g(T) = dir * (P_e(T) - P) is increasing.
   const double dir = speed_rad_s > 0 ? 1.0 : -1.0;
   auto g = [&](double t) { return dir * (this->electric_power_w(speed_rad_s, t) - electric_power_w); };
-  if (g(lo) >= 0.0) return lo;
-  if (g(hi) <= 0.0) return hi;
-  for (int k = 0; k < 100 && hi - lo > 1e-12 * (1.0 + std::abs(hi)); ++k) {
+  const double g_lo = g(lo), g_hi = g(hi);
+  if (g_lo >= 0.0) return lo;
+  if (g_hi <= 0.0) return hi;
+
+  // Exact inverse (this runs several times a step, so no bisection when avoidable): at a fixed
+  // speed the bilinear loss map is piecewise linear in torque, with knots at the map's torque
+  // axis, and so is g. Walk the knots inside (lo, hi); if g changes sign exactly once, the root
+  // is the zero of that linear piece (the one root the bisection below converges to, without
+  // its 1e-12 tolerance). Several sign changes (generating near standstill): bisect as before.
+  const auto& map = p_.map_loss_w;
+  const auto& ys = map.y();
+  const std::size_t ny = ys.size();
+  const auto sx = numerics::locate(map.x(), std::abs(speed_rad_s) / p_.speed_scale);
+  const double tx = map.policy() == numerics::Extrapolation::clamp ? std::clamp(sx.t, 0.0, 1.0) : sx.t;
+  const double sign = speed_rad_s < 0 ? -1.0 : 1.0;  // as in loss_w
+  const double k = p_.speed_scale * p_.torque_scale;
+  double t_prev = lo, g_prev = g_lo, t_root = 0.0;
+  int crossings = 0;
+  bool unique = true;
+  for (std::size_t n = 0; n < ny && unique; ++n) {
+    // Knots in increasing torque: the axis runs with T for w > 0, against it for w < 0.
+    const std::size_t j = sign > 0 ? n : ny - 1 - n;
+    const double t_knot = sign * p_.torque_scale * ys[j];
+    if (!(t_knot > lo && t_knot < hi)) continue;
+    const double a = map.value(sx.i, j), b = map.value(sx.i + 1, j);
+    const double g_knot = dir * (speed_rad_s * t_knot + (a + tx * (b - a)) * k - electric_power_w);
+    if (g_knot == 0.0) unique = false;  // a root on a knot: leave the tie-break to the bisection
+    if ((g_prev < 0.0) != (g_knot < 0.0)) {
+      if (++crossings > 1) unique = false;
+      t_root = t_prev + (0.0 - g_prev) * (t_knot - t_prev) / (g_knot - g_prev);
+    }
+    t_prev = t_knot;
+    g_prev = g_knot;
+  }
+  if (unique && (g_prev < 0.0) != (g_hi < 0.0)) {
+    if (++crossings > 1) unique = false;
+    t_root = t_prev + (0.0 - g_prev) * (hi - t_prev) / (g_hi - g_prev);
+  }
+  if (unique && crossings == 1) return std::clamp(t_root, lo, hi);
+
+  for (int it = 0; it < 100 && hi - lo > 1e-12 * (1.0 + std::abs(hi)); ++it) {
     const double mid = 0.5 * (lo + hi);
     (g(mid) < 0.0 ? lo : hi) = mid;
   }

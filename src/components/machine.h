@@ -66,11 +66,13 @@ class Machine {
   double electric_power_w(double speed_rad_s, double torque_nm) const;
   MachineOutput evaluate(double speed_rad_s, double torque_request_nm) const;
 
-  // Torque (within the limits) whose DC power equals electric_power_w: bisection on P_e(T), which
-  // rises with T for w > 0 (falls for w < 0) wherever |w| exceeds the slope of the loss in torque,
-  // i.e. above a few hundred rpm of the map; below that (generating near standstill draws power)
-  // the result is a root or the nearest limit, not necessarily unique. Out of reach: the nearest
-  // limit. At w = 0 no torque converts power: returns 0.
+  // Torque (within the limits) whose DC power equals electric_power_w. P_e(T) rises with T for
+  // w > 0 (falls for w < 0) wherever |w| exceeds the slope of the loss in torque, i.e. above a
+  // few hundred rpm of the map; below that (generating near standstill draws power) the result
+  // is a root or the nearest limit, not necessarily unique. At a fixed speed P_e is piecewise
+  // linear in T (bilinear map), so a single root is found exactly on its linear piece; several
+  // (near standstill) are left to a bisection. Out of reach: the nearest limit. At w = 0 no
+  // torque converts power: returns 0.
   double torque_for_electric_power_nm(double speed_rad_s, double electric_power_w) const;
 
  private:

@@ -376,8 +376,9 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
     // The battery's limits bound the motor's share of the bus.
     const double gen_power_now = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
     const double p_max = in.battery_max_discharge_w - gen_power_now - in.auxiliary_power_w;
-    const double t_tm_max_batt = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
-    if (maps_.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max) t_tm = t_tm_max_batt;
+    // (The inverse only when the bound bites: it is the costly part of this branch.)
+    if (maps_.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max)
+      t_tm = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
     t_tm = std::clamp(t_tm, tm_min, tm_max);
   }
 

@@ -23,14 +23,13 @@ void require_strictly_increasing(std::span<const double> axis, const std::string
   }
 }
 
-Segment locate(std::span<const double> axis, double v) {
-  const auto n = axis.size();
-  auto it = std::upper_bound(axis.begin(), axis.end(), v);
-  std::size_t i = it == axis.begin() ? 0 : static_cast<std::size_t>(it - axis.begin()) - 1;
-  if (i > n - 2) i = n - 2;
-  const double t = (v - axis[i]) / (axis[i + 1] - axis[i]);
-  return {i, t};
+namespace {
+double inv_mean_step(std::span<const double> axis) {
+  return static_cast<double>(axis.size() - 1) / (axis.back() - axis.front());
 }
+}  // namespace
+
+Segment locate(std::span<const double> axis, double v) { return locate_scaled(axis, inv_mean_step(axis), v); }
 
 namespace {
 void require_finite(std::span<const double> v, const std::string& what) {
@@ -53,10 +52,11 @@ Table1D::Table1D(std::vector<double> x, std::vector<double> y, Extrapolation pol
                                 std::to_string(y_.size()) + " values");
   }
   require_finite(y_, name_);
+  x_inv_step_ = inv_mean_step(x_);
 }
 
 double Table1D::operator()(double x) const {
-  const auto s = locate(x_, x);
+  const auto s = locate_scaled(x_, x_inv_step_, x);
   const double t = apply_policy(s.t, policy_);
   return y_[s.i] + t * (y_[s.i + 1] - y_[s.i]);
 }
@@ -74,11 +74,13 @@ Table2D::Table2D(std::vector<double> x, std::vector<double> y, std::vector<doubl
                                 " values, found " + std::to_string(v_.size()));
   }
   require_finite(v_, name_);
+  x_inv_step_ = inv_mean_step(x_);
+  y_inv_step_ = inv_mean_step(y_);
 }
 
 double Table2D::operator()(double x, double y) const {
-  const auto sx = locate(x_, x);
-  const auto sy = locate(y_, y);
+  const auto sx = locate_scaled(x_, x_inv_step_, x);
+  const auto sy = locate_scaled(y_, y_inv_step_, y);
   const double tx = apply_policy(sx.t, policy_);
   const double ty = apply_policy(sy.t, policy_);
   const std::size_t ny = y_.size();

@@ -8,7 +8,10 @@
 // data (sizes, finiteness, strictly increasing axes) and throws std::invalid_argument
 // naming the table; loaders catch that and add the file and line.
 //
-// Evaluation is a binary search plus one (1-D) or three (2-D) lerps: no allocation.
+// Evaluation is a segment search plus one (1-D) or three (2-D) lerps: no allocation. The
+// search guesses the segment as if the axis were uniform and walks from there: O(1) on
+// the (nearly) uniform axes of maps and 1 Hz cycles, and the very segment a binary search
+// would find (so results are bit for bit those of std::upper_bound).
 #include <span>
 #include <string>
 #include <vector>
@@ -35,6 +38,7 @@ class Table1D {
 
  private:
   std::vector<double> x_, y_;
+  double x_inv_step_ = 0;  // for locate_scaled
   Extrapolation policy_ = Extrapolation::clamp;
   std::string name_;
 };
@@ -51,11 +55,13 @@ class Table2D {
   const std::vector<double>& y() const { return y_; }
   const std::vector<double>& values() const { return v_; }
   double value(std::size_t i, std::size_t j) const { return v_[i * y_.size() + j]; }
+  Extrapolation policy() const { return policy_; }
   const std::string& name() const { return name_; }
   bool empty() const { return x_.empty(); }
 
  private:
   std::vector<double> x_, y_, v_;
+  double x_inv_step_ = 0, y_inv_step_ = 0;  // for locate_scaled
   Extrapolation policy_ = Extrapolation::clamp;
   std::string name_;
 };
@@ -70,5 +76,17 @@ struct Segment {
   double t;
 };
 Segment locate(std::span<const double> axis, double v);
+
+// locate() with the axis' (size - 1) / (back - front) precomputed (tables hold it).
+inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v) {
+  const std::size_t last = axis.size() - 2;  // the last segment's index
+  const double g = (v - axis[0]) * inv_mean_step;
+  // !(g > 0) also catches NaN (which then interpolates to NaN, as before).
+  std::size_t i = !(g > 0.0) ? 0 : g >= static_cast<double>(last) ? last : static_cast<std::size_t>(g);
+  // Walk to the segment upper_bound would give: axis[i] <= v < axis[i + 1], ends clamped.
+  while (i > 0 && axis[i] > v) --i;
+  while (i < last && axis[i + 1] <= v) ++i;
+  return {i, (v - axis[i]) / (axis[i + 1] - axis[i])};
+}
 
 }  // namespace hevsim::numerics

@@ -91,6 +91,28 @@ TEST(Machine, TorqueForElectricPowerInvertsThePowerMap) {
   EXPECT_EQ(m.torque_for_electric_power_nm(0.0, 5000.0), 0.0);
 }
 
+// The exact inverse of the piecewise-linear power map: a dense sweep of speeds (down to a few
+// rpm, both signs) and powers; where a root is in reach, P_e(T) meets the power to rounding.
+TEST(Machine, TorqueForElectricPowerIsExactOnTheMap) {
+  const Machine m = generator();
+  int roots = 0;
+  for (double rpm_v = -11000; rpm_v <= 11000; rpm_v += 173) {
+    const double w = rpm_v * rpm;
+    for (double p = -60000; p <= 60000; p += 1370) {
+      const double t = m.torque_for_electric_power_nm(w, p);
+      ASSERT_LE(std::abs(t), m.max_torque_nm(w) * (1 + 1e-15));
+      const double t_max = m.max_torque_nm(w);
+      const double p_lo = std::min(m.electric_power_w(w, -t_max), m.electric_power_w(w, t_max));
+      const double p_hi = std::max(m.electric_power_w(w, -t_max), m.electric_power_w(w, t_max));
+      if (p > p_lo && p < p_hi && std::abs(rpm_v) > 1000) {
+        ++roots;
+        ASSERT_NEAR(m.electric_power_w(w, t), p, 1e-8 * (1 + std::abs(p))) << rpm_v << " rpm, " << p << " W";
+      }
+    }
+  }
+  EXPECT_GT(roots, 1000);
+}
+
 TEST(MachineLoad, BadValuesAreErrors) {
   const auto f = edited_component("traction_motor.toml", {{"continuous_power_kw = 25.0", "continuous_power_kw = 60.0"}});
   EXPECT_EQ(error_of([&] { components::load_machine(f); }),

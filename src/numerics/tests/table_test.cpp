@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "numerics/table.h"
 
@@ -54,4 +56,24 @@ TEST(Table2D, BilinearAgainstHandCalculation) {
 
 TEST(Table2D, RefusesWrongValueCount) {
   EXPECT_THROW(Table2D({0.0, 1.0}, {0.0, 1.0}, {1.0, 2.0, 3.0}), std::invalid_argument);
+}
+
+// The guessed-then-walked search must find the very segment a binary search finds, on
+// uniform and strongly non-uniform axes, at the knots, between them and outside.
+TEST(Locate, SameSegmentAsUpperBound) {
+  const std::vector<std::vector<double>> axes = {
+      {0, 1, 2, 3, 4}, {0, 0.001, 0.002, 5, 100, 100.5, 1000}, {-176.4, -19.6, 0, 19.6, 235.2, 274.4}};
+  for (const auto& a : axes) {
+    for (double v = a.front() - 50; v <= a.back() + 50; v += (a.back() - a.front()) / 997.0) {
+      for (double x : {v, a[static_cast<std::size_t>(std::abs(v)) % a.size()]}) {
+        auto it = std::upper_bound(a.begin(), a.end(), x);
+        std::size_t i = it == a.begin() ? 0 : static_cast<std::size_t>(it - a.begin()) - 1;
+        i = std::min(i, a.size() - 2);
+        const auto s = hevsim::numerics::locate(a, x);
+        ASSERT_EQ(s.i, i) << x;
+        ASSERT_EQ(s.t, (x - a[i]) / (a[i + 1] - a[i])) << x;
+      }
+    }
+  }
+  EXPECT_TRUE(std::isnan(hevsim::numerics::locate(axes[1], std::numeric_limits<double>::quiet_NaN()).t));
 }

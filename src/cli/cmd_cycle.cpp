@@ -9,6 +9,8 @@
 #include "io/csv.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "report/figures.h"
+#include "report/mat.h"
 #include "sim/conventional_simulation.h"
 #include "sim/simulation.h"
 #include "vehicle/vehicle.h"
@@ -17,7 +19,7 @@ namespace hevsim::cli {
 namespace {
 
 struct CycleArgs {
-  std::string vehicle, cycle, out_dir;
+  std::string vehicle, cycle, out_dir, report_file, mat_file;
   double soc_start = 0.6, engine_temp_c = 20.0, dt_s = sim::default_step_s, mass_kg = 0.0;
   int repeat = 1;
   bool json = false;
@@ -61,6 +63,8 @@ const CommandRegistration reg(30, [](CLI::App& app) {
   cmd->add_option("--mass-kg", args->mass_kg, "Vehicle mass, kg (default: the vehicle's test mass)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--out", args->out_dir, "Write timeseries.csv and summary.json to this folder");
+  cmd->add_option("--report", args->report_file, "Write a self-contained HTML report (plots, key figures) to this file");
+  cmd->add_option("--mat", args->mat_file, "Write a MATLAB .mat file: one vector per time-series column and a summary struct");
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] {
     const auto spec = vehicle::load_vehicle(io::resolve_vehicle(args->vehicle));
@@ -72,14 +76,42 @@ const CommandRegistration reg(30, [](CLI::App& app) {
     run.engine_temp_c = args->engine_temp_c;
     run.repeat = args->repeat;
     run.dt_s = args->dt_s;
-    run.record = !args->out_dir.empty();
-    const auto result = spec.architecture == vehicle::Architecture::conventional
-                            ? sim::run_cycle(*sim::ConventionalVehicle::build(spec, build), trace, run)
-                            : sim::run_cycle(*sim::HybridVehicle::build(spec, build), trace, run);
+    run.record = !args->out_dir.empty() || !args->report_file.empty() || !args->mat_file.empty();
+    if (!args->report_file.empty()) report::load_plotly_js();  // fail before the run, not after it
+    // The vehicle outlives the run: the report draws on its maps and calibration.
+    std::unique_ptr<sim::ConventionalVehicle> conv;
+    std::unique_ptr<sim::HybridVehicle> hybrid;
+    report::VehicleView view;
+    view.wheel_radius_m = spec.body.wheel_radius_m;
+    sim::RunResult result;
+    if (spec.architecture == vehicle::Architecture::conventional) {
+      conv = sim::ConventionalVehicle::build(spec, build);
+      result = sim::run_cycle(*conv, trace, run);
+      view.engine = &conv->engine;
+    } else {
+      hybrid = sim::HybridVehicle::build(spec, build);
+      result = sim::run_cycle(*hybrid, trace, run);
+      view.engine = &hybrid->engine;
+      view.hybrid = hybrid.get();
+    }
     if (!args->out_dir.empty()) {
       const std::filesystem::path dir = args->out_dir;
       result.series.write_csv(dir / "timeseries.csv");
       io::write_file_atomic(dir / "summary.json", result.summary.to_json().dump(2) + "\n");
+    }
+    if (!args->mat_file.empty()) {
+      report::MatFile mat;
+      mat.add_series(result.series);
+      mat.add_struct("summary", result.summary.to_json());
+      mat.write(args->mat_file);
+    }
+    if (!args->report_file.empty()) {
+      report::Report rep{fmt::format("hevsim: {} on {}", result.summary.vehicle, result.summary.cycle),
+                         fmt::format("SOC start {:.3f}, engine {:.0f} C, dt {:.3f} s", run.soc_start, run.engine_temp_c, run.dt_s),
+                         {},
+                         {}};
+      report::add_run(rep, result.summary, result.series, view);
+      report::write_report(args->report_file, rep);
     }
     if (args->json) print_json(result.summary.to_json());
     else print_text(result.summary);

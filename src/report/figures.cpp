@@ -1,0 +1,445 @@
+#include "report/figures.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "numerics/units.h"
+
+namespace hevsim::report {
+namespace {
+
+using nlohmann::json;
+constexpr double rpm_per_rad_s = 30.0 / std::numbers::pi;
+
+std::vector<double> col(const sim::TimeSeries& ts, double sim::Sample::*f, double scale = 1.0) {
+  std::vector<double> v;
+  v.reserve(ts.samples.size());
+  for (const auto& s : ts.samples) v.push_back(s.*f * scale);
+  return v;
+}
+
+json line(const std::vector<double>& x, const std::vector<double>& y, const std::string& name, json extra = json::object()) {
+  json t = {{"type", "scatter"}, {"mode", "lines"}, {"name", name}, {"x", x}, {"y", y}};
+  t.update(extra);
+  return t;
+}
+
+json points(const std::vector<double>& x, const std::vector<double>& y, const std::string& name, json extra = json::object()) {
+  json t = {{"type", "scattergl"}, {"mode", "markers"}, {"name", name}, {"x", x}, {"y", y},
+            {"marker", {{"size", 3}, {"opacity", 0.5}}}};
+  t.update(extra);
+  return t;
+}
+
+Figure figure(std::string id, std::string title, json data, const std::string& xlabel, const std::string& ylabel) {
+  Figure f{std::move(id), std::move(title), std::move(data), json::object()};
+  f.layout = {{"xaxis", {{"title", {{"text", xlabel}}}}}, {"yaxis", {{"title", {{"text", ylabel}}}}}};
+  return f;
+}
+
+std::string num(double v, int prec = 2) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : "-"; }
+std::string opt(const std::optional<double>& v, int prec = 2) { return v ? num(*v, prec) : "-"; }
+
+// Time step of each sample (to the next one), for time and energy weights.
+std::vector<double> sample_dt(const sim::TimeSeries& ts) {
+  std::vector<double> dt(ts.samples.size(), 0.0);
+  for (std::size_t i = 0; i + 1 < ts.samples.size(); ++i) dt[i] = ts.samples[i + 1].time_s - ts.samples[i].time_s;
+  return dt;
+}
+
+struct Duty {
+  double peak_abs = 0, rms = 0, peak_pos = 0, peak_neg = 0;
+};
+Duty duty(const std::vector<double>& v, const std::vector<double>& dt) {
+  Duty d;
+  double sq = 0, T = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    d.peak_abs = std::max(d.peak_abs, std::abs(v[i]));
+    d.peak_pos = std::max(d.peak_pos, v[i]);
+    d.peak_neg = std::min(d.peak_neg, v[i]);
+    sq += v[i] * v[i] * dt[i];
+    T += dt[i];
+  }
+  d.rms = T > 0 ? std::sqrt(sq / T) : 0.0;
+  return d;
+}
+
+// Time (s) and energy (kJ, |P| dt) per power bin: the dimensioning histograms.
+Figure power_histogram(const std::string& id, const std::string& title, const std::vector<double>& p_kw,
+                       const std::vector<double>& dt) {
+  double lo = 0, hi = 0;
+  for (double p : p_kw) lo = std::min(lo, p), hi = std::max(hi, p);
+  const double width = std::max(1.0, std::ceil((hi - lo) / 40.0));
+  const double start = std::floor(lo / width) * width;
+  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil((hi - start) / width + 1e-9)));
+  std::vector<double> centers(n), time(n, 0.0), energy(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) centers[k] = start + (static_cast<double>(k) + 0.5) * width;
+  for (std::size_t i = 0; i < p_kw.size(); ++i) {
+    const auto k = std::min(n - 1, static_cast<std::size_t>(std::max(0.0, std::floor((p_kw[i] - start) / width))));
+    time[k] += dt[i];
+    energy[k] += std::abs(p_kw[i]) * dt[i];
+  }
+  json data = json::array({{{"type", "bar"}, {"name", "time, s"}, {"x", centers}, {"y", time}},
+                           {{"type", "bar"}, {"name", "energy |P| dt, kJ"}, {"x", centers}, {"y", energy}, {"yaxis", "y2"}}});
+  auto f = figure(id, title, data, "electric power, kW (> 0 drawn from the bus)", "time, s");
+  f.layout["barmode"] = "group";
+  f.layout["yaxis2"] = {{"title", {{"text", "energy, kJ"}}}, {"overlaying", "y"}, {"side", "right"}};
+  return f;
+}
+
+Figure machine_envelope(const std::string& id, const std::string& title, const components::Machine& m,
+                        const std::vector<double>& speed_rpm, const std::vector<double>& torque) {
+  const double wmax = m.params().max_speed_rad_s;
+  std::vector<double> w, tmax, tmin, cmax, cmin;
+  for (int k = -100; k <= 100; ++k) {
+    const double s = wmax * k / 100.0;
+    w.push_back(s * rpm_per_rad_s);
+    tmax.push_back(m.max_torque_nm(s));
+    tmin.push_back(m.min_torque_nm(s));
+    cmax.push_back(m.max_continuous_torque_nm(s));
+    cmin.push_back(m.min_continuous_torque_nm(s));
+  }
+  json data = json::array({line(w, tmax, "peak torque", {{"line", {{"color", "black"}}}}),
+                           line(w, tmin, "peak torque (generating)", {{"line", {{"color", "black"}}}}),
+                           line(w, cmax, "continuous", {{"line", {{"color", "gray"}, {"dash", "dash"}}}}),
+                           line(w, cmin, "continuous (generating)", {{"line", {{"color", "gray"}, {"dash", "dash"}}}}),
+                           points(speed_rpm, torque, "operating points")});
+  return figure(id, title, data, "speed, rpm", "torque, N m");
+}
+
+void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string& p) {
+  using S = sim::Sample;
+  const auto t = col(ts, &S::time_s);
+  auto add = [&](std::string id, std::string title, std::string ylabel, json data) {
+    auto f = figure(p + "-" + id, std::move(title), std::move(data), "time, s", ylabel);
+    f.layout["xaxis"]["matches"] = nullptr;
+    sec.figures.push_back(std::move(f));
+  };
+  add("speed", "Vehicle speed against the cycle", "speed, km/h",
+      {line(t, col(ts, &S::target_speed_kmh), "cycle", {{"line", {{"dash", "dot"}, {"color", "black"}}}}),
+       line(t, col(ts, &S::speed_kmh), "vehicle")});
+  add("soc", "Battery state of charge", "SOC, -", {line(t, col(ts, &S::soc), "SOC")});
+  add("mode", "Operating mode (0 el 1, 1 el 2, 2 hybrid 1, 3 hybrid 2, 4 lock-up) and transmission mode", "mode",
+      {line(t, col(ts, &S::operating_mode), "operating mode", {{"line", {{"shape", "hv"}}}}),
+       line(t, col(ts, &S::transmission_mode), "transmission mode", {{"line", {{"shape", "hv"}, {"dash", "dot"}}}}),
+       line(t, col(ts, &S::engine_state), "engine state (0 off, 1 crank, 2 run, 3 stop)", {{"line", {{"shape", "hv"}}}})});
+  add("engine-speed", "Engine speed and set point", "speed, rpm",
+      {line(t, col(ts, &S::engine_speed_rpm), "engine speed"),
+       line(t, col(ts, &S::engine_set_point_rpm), "set point", {{"line", {{"dash", "dash"}}}}),
+       line(t, col(ts, &S::engine_raw_set_point_rpm), "variogram set point (pedal)", {{"line", {{"dash", "dot"}}}})});
+  add("machine-torque", "Machine and engine torques", "torque, N m",
+      {line(t, col(ts, &S::generator_torque_nm), "generator"), line(t, col(ts, &S::traction_motor_torque_nm), "traction motor"),
+       line(t, col(ts, &S::engine_torque_nm), "engine")});
+  add("machine-power", "Machine electric powers (> 0 drawn from the bus)", "power, kW",
+      {line(t, col(ts, &S::generator_electric_power_w, 1e-3), "generator"),
+       line(t, col(ts, &S::traction_motor_electric_power_w, 1e-3), "traction motor")});
+  add("battery-power", "Battery power (> 0 discharge) and the SOCogram set point", "power, kW",
+      {line(t, col(ts, &S::battery_power_w, 1e-3), "battery"),
+       line(t, col(ts, &S::battery_power_set_w, 1e-3), "set point", {{"line", {{"dash", "dot"}}}})});
+}
+
+Figure engine_map(const std::string& id, const components::Engine& e, const sim::TimeSeries& ts) {
+  const auto& p = e.params();
+  constexpr int n = 60;
+  std::vector<double> speed_rpm, torque;
+  for (int i = 0; i <= n; ++i)
+    speed_rpm.push_back((p.idle_speed_rad_s + (p.max_speed_rad_s - p.idle_speed_rad_s) * i / n) * rpm_per_rad_s);
+  for (int j = 0; j <= n; ++j) torque.push_back(p.peak_torque_nm * (0.02 + 0.98 * j / n));
+  // BSFC, g/kWh, inside the full-load line only.
+  json z = json::array();
+  double bmin = 1e9;
+  for (double T : torque) {
+    json row = json::array();
+    for (double n_rpm : speed_rpm) {
+      const double w = n_rpm / rpm_per_rad_s;
+      if (T > e.max_torque_nm(w) * 1.001) {
+        row.push_back(nullptr);
+        continue;
+      }
+      const double b = e.fuel_rate_hot_g_s(w, T) * 3.6e6 / (w * T);
+      bmin = std::min(bmin, b);
+      row.push_back(b);
+    }
+    z.push_back(row);
+  }
+  std::vector<double> fl;
+  for (double n_rpm : speed_rpm) fl.push_back(e.max_torque_nm(n_rpm / rpm_per_rad_s));
+  std::vector<double> on_speed, on_torque;
+  for (const auto& s : ts.samples)
+    if (s.engine_state == 2.0 && s.engine_torque_nm > 0) on_speed.push_back(s.engine_speed_rpm), on_torque.push_back(s.engine_torque_nm);
+  json data = json::array(
+      {{{"type", "contour"}, {"name", "BSFC, g/kWh"}, {"x", speed_rpm}, {"y", torque}, {"z", z}, {"colorscale", "Viridis"},
+        {"reversescale", true}, {"contours", {{"start", std::floor(bmin / 5) * 5}, {"end", std::floor(bmin / 5) * 5 + 250}, {"size", 10},
+                                              {"showlabels", true}, {"coloring", "lines"}}},
+        {"colorbar", {{"title", {{"text", "g/kWh"}}}}}},
+       line(speed_rpm, fl, "full load", {{"line", {{"color", "black"}, {"width", 3}}}}),
+       points(on_speed, on_torque, "operating points (hot map, running)", {{"marker", {{"size", 4}, {"color", "red"}, {"opacity", 0.4}}}})});
+  return figure(id, "Engine operating points on the fuel map (BSFC contours, full-load line)", data, "engine speed, rpm",
+                "engine torque, N m");
+}
+
+Figure variogram(const std::string& id, const sim::HybridVehicle& v, double r, const sim::TimeSeries& ts) {
+  const auto& t = v.variogram.lines();
+  json data = json::array();
+  for (std::size_t i = 0; i < t.x().size(); ++i) {
+    std::vector<double> kmh, rpm;
+    for (std::size_t j = 0; j < t.y().size(); ++j) {
+      kmh.push_back(t.y()[j] * r * units::m_s_to_kmh);
+      rpm.push_back(t.value(i, j) * rpm_per_rad_s);
+    }
+    data.push_back(line(kmh, rpm, fmt::format("pedal {:.2f}", t.x()[i])));
+  }
+  std::vector<double> sp, en;
+  for (const auto& s : ts.samples)
+    if (s.engine_state == 2.0) sp.push_back(s.speed_kmh), en.push_back(s.engine_speed_rpm);
+  data.push_back(points(sp, en, "run (engine running)", {{"marker", {{"size", 3}, {"color", "red"}, {"opacity", 0.3}}}}));
+  return figure(id, "Variogram: engine speed set point per pedal against vehicle speed, with the run", data,
+                "vehicle speed, km/h (wheel speed x dynamic radius)", "engine speed, rpm");
+}
+
+void add_socogram(Section& sec, const std::string& p, const sim::HybridVehicle& v, const sim::TimeSeries& ts) {
+  const char* names[3] = {"hybrid mode 1", "hybrid mode 2", "lock-up"};
+  const auto& sg = v.calibration.socogram;
+  for (std::size_t m = 0; m < 3; ++m) {
+    const auto& t = sg.power_w[m];  // (pedal, soc)
+    json data = json::array();
+    for (std::size_t i = 0; i < t.x().size(); ++i) {
+      std::vector<double> soc, kw;
+      for (std::size_t j = 0; j < t.y().size(); ++j) soc.push_back(t.y()[j]), kw.push_back(t.value(i, j) * 1e-3);
+      data.push_back(line(soc, kw, fmt::format("pedal {:.2f}", t.x()[i])));
+    }
+    std::vector<double> rs, rk;
+    for (std::size_t j = 0; j < sg.regen_power_w.x().size(); ++j)
+      rs.push_back(sg.regen_power_w.x()[j]), rk.push_back(sg.regen_power_w.y()[j] * 1e-3);
+    data.push_back(line(rs, rk, "regenerative braking", {{"line", {{"dash", "dash"}, {"color", "gray"}}}}));
+    std::vector<double> s_run, p_run;
+    const double mode_value = 2.0 + static_cast<double>(m);  // operating modes 2, 3, 4
+    for (const auto& s : ts.samples)
+      if (s.operating_mode == mode_value) s_run.push_back(s.soc), p_run.push_back(s.battery_power_set_w * 1e-3);
+    data.push_back(points(s_run, p_run, "run's set point in this mode", {{"marker", {{"size", 4}, {"color", "red"}}}}));
+    sec.figures.push_back(figure(fmt::format("{}-socogram-{}", p, m + 1), fmt::format("SOCogram, {}: battery power set point", names[m]),
+                                 data, "SOC, -", "battery power set point, kW (> 0 discharge)"));
+  }
+}
+
+void add_duty(Section& sec, const std::string& p, const sim::HybridVehicle& v, const sim::TimeSeries& ts) {
+  using S = sim::Sample;
+  const auto dt = sample_dt(ts);
+  const auto gt = col(ts, &S::generator_torque_nm), mt = col(ts, &S::traction_motor_torque_nm);
+  const auto gp = col(ts, &S::generator_electric_power_w, 1e-3), mp = col(ts, &S::traction_motor_electric_power_w, 1e-3);
+  const auto bp = col(ts, &S::battery_power_w, 1e-3), bi = col(ts, &S::battery_current_a);
+  Table t{"Duty for dimensioning (peak and RMS over the run)",
+          {"", "peak |torque| N m", "RMS torque N m", "peak motoring kW", "peak generating kW", "RMS power kW", "rating kW (peak / continuous)"},
+          {}};
+  auto row = [&](const std::string& name, const std::vector<double>& tq, const std::vector<double>& pw, const std::string& rating) {
+    const auto dq = duty(tq, dt), dp = duty(pw, dt);
+    t.rows.push_back({name, tq.empty() ? "-" : num(dq.peak_abs, 1), tq.empty() ? "-" : num(dq.rms, 1), num(dp.peak_pos, 1),
+                      num(-dp.peak_neg, 1), num(dp.rms, 1), rating});
+  };
+  row("generator", gt, gp, fmt::format("{:.0f} / {:.0f}", v.generator.params().peak_power_w * 1e-3, v.generator.params().continuous_power_w * 1e-3));
+  row("traction motor", mt, mp,
+      fmt::format("{:.0f} / {:.0f}", v.traction_motor.params().peak_power_w * 1e-3, v.traction_motor.params().continuous_power_w * 1e-3));
+  row("battery (discharge > 0)", {}, bp,
+      fmt::format("{:.0f} discharge / {:.0f} charge", v.battery.params().max_discharge_power_w * 1e-3, v.battery.params().max_charge_power_w * 1e-3));
+  const auto di = duty(bi, dt);
+  t.rows.push_back({"battery current A", "-", "-", num(di.peak_pos, 1), num(-di.peak_neg, 1), num(di.rms, 1) + " (RMS A)", "-"});
+  sec.tables.push_back(std::move(t));
+  sec.figures.push_back(machine_envelope(p + "-generator-envelope", "Generator operating points over its torque-speed envelope", v.generator,
+                                         col(ts, &S::generator_speed_rpm), gt));
+  sec.figures.push_back(machine_envelope(p + "-traction-motor-envelope", "Traction-motor operating points over its torque-speed envelope",
+                                         v.traction_motor, col(ts, &S::traction_motor_speed_rpm), mt));
+  sec.figures.push_back(power_histogram(p + "-generator-histogram", "Generator: time and energy per electric power", gp, dt));
+  sec.figures.push_back(power_histogram(p + "-traction-motor-histogram", "Traction motor: time and energy per electric power", mp, dt));
+  sec.figures.push_back(power_histogram(p + "-battery-histogram", "Battery: time and energy per terminal power (> 0 discharge)", bp, dt));
+}
+
+void add_audit(Section& sec, const std::string& p, const sim::EnergyAudit& a) {
+  Table t{"Energy audit, kJ", {"flow", "kJ"}, {}};
+  const auto j = a.to_json();
+  for (const auto& [k, val] : j.items())
+    t.rows.push_back({k, k == "residual_relative" ? fmt::format("{:.2e}", val.get<double>()) : num(val.get<double>(), 1)});
+  sec.tables.push_back(std::move(t));
+
+  // Sankey: sources -> powertrain -> sinks (the audit balances up to its residual).
+  std::vector<std::string> labels;
+  std::vector<int> src, dst;
+  std::vector<double> val;
+  auto node = [&](const std::string& n) {
+    const auto it = std::find(labels.begin(), labels.end(), n);
+    if (it != labels.end()) return static_cast<int>(it - labels.begin());
+    labels.push_back(n);
+    return static_cast<int>(labels.size() - 1);
+  };
+  auto link = [&](const std::string& from, const std::string& to, double j_) {
+    if (j_ <= 0) return;
+    src.push_back(node(from));
+    dst.push_back(node(to));
+    val.push_back(j_ / 1000.0);
+  };
+  const std::string hub = "powertrain";
+  link("fuel", "engine losses", a.engine_loss_j());
+  link("fuel", hub, a.engine_work_j);
+  link("battery (stored energy drawn)", hub, -a.battery_stored_change_j);
+  link("kinetic energy given back", hub, -a.kinetic_change_j);
+  link("potential energy given back", hub, -a.potential_change_j);
+  link(hub, "battery (stored)", a.battery_stored_change_j);
+  link(hub, "kinetic energy gained", a.kinetic_change_j);
+  link(hub, "potential energy gained", a.potential_change_j);
+  link(hub, "generator losses", a.generator_loss_j);
+  link(hub, "traction-motor losses", a.traction_motor_loss_j);
+  link(hub, "battery resistive", a.battery_resistive_loss_j);
+  link(hub, "battery coulombic", a.battery_coulombic_loss_j);
+  link(hub, "auxiliaries", a.auxiliary_j);
+  link(hub, "transmission drag", a.transmission_drag_j);
+  link(hub, "friction brakes", a.friction_brake_j);
+  link(hub, "aerodynamic drag", a.aerodynamic_j);
+  link(hub, "rolling resistance", a.rolling_j);
+  link(hub, "clutch engagement", a.engagement_loss_j);
+  json sankey = {{"type", "sankey"},
+                 {"valueformat", ".0f"},
+                 {"valuesuffix", " kJ"},
+                 {"node", {{"label", labels}, {"pad", 15}}},
+                 {"link", {{"source", src}, {"target", dst}, {"value", val}}}};
+  Figure f{p + "-energy-flow", "Energy flow, kJ (fuel and battery to where it went)", json::array({sankey}), json::object()};
+  sec.figures.push_back(std::move(f));
+}
+
+}  // namespace
+
+Table run_key_figures(const sim::RunSummary& s) {
+  Table t{"Key figures", {"figure", "value"}, {}};
+  auto add = [&](std::string k, std::string v) { t.rows.push_back({std::move(k), std::move(v)}); };
+  add("vehicle / cycle", s.vehicle + " / " + s.cycle);
+  add("distance, km", num(s.distance_m / 1000.0, 2));
+  add("fuel, l/100 km (uncorrected)", num(s.fuel_l_per_100km, 3));
+  add("CO2, g/km (uncorrected)", num(s.co2_g_per_km, 1));
+  add("SOC start -> end", num(s.soc_start, 3) + " -> " + num(s.soc_end, 3));
+  add("battery energy change, kJ", num(s.battery_energy_change_kj, 0));
+  add("trace error max / rms, km/h", num(s.trace_error_max_kmh, 2) + " / " + num(s.trace_error_rms_kmh, 2));
+  add("time outside +-2 km/h, s", num(s.missed_s, 1));
+  add("engine starts", std::to_string(s.engine_starts));
+  add("mode shifts", std::to_string(s.mode_shifts));
+  for (int m = 0; m < control::operating_mode_count; ++m)
+    add(fmt::format("time in {}, s", control::name(static_cast<control::OperatingMode>(m))), num(s.mode_time_s[static_cast<std::size_t>(m)], 0));
+  add("energy balance residual", fmt::format("{:.2e}", s.audit.residual_relative()));
+  return t;
+}
+
+void add_run(Report& r, const sim::RunSummary& s, const sim::TimeSeries& ts, const VehicleView& v, const std::string& p) {
+  Section sec{fmt::format("{} on {}", s.vehicle, s.cycle), "", {run_key_figures(s)}, {}};
+  add_time_series(sec, ts, p);
+  if (v.engine) sec.figures.push_back(engine_map(p + "-engine-map", *v.engine, ts));
+  if (v.hybrid) {
+    sec.figures.push_back(variogram(p + "-variogram", *v.hybrid, v.wheel_radius_m, ts));
+    add_socogram(sec, p, *v.hybrid, ts);
+    add_duty(sec, p, *v.hybrid, ts);
+  }
+  add_audit(sec, p, s.audit);
+  r.sections.push_back(std::move(sec));
+}
+
+Table fuel_table(const std::vector<scenarios::CycleFuelResult>& entries, const std::vector<scenarios::CombinedFuelResult>& combined) {
+  Table t{"Fuel test matrix (l/100 km, corrected to zero battery balance)",
+          {"name", "cycle", "T0 C", "regression", "R^2", "R101", "multicycle settled", "multicycle first", "balanced", "CO2 g/km"},
+          {}};
+  for (const auto& e : entries) {
+    std::vector<std::string> row{e.name, e.cycle, num(e.engine_temp_c, 0)};
+    if (e.regression) {
+      row.insert(row.end(), {num(e.regression->corrected_l_per_100km, 3), num(e.regression->vs_delta_soc.r2, 3),
+                             e.regression->r101.valid ? "valid" : "NOT"});
+    } else row.insert(row.end(), {"-", "-", "-"});
+    row.push_back(e.multicycle ? num(e.multicycle->settled_l_per_100km, 3) : "-");
+    row.push_back(e.multicycle ? num(e.multicycle->first_l_per_100km, 3) : "-");
+    row.push_back(e.balanced && e.balanced->found ? num(e.balanced->point.fuel_l_per_100km, 3) : "-");
+    row.push_back(e.regression ? num(e.regression->corrected_co2_g_per_km, 1) : "-");
+    t.rows.push_back(std::move(row));
+  }
+  for (const auto& c : combined) {
+    const std::string co2 =
+        c.regression_l_per_100km ? num(scenarios::co2_g_per_km(*c.regression_l_per_100km, c.co2_kg_per_l), 1) : std::string("-");
+    t.rows.push_back({c.name, "derived", "-", opt(c.regression_l_per_100km, 3), "-", c.r101_valid ? "valid" : "NOT",
+                      opt(c.multicycle_settled_l_per_100km, 3), opt(c.multicycle_first_l_per_100km, 3), opt(c.balanced_l_per_100km, 3),
+                      co2});
+  }
+  return t;
+}
+
+void add_fuel(Report& r, const std::vector<scenarios::CycleFuelResult>& entries,
+              const std::vector<scenarios::CombinedFuelResult>& combined) {
+  Section sec{"Fuel consumption", "Regression: l/100 km against delta SOC (end - start, > 0 charging) over the start SOCs, read at 0.",
+              {fuel_table(entries, combined)}, {}};
+  for (const auto& e : entries) {
+    if (!e.regression) continue;
+    const auto& g = *e.regression;
+    std::vector<double> x, y;
+    for (const auto& p : g.points) x.push_back(p.delta_soc), y.push_back(p.fuel_l_per_100km);
+    const double lo = std::min(0.0, *std::min_element(x.begin(), x.end())), hi = std::max(0.0, *std::max_element(x.begin(), x.end()));
+    json data = json::array({{{"type", "scatter"}, {"mode", "markers"}, {"name", "runs"}, {"x", x}, {"y", y}, {"marker", {{"size", 8}}}},
+                             line({lo, hi}, {g.vs_delta_soc.at(lo), g.vs_delta_soc.at(hi)},
+                                  fmt::format("fit, R^2 {:.3f}", g.vs_delta_soc.r2)),
+                             {{"type", "scatter"}, {"mode", "markers"}, {"name", fmt::format("corrected {:.3f}", g.corrected_l_per_100km)},
+                              {"x", json::array({0.0})}, {"y", json::array({g.corrected_l_per_100km})},
+                              {"marker", {{"size", 12}, {"symbol", "star"}}}}});
+    sec.figures.push_back(figure("fuel-regression-" + e.name, fmt::format("{}: fuel against delta SOC (R101 {})", e.name,
+                                                                           g.r101.valid ? "valid" : "NOT valid"),
+                                 data, "delta SOC (end - start), -", "fuel, l/100 km"));
+  }
+  r.sections.push_back(std::move(sec));
+}
+
+Table performance_table(const std::vector<scenarios::SummaryRow>& rows) {
+  Table t{"Performance summary", {"mass", "kg", "SOC start", "0-100 km/h s", "80-120 km/h s", "top speed km/h", "grade at 90 km/h %", "take-off grade %"}, {}};
+  for (const auto& r : rows)
+    t.rows.push_back({r.mass_selector, num(r.mass_kg, 0), num(r.soc_start, 2), opt(r.accel_0_100_s, 1), opt(r.accel_80_120_s, 1),
+                      opt(r.top_speed_kmh, 1), opt(r.grade_at_90_percent, 1), opt(r.takeoff_grade_percent, 1)});
+  return t;
+}
+
+void add_performance(Report& r, const std::vector<scenarios::SummaryRow>& rows, const scenarios::TractionResult* traction) {
+  Section sec{"Performance", "", {}, {}};
+  if (!rows.empty()) sec.tables.push_back(performance_table(rows));
+  if (traction) {
+    auto road = [&](json& data) {
+      for (const auto& rl : traction->road_load) {
+        std::vector<double> x, y;
+        for (const auto& [s, f] : rl.points) x.push_back(s), y.push_back(f);
+        data.push_back(line(x, y, fmt::format("road load {:.0f} %", rl.grade_percent), {{"line", {{"dash", "dot"}, {"color", "gray"}}}}));
+      }
+    };
+    auto curves = [&](const std::vector<scenarios::TractionCurve>& cs, bool by_soc) {
+      json data = json::array();
+      for (const auto& c : cs) {
+        std::vector<double> x, y;
+        for (const auto& p : c.points) x.push_back(p.speed_kmh), y.push_back(p.traction_force_n);
+        data.push_back(line(x, y, by_soc ? fmt::format("SOC {:.2f}", c.soc_start) : fmt::format("pedal {:.2f}", c.pedal)));
+      }
+      road(data);
+      return data;
+    };
+    sec.figures.push_back(figure("traction-pedal", fmt::format("Traction force per pedal, {:.0f} kg, SOC {:.2f}, with road load", traction->mass_kg, traction->soc_start),
+                                 curves(traction->pedal_curves, false), "speed, km/h", "traction force, N"));
+    if (!traction->soc_curves.empty())
+      sec.figures.push_back(figure("traction-soc", "Traction force at full pedal per start SOC, with road load", curves(traction->soc_curves, true),
+                                   "speed, km/h", "traction force, N"));
+  }
+  r.sections.push_back(std::move(sec));
+}
+
+std::string table_csv(const Table& t) {
+  auto cell = [](const std::string& s) {
+    return s.find_first_of(",\"\n") == std::string::npos ? s : "\"" + s + "\"";  // names with commas stay one cell
+  };
+  std::string out;
+  for (std::size_t j = 0; j < t.header.size(); ++j) out += (j ? "," : "") + cell(t.header[j]);
+  out += "\n";
+  for (const auto& r : t.rows) {
+    for (std::size_t j = 0; j < r.size(); ++j) out += (j ? "," : "") + cell(r[j]);
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace hevsim::report

@@ -94,12 +94,79 @@ TomlReader TomlReader::parse(std::string_view text, const std::filesystem::path&
   return TomlReader(std::move(impl));
 }
 
+namespace {
+thread_local const std::vector<TomlOverride>* active_overrides = nullptr;
+
+std::filesystem::path canonical_or_same(const std::filesystem::path& p) {
+  std::error_code ec;
+  auto c = std::filesystem::weakly_canonical(p, ec);
+  return ec ? p : c;
+}
+
+// The node at a dotted path (each part a plain key), or null.
+toml::node* node_at(toml::table& root, const std::string& key) {
+  toml::node* n = &root;
+  std::size_t from = 0;
+  while (true) {
+    auto* t = n->as_table();
+    if (!t) return nullptr;
+    const auto dot = key.find('.', from);
+    n = t->get(key.substr(from, dot == std::string::npos ? std::string::npos : dot - from));
+    if (!n || dot == std::string::npos) return n;
+    from = dot + 1;
+  }
+}
+
+void apply_override(toml::table& root, const TomlOverride& o) {
+  toml::node* n = node_at(root, o.key);
+  if (!n || !(n->is_integer() || n->is_floating_point()))
+    io::fail(o.file, 0, o.key, "override of a key that is not a number in this file");
+  if (auto* i = n->as_integer(); i && std::floor(o.value) == o.value && std::abs(o.value) < 9e15) {
+    *i = static_cast<int64_t>(o.value);
+  } else if (auto* f = n->as_floating_point()) {
+    *f = o.value;
+  } else {
+    // An integer key given a fraction: it becomes a float, and the loader reports the type.
+    const auto dot = o.key.rfind('.');
+    toml::table* parent = dot == std::string::npos ? &root : node_at(root, o.key.substr(0, dot))->as_table();
+    parent->insert_or_assign(o.key.substr(dot == std::string::npos ? 0 : dot + 1), o.value);
+  }
+}
+}  // namespace
+
+std::string override_problem(const std::filesystem::path& file, const std::string& key) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "cannot open " + file.string();
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  try {
+    auto root = toml::parse(ss.str(), file.string());
+    const toml::node* n = node_at(root, key);
+    if (!n) return "no key \"" + key + "\" in " + file.string();
+    if (!(n->is_integer() || n->is_floating_point())) return "\"" + key + "\" in " + file.string() + " is not a number";
+  } catch (const toml::parse_error& e) {
+    return file.string() + ": TOML syntax error: " + std::string(e.description());
+  }
+  return {};
+}
+
+ScopedTomlOverrides::ScopedTomlOverrides(const std::vector<TomlOverride>& overrides) : previous_(active_overrides) {
+  active_overrides = &overrides;
+}
+ScopedTomlOverrides::~ScopedTomlOverrides() { active_overrides = previous_; }
+
 TomlReader TomlReader::open(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) io::fail(file, 0, "", "cannot open the file (expected an existing, readable TOML file)");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse(ss.str(), file);
+  TomlReader r = parse(ss.str(), file);
+  if (active_overrides && !active_overrides->empty()) {
+    const auto me = canonical_or_same(file);
+    for (const auto& o : *active_overrides)
+      if (canonical_or_same(o.file) == me) apply_override(*r.impl_->root, o);
+  }
+  return r;
 }
 
 const std::filesystem::path& TomlReader::file() const { return impl_->file; }

@@ -77,4 +77,28 @@ class TomlReader {
   std::shared_ptr<Impl> impl_;
 };
 
+// Override layer for parameter sweeps: numbers that replace existing keys of named data
+// files. While a ScopedTomlOverrides lives, TomlReader::open() on this thread applies the
+// overrides of the file it opens (thread-local, so each worker loads its own variant; the
+// loaders stay strict: their range checks see the overridden value).
+struct TomlOverride {
+  std::filesystem::path file;  // the data file (compared after weakly_canonical)
+  std::string key;             // dotted path inside it, e.g. "electric_propulsion.soc_min"
+  double value = 0;            // written as an integer if the key holds one and it is integral
+};
+
+// Empty if `key` names an existing number (integer or float) in `file`, else why not.
+std::string override_problem(const std::filesystem::path& file, const std::string& key);
+
+class ScopedTomlOverrides {
+ public:
+  explicit ScopedTomlOverrides(const std::vector<TomlOverride>& overrides);
+  ~ScopedTomlOverrides();
+  ScopedTomlOverrides(const ScopedTomlOverrides&) = delete;
+  ScopedTomlOverrides& operator=(const ScopedTomlOverrides&) = delete;
+
+ private:
+  const std::vector<TomlOverride>* previous_;
+};
+
 }  // namespace hevsim::io

@@ -3,7 +3,9 @@
 # timings of `hevsim cycle`, with the machine they ran on. Writes bench/results.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh build
+# HEVSIM_BUILD_DIR: an already configured build folder to use instead of setting up build/.
+b=${HEVSIM_BUILD_DIR:-build}
+if [ -z "${HEVSIM_BUILD_DIR:-}" ]; then scripts/setup.sh build; else ninja -C "$b" hevsim bench/hevsim_bench >/dev/null; fi
 out=bench/results.md
 {
   echo "# Benchmark results"
@@ -14,19 +16,34 @@ out=bench/results.md
   echo '## Google Benchmark (one core)'
   echo
   echo '```'
-  taskset -c 0 build/bench/hevsim_bench --benchmark_min_time=1 2>&1 | grep -vE '^\*\*\*|^$'
+  taskset -c 0 $b/bench/hevsim_bench --benchmark_min_time=1 2>&1 | grep -vE '^\*\*\*|^$'
   echo '```'
   echo
   echo '## Whole command: `hevsim cycle reference-hev nedc --json` (10 runs, one core)'
   echo
-  best=1e9; total=0
+  best=1000000000; total=0
   for i in $(seq 10); do
-    s=$(date +%s.%N); taskset -c 0 build/hevsim cycle reference-hev nedc --json >/dev/null; e=$(date +%s.%N)
+    s=$(date +%s.%N); taskset -c 0 $b/hevsim cycle reference-hev nedc --json >/dev/null; e=$(date +%s.%N)
     t=$(echo "$e - $s" | bc -l); total=$(echo "$total + $t" | bc -l)
     best=$(echo "if ($t < $best) $t else $best" | bc -l)
   done
   printf 'best %.1f ms, mean %.1f ms (includes loading the vehicle and printing)\n' \
     "$(echo "$best * 1000" | bc -l)" "$(echo "$total * 100" | bc -l)"
   echo
-  echo "Peak memory of one run: $( { /usr/bin/time -v build/hevsim cycle reference-hev nedc --json >/dev/null; } 2>&1 | awk -F: '/Maximum resident/ {print $2}' | sed 's/^ //') kB"
+  echo "Peak memory of one run: $( { /usr/bin/time -v $b/hevsim cycle reference-hev nedc --json >/dev/null; } 2>&1 | awk -F: '/Maximum resident/ {print $2}' | sed 's/^ //') kB"
+  echo
+  echo '## Sweep throughput: `hevsim sweep data/sweeps/example.toml` (8 NEDC/EC-city runs), 1 vs 2 threads'
+  echo
+  t1=1000000000; t2=1000000000
+  for i in 1 2 3; do
+    s=$(date +%s.%N); "$b/hevsim" sweep data/sweeps/example.toml --threads 1 >/tmp/hevsim_sweep1.csv; e=$(date +%s.%N)
+    t1=$(echo "t=$e - $s; if (t < $t1) t else $t1" | bc -l)
+    s=$(date +%s.%N); "$b/hevsim" sweep data/sweeps/example.toml --threads 2 >/tmp/hevsim_sweep2.csv; e=$(date +%s.%N)
+    t2=$(echo "t=$e - $s; if (t < $t2) t else $t2" | bc -l)
+  done
+  cmp -s /tmp/hevsim_sweep1.csv /tmp/hevsim_sweep2.csv && same=identical || same=DIFFERENT
+  printf 'best of 3: 1 thread %.0f ms, 2 threads %.0f ms, speed-up %.2fx; tables %s\n' \
+    "$(echo "$t1 * 1000" | bc -l)" "$(echo "$t2 * 1000" | bc -l)" "$(echo "$t1 / $t2" | bc -l)" "$same"
+  echo
+  echo "Peak memory: $( { /usr/bin/time -v "$b/hevsim" sweep data/sweeps/example.toml >/dev/null; } 2>&1 | awk -F: '/Maximum resident/ {print $2}' | sed 's/^ //') kB"
 } | tee "$out"

@@ -11,6 +11,7 @@
 #include "io/csv.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "report/figures.h"
 #include "scenarios/fuel.h"
 #include "vehicle/vehicle.h"
 
@@ -20,7 +21,7 @@ namespace {
 namespace sc = scenarios;
 
 struct FuelArgs {
-  std::string vehicle, cycle, matrix_file, out_dir;
+  std::string vehicle, cycle, matrix_file, out_dir, report_file;
   std::vector<std::string> methods;
   std::vector<double> soc;
   double engine_temp_c = 20.0, dt_s = sim::default_step_s, mass_kg = 0.0;
@@ -221,6 +222,7 @@ const CommandRegistration reg(35, [](CLI::App& app) {
   cmd->add_flag("--matrix", a->matrix, "Run every entry of the fuel test matrix and print one table");
   cmd->add_option("--matrix-file", a->matrix_file, "The fuel test matrix (default: data/tests/fuel_matrix.toml)");
   cmd->add_option("--out", a->out_dir, "Write fuel.json (and for --matrix fuel_matrix.csv) to this folder");
+  cmd->add_option("--report", a->report_file, "Write a self-contained HTML report (table, regression plots) to this file");
   cmd->add_flag("--json", a->json, "Print the result as JSON");
   cmd->callback([a] {
     if (a->matrix == !a->cycle.empty()) throw io::DataError("fuel: give either a CYCLE or --matrix");
@@ -232,8 +234,11 @@ const CommandRegistration reg(35, [](CLI::App& app) {
     runner.dt_s = a->dt_s;
     const double co2 = runner.co2_kg_per_l();
 
+    if (!a->report_file.empty()) report::load_plotly_js();  // fail before the runs, not after them
     nlohmann::json out;
     std::vector<TableRow> rows;
+    std::vector<sc::CycleFuelResult> report_entries;  // what the report shows
+    std::vector<sc::CombinedFuelResult> report_combined;
     if (a->matrix) {
       std::vector<sc::CycleFuelResult> results;
       for (const auto& e : matrix.entries) results.push_back(run_entry(runner, *a, e));
@@ -249,6 +254,7 @@ const CommandRegistration reg(35, [](CLI::App& app) {
             if (r.name == p) parts.push_back(r);
         const auto comb = sc::combine(c, std::move(parts), co2);
         combos.push_back(comb.to_json());
+        report_combined.push_back(comb);
         TableRow t{comb.name, "derived", {}, comb.regression_l_per_100km, {}, comb.multicycle_settled_l_per_100km,
                    comb.multicycle_first_l_per_100km, comb.balanced_l_per_100km, {}, {}, {}, {}};
         if (comb.regression_l_per_100km) t.co2 = sc::co2_g_per_km(*comb.regression_l_per_100km, co2);
@@ -257,6 +263,7 @@ const CommandRegistration reg(35, [](CLI::App& app) {
       }
       out["vehicle"] = spec.name;
       out["matrix_file"] = matrix.file.string();
+      report_entries = results;
       out["dt_s"] = a->dt_s;
       out["entries"] = entries;
       out["combined"] = combos;
@@ -265,6 +272,8 @@ const CommandRegistration reg(35, [](CLI::App& app) {
       for (const auto& p : c->parts) parts.push_back(run_entry(runner, *a, *matrix.find_entry(p)));
       const auto comb = sc::combine(*c, std::move(parts), co2);
       out = comb.to_json();
+      report_entries = comb.parts;
+      report_combined.push_back(comb);
       out["vehicle"] = spec.name;
       out["dt_s"] = a->dt_s;
       if (!a->json) {
@@ -286,6 +295,7 @@ const CommandRegistration reg(35, [](CLI::App& app) {
         r = sc::run_fuel(runner, trace, trace.name, temp_for(*a, 20.0), settings_for(*a, s));
       }
       out = r.to_json();
+      report_entries.push_back(r);
       out["vehicle"] = spec.name;
       out["dt_s"] = a->dt_s;
       if (!a->json) print_result(r);
@@ -306,6 +316,11 @@ const CommandRegistration reg(35, [](CLI::App& app) {
         for (const auto& t : rows) csv += row_csv(t);
         io::write_file_atomic(dir / "fuel_matrix.csv", csv);
       }
+    }
+    if (!a->report_file.empty()) {
+      report::Report rep{fmt::format("hevsim fuel: {}", spec.name), fmt::format("dt {:.3f} s", a->dt_s), {}, {}};
+      report::add_fuel(rep, report_entries, report_combined);
+      report::write_report(a->report_file, rep);
     }
     if (a->json) print_json(out);
   });

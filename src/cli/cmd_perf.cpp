@@ -11,6 +11,7 @@
 #include "io/csv.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "report/figures.h"
 #include "scenarios/performance.h"
 #include "vehicle/vehicle.h"
 
@@ -21,7 +22,7 @@ using scenarios::PerformanceConditions;
 using scenarios::PerformanceDefinition;
 
 struct PerfArgs {
-  std::string vehicle, tests, out_dir;
+  std::string vehicle, tests, out_dir, report_file;
   double mass_kg = 0.0, soc_start = 0.0, engine_temp_c = 0.0, dt_s = 0.0;
   CLI::Option *soc_opt = nullptr, *temp_opt = nullptr, *dt_opt = nullptr, *from_opt = nullptr, *to_opt = nullptr,
               *speed_opt = nullptr;
@@ -63,6 +64,8 @@ void run(const PerfArgs& a, CLI::App& perf) {
     c.dt_s = a.dt_s;
     c.record_interval_s = std::max(c.record_interval_s, c.dt_s);
   }
+  if (!a.report_file.empty() && !perf.got_subcommand("traction") && !perf.got_subcommand("summary"))
+    throw io::DataError("perf: --report is offered for traction and summary only");
   const std::string head = fmt::format("{}, {:.0f} kg, SOC start {:.2f}, engine {:.0f} C, dt {:.3f} s", spec.name,
                                        c.mass_kg, c.soc_start, c.engine_temp_c, c.dt_s);
 
@@ -135,8 +138,14 @@ void run(const PerfArgs& a, CLI::App& perf) {
     else
       std::cout << "  no take-off even on the lowest grade searched\n";
   } else if (perf.got_subcommand("traction")) {
+    if (!a.report_file.empty()) report::load_plotly_js();
     const auto r = scenarios::run_traction(spec, def, c);
     const auto j = r.to_json();
+    if (!a.report_file.empty()) {
+      report::Report rep{fmt::format("hevsim perf traction: {}", spec.name), "", {}, {}};
+      report::add_performance(rep, {}, &r);
+      report::write_report(a.report_file, rep);
+    }
     if (!a.out_dir.empty()) {
       const std::filesystem::path dir = a.out_dir;
       io::write_file_atomic(dir / "traction.json", j.dump(2) + "\n");
@@ -167,7 +176,13 @@ void run(const PerfArgs& a, CLI::App& perf) {
     }
     std::cout << "\n  (--json or --out DIR for the curves as data)\n";
   } else if (perf.got_subcommand("summary")) {
+    if (!a.report_file.empty()) report::load_plotly_js();
     const auto rows = scenarios::run_summary(spec, def, c);
+    if (!a.report_file.empty()) {
+      report::Report rep{fmt::format("hevsim perf summary: {}", spec.name), "", {}, {}};
+      report::add_performance(rep, rows, nullptr);
+      report::write_report(a.report_file, rep);
+    }
     nlohmann::json j = nlohmann::json::array();
     for (const auto& r : rows) j.push_back(r.to_json());
     write_out(a, j, nullptr, "summary");
@@ -198,6 +213,7 @@ const CommandRegistration reg(40, [](CLI::App& app) {
   a->dt_opt = perf->add_option("--dt-s", a->dt_s, "Fixed step, s (default: the test file's)")->check(CLI::Range(1e-4, 0.1));
   perf->add_option("--tests", a->tests, "Performance test definitions (default: data/tests/performance.toml)")
       ->check(CLI::ExistingFile);
+  perf->add_option("--report", a->report_file, "traction and summary: write a self-contained HTML report to this file");
   perf->add_option("--out", a->out_dir, "Write the result (JSON) and its time series (CSV) to this folder");
   perf->add_flag("--json", a->json, "Print the result as JSON");
   perf->require_subcommand(1, 1);

@@ -16,9 +16,10 @@ Progress::Progress(std::string what, int total)
 Progress::~Progress() { done(); }
 
 void Progress::step(const std::string& label) {
-  done_ = std::min(total_, done_ + 1);
+  // The bar counts the units finished; the label names the one now under way.
   label_ = label;
   draw();
+  done_ = std::min(total_, done_ + 1);
 }
 
 void Progress::draw() const {

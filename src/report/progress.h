@@ -12,7 +12,7 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
-  void step(const std::string& label);  // one unit done, the next one's label shown
+  void step(const std::string& label);  // a unit starts: the previous ones are done
   void done();
   bool on_terminal() const { return tty_; }
 

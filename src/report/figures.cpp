@@ -177,8 +177,10 @@ Figure engine_map(const std::string& id, const components::Engine& e, const sim:
         {"colorbar", {{"title", {{"text", "g/kWh"}}}}}},
        line(speed_rpm, fl, "full load", {{"line", {{"color", "black"}, {"width", 3}}}}),
        points(on_speed, on_torque, "operating points (hot map, running)", {{"marker", {{"size", 4}, {"color", "red"}, {"opacity", 0.4}}}})});
-  return figure(id, "Engine operating points on the fuel map (BSFC contours, full-load line)", data, "engine speed, rpm",
-                "engine torque, N m");
+  auto f = figure(id, "Engine operating points on the fuel map (BSFC contours, full-load line)", data, "engine speed, rpm",
+                  "engine torque, N m");
+  f.layout["legend"] = {{"orientation", "h"}, {"y", -0.2}};  // clear of the colour bar
+  return f;
 }
 
 Figure variogram(const std::string& id, const sim::HybridVehicle& v, double r, const sim::TimeSeries& ts) {

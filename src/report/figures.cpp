@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "numerics/units.h"
+#include "transmission/figures.h"
 
 namespace hevsim::report {
 namespace {
@@ -202,6 +203,30 @@ Figure variogram(const std::string& id, const sim::HybridVehicle& v, double r, c
                 "vehicle speed, km/h (wheel speed x dynamic radius)", "engine speed, rpm");
 }
 
+// The thesis' fig. 3.3: overall ratio Itot = w_wheels / w_engine against the variator ratio
+// Ivar = w_TM / w_PG for each mode, from the transmission solver, with the run's points.
+Figure speed_ratio(const std::string& id, const sim::HybridVehicle& v, double r, const sim::TimeSeries& ts) {
+  json data = json::array();
+  for (const auto& series : transmission::speed_ratio_diagram(v.transmission)) {
+    std::vector<double> ivar, itot;
+    for (const auto& pt : series.points) ivar.push_back(pt.ivar), itot.push_back(pt.itot);
+    data.push_back(line(ivar, itot, series.mode));
+  }
+  std::vector<double> ivar, itot;
+  for (const auto& s : ts.samples) {
+    if (s.engine_state != 2.0 || std::abs(s.generator_speed_rpm) < 1.0 || s.engine_speed_rpm < 1.0) continue;
+    const double w_wheels = s.speed_kmh * units::kmh_to_m_s / r;
+    ivar.push_back(s.traction_motor_speed_rpm / s.generator_speed_rpm);
+    itot.push_back(w_wheels / (s.engine_speed_rpm / rpm_per_rad_s));
+  }
+  data.push_back(points(ivar, itot, "run (engine running)", {{"marker", {{"size", 3}, {"color", "red"}, {"opacity", 0.3}}}}));
+  auto f = figure(id, "Speed ratios: Itot (wheels / engine) against the variator ratio (TM / PG), per mode (thesis fig. 3.3)",
+                  data, "variator ratio w_TM / w_PG", "overall ratio Itot = w_wheels / w_engine");
+  f.layout["xaxis"]["range"] = {-20, 20};
+  f.layout["yaxis"]["range"] = {0, 1};
+  return f;
+}
+
 void add_socogram(Section& sec, const std::string& p, const sim::HybridVehicle& v, const sim::TimeSeries& ts) {
   const char* names[3] = {"hybrid mode 1", "hybrid mode 2", "lock-up"};
   const auto& sg = v.calibration.socogram;
@@ -336,6 +361,7 @@ void add_run(Report& r, const sim::RunSummary& s, const sim::TimeSeries& ts, con
   if (v.engine) sec.figures.push_back(engine_map(p + "-engine-map", *v.engine, ts));
   if (v.hybrid) {
     sec.figures.push_back(variogram(p + "-variogram", *v.hybrid, v.wheel_radius_m, ts));
+    sec.figures.push_back(speed_ratio(p + "-speed-ratio", *v.hybrid, v.wheel_radius_m, ts));
     add_socogram(sec, p, *v.hybrid, ts);
     add_duty(sec, p, *v.hybrid, ts);
   }

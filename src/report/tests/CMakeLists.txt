@@ -7,7 +7,7 @@ if(HEVSIM_BUILD_TESTS)
   set(HEVSIM_NODE_MODULES "${PROJECT_SOURCE_DIR}/build/npm/node_modules" CACHE PATH "npm packages for the browser test (playwright-core)")
   set(browser_dir ${CMAKE_CURRENT_BINARY_DIR}/browser)
   set(cycle_plots run-speed run-soc run-mode run-engine-speed run-machine-torque run-machine-power run-battery-power
-      run-engine-map run-variogram run-socogram-1 run-socogram-2 run-socogram-3 run-generator-envelope
+      run-engine-map run-variogram run-speed-ratio run-socogram-1 run-socogram-2 run-socogram-3 run-generator-envelope
       run-traction-motor-envelope run-generator-histogram run-traction-motor-histogram run-battery-histogram run-energy-flow)
   string(REPLACE ";" "," cycle_plots "${cycle_plots}")
   add_test(NAME report_browser_generate

@@ -4,7 +4,9 @@ target_compile_options(hevsim_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
   -Wdouble-promotion -Wimplicit-fallthrough
-  -Wno-restrict)  # GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105329)
+  -Wno-restrict  # GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105329)
+  # Nothing reads errno: let sqrt and friends inline (no value changes, unlike -ffast-math).
+  -fno-math-errno)
 if(HEVSIM_SANITIZE)
   target_compile_options(hevsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(hevsim_warnings INTERFACE -fsanitize=address,undefined)

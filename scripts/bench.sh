@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # HEVSIM_BUILD_DIR: an already configured build folder to use instead of setting up build/.
 b=${HEVSIM_BUILD_DIR:-build}
-if [ -z "${HEVSIM_BUILD_DIR:-}" ]; then scripts/setup.sh build; else ninja -C "$b" hevsim bench/hevsim_bench >/dev/null; fi
+if [ -z "${HEVSIM_BUILD_DIR:-}" ]; then scripts/setup.sh build; fi
+cmake --build "$b" --target hevsim hevsim_bench -j"$(nproc)" >/dev/null
 out=bench/results.md
 {
   echo "# Benchmark results"
@@ -32,18 +33,22 @@ out=bench/results.md
   echo
   echo "Peak memory of one run: $( { /usr/bin/time -v $b/hevsim cycle reference-hev nedc --json >/dev/null; } 2>&1 | awk -F: '/Maximum resident/ {print $2}' | sed 's/^ //') kB"
   echo
-  echo '## Sweep throughput: `hevsim sweep data/sweeps/example.toml` (8 NEDC/EC-city runs), 1 vs 2 threads'
+  echo '## Sweep throughput: `hevsim sweep data/sweeps/scaling.toml` (32 NEDC/FTP-75 runs), 1 vs 2 threads'
   echo
   t1=1000000000; t2=1000000000
   for i in 1 2 3; do
-    s=$(date +%s.%N); "$b/hevsim" sweep data/sweeps/example.toml --threads 1 >/tmp/hevsim_sweep1.csv; e=$(date +%s.%N)
+    s=$(date +%s.%N); "$b/hevsim" sweep data/sweeps/scaling.toml --threads 1 >/tmp/hevsim_sweep1.csv; e=$(date +%s.%N)
     t1=$(echo "t=$e - $s; if (t < $t1) t else $t1" | bc -l)
-    s=$(date +%s.%N); "$b/hevsim" sweep data/sweeps/example.toml --threads 2 >/tmp/hevsim_sweep2.csv; e=$(date +%s.%N)
+    s=$(date +%s.%N); "$b/hevsim" sweep data/sweeps/scaling.toml --threads 2 >/tmp/hevsim_sweep2.csv; e=$(date +%s.%N)
     t2=$(echo "t=$e - $s; if (t < $t2) t else $t2" | bc -l)
   done
   cmp -s /tmp/hevsim_sweep1.csv /tmp/hevsim_sweep2.csv && same=identical || same=DIFFERENT
-  printf 'best of 3: 1 thread %.0f ms, 2 threads %.0f ms, speed-up %.2fx; tables %s\n' \
+  printf 'best of 3: 1 thread %.0f ms, 2 threads %.0f ms, speed-up %.2fx (target >= 1.8x); tables %s\n' \
     "$(echo "$t1 * 1000" | bc -l)" "$(echo "$t2 * 1000" | bc -l)" "$(echo "$t1 / $t2" | bc -l)" "$same"
   echo
-  echo "Peak memory: $( { /usr/bin/time -v "$b/hevsim" sweep data/sweeps/example.toml >/dev/null; } 2>&1 | awk -F: '/Maximum resident/ {print $2}' | sed 's/^ //') kB"
+  echo "Load average while measuring: $(cut -d' ' -f1-3 /proc/loadavg) (the 2-thread figure needs both cores free)"
+  echo
+  rss() { { /usr/bin/time -v "$b/hevsim" sweep "$1" --threads 2 >/dev/null; } 2>&1 | awk -F: '/Maximum resident/ {print $2}' | sed 's/^ //'; }
+  echo "Peak memory (2 threads): 8 runs (data/sweeps/example.toml) $(rss data/sweeps/example.toml) kB," \
+       "32 runs (data/sweeps/scaling.toml) $(rss data/sweeps/scaling.toml) kB: summaries only, no growth with the run count"
 } | tee "$out"

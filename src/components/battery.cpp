@@ -19,14 +19,21 @@ const char* to_string(BatteryLimit limit) {
   return "?";
 }
 
-Battery::Battery(BatteryParams params) : p_(std::move(params)), soc_(0.5 * (p_.soc_min + p_.soc_max)) {}
-
-double Battery::open_circuit_voltage_v() const { return p_.modules_in_series * p_.module_ocv_v(soc_); }
-double Battery::discharge_resistance_ohm() const {
-  return p_.module_r_discharge_ohm(soc_) * p_.modules_in_series / p_.parallel_strings;
+Battery::Battery(BatteryParams params) : p_(std::move(params)), soc_(0.5 * (p_.soc_min + p_.soc_max)) {
+  update_at_soc();
 }
-double Battery::charge_resistance_ohm() const {
-  return p_.module_r_charge_ohm(soc_) * p_.modules_in_series / p_.parallel_strings;
+
+void Battery::set_soc(double soc) {
+  soc_ = soc;
+  update_at_soc();
+}
+
+void Battery::update_at_soc() {
+  at_soc_.voc_v = p_.modules_in_series * p_.module_ocv_v(soc_);
+  at_soc_.r_discharge_ohm = p_.module_r_discharge_ohm(soc_) * p_.modules_in_series / p_.parallel_strings;
+  at_soc_.r_charge_ohm = p_.module_r_charge_ohm(soc_) * p_.modules_in_series / p_.parallel_strings;
+  at_soc_.discharge = discharge_bound();
+  at_soc_.charge = charge_bound();
 }
 double Battery::capacity_ah() const { return p_.module_capacity_ah * p_.parallel_strings; }
 double Battery::nominal_voltage_v() const { return p_.module_nominal_voltage_v * p_.modules_in_series; }
@@ -69,20 +76,20 @@ Battery::Bound Battery::charge_bound() const {
   return {p, limit};
 }
 
-double Battery::max_discharge_power_w() const { return discharge_bound().power_w; }
-double Battery::max_charge_power_w() const { return charge_bound().power_w; }
+double Battery::max_discharge_power_w() const { return at_soc_.discharge.power_w; }
+double Battery::max_charge_power_w() const { return at_soc_.charge.power_w; }
 
 BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
   BatteryOutput out;
   double p = terminal_power_request_w;
   if (p > 0) {
-    const Bound b = discharge_bound();
+    const Bound& b = at_soc_.discharge;
     if (p > b.power_w) {
       p = b.power_w;
       out.limit = b.limit;
     }
   } else if (p < 0) {
-    const Bound b = charge_bound();
+    const Bound& b = at_soc_.charge;
     if (-p > b.power_w) {
       p = -b.power_w;
       out.limit = b.limit;
@@ -110,7 +117,10 @@ BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
 
 void Battery::advance(double dt_s, const BatteryOutput& out) {
   const double i_eff = out.current_a >= 0 ? out.current_a : p_.coulombic_efficiency_charge * out.current_a;
-  soc_ = std::clamp(soc_ - i_eff * dt_s / (capacity_ah() * units::ah_to_c), 0.0, 1.0);
+  const double next = std::clamp(soc_ - i_eff * dt_s / (capacity_ah() * units::ah_to_c), 0.0, 1.0);
+  if (next == soc_) return;  // no current (engine off at rest, ...): nothing to recompute
+  soc_ = next;
+  update_at_soc();
 }
 
 }  // namespace hevsim::components

@@ -17,7 +17,8 @@
 //   discharge: P_stored = -V_oc I, P_coulombic = 0;
 //   charge:    P_stored = -eta V_oc I (> 0), P_coulombic = -(1 - eta) V_oc I.
 // SOC: dSOC/dt = -I_eff / Q, I_eff = I (discharge), eta I (charge); explicit Euler.
-// evaluate() and advance() neither allocate nor do I/O.
+// evaluate() and advance() neither allocate nor do I/O. The SOC-dependent figures (V_oc, R and
+// the bounds) are computed once per SOC change, not per call: evaluate() runs several times a step.
 #include <string>
 
 #include "numerics/table.h"
@@ -70,11 +71,11 @@ class Battery {
   void advance(double dt_s, const BatteryOutput& out);
 
   double soc() const { return soc_; }
-  void set_soc(double soc) { soc_ = soc; }
+  void set_soc(double soc);
 
-  double open_circuit_voltage_v() const;
-  double discharge_resistance_ohm() const;
-  double charge_resistance_ohm() const;
+  double open_circuit_voltage_v() const { return at_soc_.voc_v; }
+  double discharge_resistance_ohm() const { return at_soc_.r_discharge_ohm; }
+  double charge_resistance_ohm() const { return at_soc_.r_charge_ohm; }
   double capacity_ah() const;
   double nominal_voltage_v() const;
   double energy_nominal_j() const;  // nominal voltage x capacity
@@ -84,10 +85,16 @@ class Battery {
     double power_w;
     BatteryLimit limit;
   };
+  struct AtSoc {
+    double voc_v = 0, r_discharge_ohm = 0, r_charge_ohm = 0;
+    Bound discharge{0.0, BatteryLimit::none}, charge{0.0, BatteryLimit::none};  // charge: magnitude
+  };
   Bound discharge_bound() const;
-  Bound charge_bound() const;  // power magnitude
+  Bound charge_bound() const;
+  void update_at_soc();
   BatteryParams p_;
   double soc_;
+  AtSoc at_soc_;
 };
 
 }  // namespace hevsim::components

@@ -11,11 +11,14 @@ double aerodynamic_force_n(const BodyParams& b, double speed_m_s) {
 double rolling_force_n(const BodyParams& b, double speed_m_s, double grade, double mass_kg) {
   if (speed_m_s == 0.0) return 0.0;
   const double sign = speed_m_s > 0 ? 1.0 : -1.0;
-  return sign * b.rolling_resistance_coefficient * mass_kg * b.gravity_m_s2 * std::cos(std::atan(grade));
+  // (Most cycles are flat: skip the trigonometry there; cos(atan(0)) is exactly 1.)
+  const double cos_slope = grade == 0.0 ? 1.0 : std::cos(std::atan(grade));
+  return sign * b.rolling_resistance_coefficient * mass_kg * b.gravity_m_s2 * cos_slope;
 }
 
 double grade_force_n(const BodyParams& b, double grade, double mass_kg) {
-  return mass_kg * b.gravity_m_s2 * std::sin(std::atan(grade));
+  const double sin_slope = grade == 0.0 ? grade : std::sin(std::atan(grade));
+  return mass_kg * b.gravity_m_s2 * sin_slope;
 }
 
 double road_load_force_n(const BodyParams& b, double speed_m_s, double grade, double mass_kg) {

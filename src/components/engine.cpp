@@ -35,7 +35,11 @@ double Engine::motoring_torque_nm(double speed_rad_s) const {
 }
 
 double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm) const {
-  const double t = std::clamp(torque_nm, 0.0, max_torque_nm(speed_rad_s));
+  return fuel_rate_hot_g_s(speed_rad_s, torque_nm, max_torque_nm(speed_rad_s));
+}
+
+double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm) const {
+  const double t = std::clamp(torque_nm, 0.0, max_torque_nm);
   return std::max(0.0, p_.fuel_rate_hot_g_s(speed_rad_s, t));
 }
 
@@ -47,6 +51,7 @@ double Engine::cold_factor(double speed_rad_s, double torque_nm) const {
       return 1.0;
     case ColdStartModel::equation: {
       const double lambda = std::clamp((t_stat - coolant_temp_c_) / (t_stat - c.reference_temp_c), 0.0, 1.0);
+      if (lambda == 0.0) return 1.0;  // warm: pow(0, exponent > 0) is 0
       return 1.0 + c.coefficient * std::pow(lambda, c.exponent);
     }
     case ColdStartModel::map: {
@@ -70,7 +75,7 @@ EngineOutput Engine::evaluate(double speed_rad_s, double torque_request_nm, bool
   out.torque_limited = torque_request_nm > t_max;
   out.torque_nm = std::min(torque_request_nm, t_max);
   out.cold_factor = cold_factor(speed_rad_s, out.torque_nm);
-  out.fuel_rate_g_s = fuel_rate_hot_g_s(speed_rad_s, out.torque_nm) * out.cold_factor;
+  out.fuel_rate_g_s = fuel_rate_hot_g_s(speed_rad_s, out.torque_nm, t_max) * out.cold_factor;
   out.fuel_power_w = out.fuel_rate_g_s * p_.fuel_lhv_j_per_g;
   return out;
 }

@@ -91,6 +91,8 @@ class Engine {
   double max_torque_nm(double speed_rad_s) const;
   double motoring_torque_nm(double speed_rad_s) const;  // negative
   double fuel_rate_hot_g_s(double speed_rad_s, double torque_nm) const;
+  // The same with the full-load torque at this speed already known (evaluate() has it).
+  double fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm) const;
   double cold_factor(double speed_rad_s, double torque_nm) const;  // at the present coolant temperature
 
   EngineOutput evaluate(double speed_rad_s, double torque_request_nm, bool fuel_on) const;

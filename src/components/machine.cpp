@@ -6,7 +6,12 @@
 
 namespace hevsim::components {
 
-Machine::Machine(MachineParams params) : p_(std::move(params)), limits_lifted_(p_.limits_lifted) {}
+Machine::Machine(MachineParams params)
+    : p_(std::move(params)),
+      limits_lifted_(p_.limits_lifted),
+      inv_speed_scale_(1.0 / p_.speed_scale),
+      inv_torque_scale_(1.0 / p_.torque_scale),
+      loss_scale_(p_.speed_scale * p_.torque_scale) {}
 
 namespace {
 double limit_curve(double torque_nm, double power_w, double speed_rad_s) {
@@ -32,8 +37,7 @@ double Machine::min_continuous_torque_nm(double speed_rad_s) const { return -max
 
 double Machine::loss_w(double speed_rad_s, double torque_nm) const {
   const double sign = speed_rad_s < 0 ? -1.0 : 1.0;
-  const double k = p_.speed_scale * p_.torque_scale;
-  return p_.map_loss_w(std::abs(speed_rad_s) / p_.speed_scale, sign * torque_nm / p_.torque_scale) * k;
+  return p_.map_loss_w(std::abs(speed_rad_s) * inv_speed_scale_, sign * torque_nm * inv_torque_scale_) * loss_scale_;
 }
 
 double Machine::electric_power_w(double speed_rad_s, double torque_nm) const {
@@ -72,10 +76,10 @@ double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric
   const auto& map = p_.map_loss_w;
   const auto& ys = map.y();
   const std::size_t ny = ys.size();
-  const auto sx = numerics::locate(map.x(), std::abs(speed_rad_s) / p_.speed_scale);
+  const auto sx = numerics::locate(map.x(), std::abs(speed_rad_s) * inv_speed_scale_);
   const double tx = map.policy() == numerics::Extrapolation::clamp ? std::clamp(sx.t, 0.0, 1.0) : sx.t;
   const double sign = speed_rad_s < 0 ? -1.0 : 1.0;  // as in loss_w
-  const double k = p_.speed_scale * p_.torque_scale;
+  const double k = loss_scale_;
   double t_prev = lo, g_prev = g_lo, t_root = 0.0;
   int crossings = 0;
   bool unique = true;

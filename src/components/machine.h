@@ -78,6 +78,8 @@ class Machine {
  private:
   MachineParams p_;
   bool limits_lifted_;
+  // The map's scaling, as factors: loss_w() runs several times a step.
+  double inv_speed_scale_ = 1, inv_torque_scale_ = 1, loss_scale_ = 1;
 };
 
 }  // namespace hevsim::components

@@ -88,7 +88,6 @@ void ControlUnit::reset(bool engine_running, int transmission_mode) {
   electric_allowed_ = !engine_running;
   steady_time_s_ = downshift_time_s_ = 0.0;
   last_mode_ = -1;
-  gen_power_w_ = tm_power_w_ = 0.0;
   pi_.reset();
 }
 
@@ -235,13 +234,14 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
       const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
       // Generator and motor torques that give the engine coordinate u and put p_mech into
-      // the machines' shafts, for a given engine torque; returns the machines' losses.
+      // the machines' shafts, for a given engine torque; returns the machines' losses (when
+      // asked: the last call's torques are the answer, its losses would be thrown away).
       double t_g = 0.0, t_m = 0.0;
       const int e_mode = std::min(tmode, 1);
       const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
       const double q_floor =
           fade * plant_.electric[e_mode].per_wheel[traction_motor] * ev_torque_[e_mode](std::min(in.pedal, 1.0));
-      auto split = [&](double t_eng, double p_mech) {
+      auto split = [&](double t_eng, double p_mech, bool want_loss = true) {
         const double rhs = u - k.per_engine[engine] * t_eng;
         const double det = a6 * w8 - a8 * w6;
         if (std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0})) {
@@ -269,24 +269,27 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
           t_m = std::clamp(t_m + (q_floor - q_wheels) / k.per_wheel[traction_motor], tm_min, tm_max);
           if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
         }
+        if (!want_loss) return 0.0;
         return maps_.generator_electric_power_w(w6, t_g) - w6 * t_g + maps_.traction_motor_electric_power_w(w8, t_m) -
                w8 * t_m;
       };
       const double regen_floor = regen_possible ? -brake_demand_nm * w : -1e300;  // no more regen than braking asks
       // Neutral split (battery power zero): the wheel torque the pedal asks for.
+      const bool adjust = p_set != 0.0 || regen_possible;
       double loss = split(t_pedal, -aux);
-      loss = split(t_pedal, -aux - loss);
+      loss = split(t_pedal, -aux - loss, adjust);
       const double p_mech_neutral = -aux - loss;
       t_engine = t_pedal;
-      if (p_set != 0.0 || regen_possible) {
+      if (adjust) {
         const bool compensate = !regen_possible && p_set < 0.0;
-        for (int pass = 0; pass < 3; ++pass) {
+        constexpr int passes = 3;
+        for (int pass = 0; pass < passes; ++pass) {
           const double p_mech = std::max(p_set - aux - loss, regen_floor);
           // Torque compensation while charging (thesis 4.4.5): by virtual power, with the
           // engine speed held, the engine supplies the extra mechanical power the machines
           // take, so the wheel torque stays what the pedal asked for.
           if (compensate) t_engine = std::min(t_pedal - (p_mech - p_mech_neutral) / w_engine, t_full);
-          loss = split(t_engine, p_mech);
+          loss = split(t_engine, p_mech, pass + 1 < passes);
         }
       }
       out.compensation_torque_nm = t_engine - t_pedal;
@@ -392,9 +395,6 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
   const bool electric = engine_state_ != EngineState::running;
   if (electric) out.mode = std::min(tmode, 1) == 0 ? OperatingMode::electric_1 : OperatingMode::electric_2;
   else out.mode = tmode == 0 ? OperatingMode::hybrid_1 : tmode == 1 ? OperatingMode::hybrid_2 : OperatingMode::lockup;
-
-  gen_power_w_ = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
-  tm_power_w_ = maps_.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm);
   return out;
 }
 

@@ -129,7 +129,6 @@ class ControlUnit {
   double steady_time_s_ = 0.0;
   double downshift_time_s_ = 0.0;
   int last_mode_ = -1;
-  double gen_power_w_ = 0.0, tm_power_w_ = 0.0;  // measured last step
 };
 
 }  // namespace hevsim::control

@@ -27,6 +27,11 @@ namespace {
 double inv_mean_step(std::span<const double> axis) {
   return static_cast<double>(axis.size() - 1) / (axis.back() - axis.front());
 }
+std::vector<double> inv_widths(std::span<const double> axis) {
+  std::vector<double> w(axis.size() - 1);
+  for (std::size_t i = 0; i + 1 < axis.size(); ++i) w[i] = 1.0 / (axis[i + 1] - axis[i]);
+  return w;
+}
 }  // namespace
 
 Segment locate(std::span<const double> axis, double v) { return locate_scaled(axis, inv_mean_step(axis), v); }
@@ -53,12 +58,13 @@ Table1D::Table1D(std::vector<double> x, std::vector<double> y, Extrapolation pol
   }
   require_finite(y_, name_);
   x_inv_step_ = inv_mean_step(x_);
+  x_inv_width_ = inv_widths(x_);
 }
 
 double Table1D::operator()(double x) const {
-  const auto s = locate_scaled(x_, x_inv_step_, x);
-  const double t = apply_policy(s.t, policy_);
-  return y_[s.i] + t * (y_[s.i + 1] - y_[s.i]);
+  const std::size_t i = segment_index(x_, x_inv_step_, x);
+  const double t = apply_policy((x - x_[i]) * x_inv_width_[i], policy_);
+  return y_[i] + t * (y_[i + 1] - y_[i]);
 }
 
 double Table1D::y_max() const { return *std::max_element(y_.begin(), y_.end()); }
@@ -76,18 +82,19 @@ Table2D::Table2D(std::vector<double> x, std::vector<double> y, std::vector<doubl
   require_finite(v_, name_);
   x_inv_step_ = inv_mean_step(x_);
   y_inv_step_ = inv_mean_step(y_);
+  x_inv_width_ = inv_widths(x_);
+  y_inv_width_ = inv_widths(y_);
 }
 
 double Table2D::operator()(double x, double y) const {
-  const auto sx = locate_scaled(x_, x_inv_step_, x);
-  const auto sy = locate_scaled(y_, y_inv_step_, y);
-  const double tx = apply_policy(sx.t, policy_);
-  const double ty = apply_policy(sy.t, policy_);
+  const std::size_t i = segment_index(x_, x_inv_step_, x);
+  const std::size_t j = segment_index(y_, y_inv_step_, y);
+  const double tx = apply_policy((x - x_[i]) * x_inv_width_[i], policy_);
+  const double ty = apply_policy((y - y_[j]) * y_inv_width_[j], policy_);
   const std::size_t ny = y_.size();
-  const double v00 = v_[sx.i * ny + sy.i];
-  const double v01 = v_[sx.i * ny + sy.i + 1];
-  const double v10 = v_[(sx.i + 1) * ny + sy.i];
-  const double v11 = v_[(sx.i + 1) * ny + sy.i + 1];
+  const double* row0 = v_.data() + i * ny + j;
+  const double* row1 = row0 + ny;
+  const double v00 = row0[0], v01 = row0[1], v10 = row1[0], v11 = row1[1];
   const double a = v00 + ty * (v01 - v00);
   const double b = v10 + ty * (v11 - v10);
   return a + tx * (b - a);

@@ -8,7 +8,8 @@
 // data (sizes, finiteness, strictly increasing axes) and throws std::invalid_argument
 // naming the table; loaders catch that and add the file and line.
 //
-// Evaluation is a segment search plus one (1-D) or three (2-D) lerps: no allocation. The
+// Evaluation is a segment search plus one (1-D) or three (2-D) lerps: no allocation, and no
+// division (the tables keep each segment's inverse width). The
 // search guesses the segment as if the axis were uniform and walks from there: O(1) on
 // the (nearly) uniform axes of maps and 1 Hz cycles, and the very segment a binary search
 // would find (so results are bit for bit those of std::upper_bound).
@@ -38,7 +39,8 @@ class Table1D {
 
  private:
   std::vector<double> x_, y_;
-  double x_inv_step_ = 0;  // for locate_scaled
+  std::vector<double> x_inv_width_;  // 1 / (x[i+1] - x[i]): a multiplication per lookup, not a division
+  double x_inv_step_ = 0;            // for segment_index
   Extrapolation policy_ = Extrapolation::clamp;
   std::string name_;
 };
@@ -61,7 +63,8 @@ class Table2D {
 
  private:
   std::vector<double> x_, y_, v_;
-  double x_inv_step_ = 0, y_inv_step_ = 0;  // for locate_scaled
+  std::vector<double> x_inv_width_, y_inv_width_;  // as in Table1D
+  double x_inv_step_ = 0, y_inv_step_ = 0;         // for segment_index
   Extrapolation policy_ = Extrapolation::clamp;
   std::string name_;
 };
@@ -77,8 +80,8 @@ struct Segment {
 };
 Segment locate(std::span<const double> axis, double v);
 
-// locate() with the axis' (size - 1) / (back - front) precomputed (tables hold it).
-inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v) {
+// The segment index of locate(), with the axis' (size - 1) / (back - front) precomputed.
+inline std::size_t segment_index(std::span<const double> axis, double inv_mean_step, double v) {
   const std::size_t last = axis.size() - 2;  // the last segment's index
   const double g = (v - axis[0]) * inv_mean_step;
   // !(g > 0) also catches NaN (which then interpolates to NaN, as before).
@@ -86,6 +89,11 @@ inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step,
   // Walk to the segment upper_bound would give: axis[i] <= v < axis[i + 1], ends clamped.
   while (i > 0 && axis[i] > v) --i;
   while (i < last && axis[i + 1] <= v) ++i;
+  return i;
+}
+
+inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v) {
+  const std::size_t i = segment_index(axis, inv_mean_step, v);
   return {i, (v - axis[i]) / (axis[i + 1] - axis[i])};
 }
 

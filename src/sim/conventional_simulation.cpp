@@ -122,7 +122,7 @@ void ConventionalSimulation::step(const driver::DriverCommand& cmd, double grade
   applied_(iin_) = clutch_nm_;
   applied_(iw_) = -(f_aero + f_roll + f_grade) * r;
   const transmission::MemberVector old_speeds = state_.speed_rad_s;
-  res_ = tx.advance(state_, applied_, h, brake_nm_);
+  tx.advance(state_, applied_, h, brake_nm_, res_, transmission::StepDetail::powers);
 
   // 7. Integrate; energy audit at mid-step speeds (before a lock-up impulse).
   v_.engine.advance(h, eng_, w_engine);

@@ -118,7 +118,7 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   applied_(it_) = tm_.torque_nm;
   applied_(iw_) = -(f_aero + f_roll + f_grade) * r;
   const transmission::MemberVector old_speeds = state_.speed_rad_s;
-  res_ = tx.advance(state_, applied_, h, out_.friction_brake_torque_nm);
+  tx.advance(state_, applied_, h, out_.friction_brake_torque_nm, res_, transmission::StepDetail::powers);
 
   // 7. Integrate component states; energy audit at mid-step speeds. The machines' electric
   // power over the step is taken at the mid-step speeds too, so that the battery sees the

@@ -174,12 +174,12 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
     const double t = static_cast<double>(k) * dt;
     const double h = std::min(dt, duration - t);
     // 2. Driver: feedback on the trace at the end of this step, feed-forward from ahead.
-    const auto cmd = driver.step(trace.speed_at(t + h), trace.speed_at(t + look), trace.accel_at(t + look),
-                                 sim.speed_m_s(), trace.grade_at(t + look), h);
+    const double target = trace.speed_at(t + h);
+    const auto cmd = driver.step(target, trace.speed_at(t + look), trace.accel_at(t + look), sim.speed_m_s(),
+                                 trace.grade_at(t + look), h);
     sim.step(cmd, trace.grade_at(t), h);
 
     // Trace following.
-    const double target = trace.speed_at(t + h);
     const double err_kmh = (sim.speed_m_s() - target) * m_s_to_kmh;
     err_sq += err_kmh * err_kmh * h;
     s.trace_error_max_kmh = std::max(s.trace_error_max_kmh, std::abs(err_kmh));

@@ -138,7 +138,8 @@ Transmission::Transmission(TransmissionDescription description) : desc_(std::mov
     owc_element_ = elements_.size();
     add_element({ElementKind::one_way_clutch, o.name, owc_member_, npos}, row, o.where);
   }
-  if (const auto w = find_role(Role::wheels); w != npos) {
+  wheels_member_ = find_role(Role::wheels);
+  if (const auto w = wheels_member_; w != npos) {
     Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(N);
     row[static_cast<Index>(w)] = 1.0;
     wheel_brake_element_ = elements_.size();
@@ -159,6 +160,7 @@ Transmission::Transmission(TransmissionDescription description) : desc_(std::mov
     g.smoothing = d.smoothing_rad_s;
     if (!d.speed_rad_s.empty())
       g.table = numerics::Table1D(d.speed_rad_s, d.torque_nm, numerics::Extrapolation::linear, d.member + " drag");
+    dragged_[dragged_count_++] = m;  // members are at most kMaxMembers, each with one curve
   }
 
   if (desc_.modes.empty()) fail(file_where, "a transmission needs at least one [[mode]]");
@@ -513,21 +515,73 @@ double Transmission::drag_torque(std::size_t member, double w) const {
   if (!drag_enabled_ || !g.active || w == 0.0) return 0.0;
   const double a = std::abs(w);
   const double magnitude = g.table.empty() ? g.c0 + g.c1 * a + g.c2 * a * a : std::max(0.0, g.table(a));
-  return -std::tanh(w / g.smoothing) * magnitude;
+  // tanh(x) is exactly +-1 in double beyond |x| = 22 (glibc returns it there): skip the call.
+  const double x = w / g.smoothing;
+  const double s = x > 22.0 ? 1.0 : x < -22.0 ? -1.0 : std::tanh(x);
+  return -s * magnitude;
 }
 
 // --- the step ---------------------------------------------------------------------------
 
+namespace {
+// y = M x, for the small matrices of advance() (at most 16 x 16): coefficient-wise, inline.
+// Eigen's general matrix-vector kernel costs more in dispatch than these sizes need.
+template <class Matrix, class In, class Out>
+inline void multiply_small(const Matrix& m, const In& x, Out& y) {
+  const Index rows = m.rows(), cols = m.cols();
+  y.resize(rows);
+  const double* a = m.data();  // column-major, leading dimension = rows
+  if (cols == 0) {
+    for (Index i = 0; i < rows; ++i) y[i] = 0.0;
+    return;
+  }
+  for (Index i = 0; i < rows; ++i) y[i] = a[i] * x[0];
+  for (Index j = 1; j < cols; ++j) {
+    const double xj = x[j];
+    const double* col = a + j * rows;
+    for (Index i = 0; i < rows; ++i) y[i] += col[i] * xj;
+  }
+}
+// Row r of m times x, summed in the order multiply_small() sums it (so bit for bit the same).
+template <class Matrix, class In>
+inline double row_times(const Matrix& m, Index r, const In& x) {
+  const Index rows = m.rows(), cols = m.cols();
+  const double* a = m.data();
+  if (cols == 0) return 0.0;
+  double y = a[r] * x[0];
+  for (Index j = 1; j < cols; ++j) y += a[j * rows + r] * x[j];
+  return y;
+}
+inline double kinetic_energy(const MemberVector& w, const MemberVector& inertia) {
+  double e = 0.0;
+  for (Index i = 0; i < w.size(); ++i) e += w[i] * w[i] * inertia[i];
+  return 0.5 * e;
+}
+}  // namespace
+
 StepResult Transmission::advance(TransmissionState& state, const MemberVector& applied, double dt_s,
                                  double brake_nm) const {
-  const auto n = static_cast<Index>(member_count());
   StepResult out;
-  out.acceleration_rad_s2.setZero(n);
-  out.drag_nm.setZero(n);
-  out.constraint_nm.setZero(n);
-  out.reaction_nm.setZero(static_cast<Index>(elements_.size()));
+  advance(state, applied, dt_s, brake_nm, out, StepDetail::reactions);
+  return out;
+}
+
+void Transmission::advance(TransmissionState& state, const MemberVector& applied, double dt_s, double brake_nm,
+                           StepResult& out, StepDetail detail) const {
+  const bool reactions = detail == StepDetail::reactions;
+  const auto n = static_cast<Index>(member_count());
   if (!(dt_s > 0.0) || applied.size() != n || !(brake_nm >= 0.0)) {
     throw std::invalid_argument("Transmission::advance: expected dt_s > 0, one torque per member, brake torque >= 0");
+  }
+  out.engine_caught = out.engine_released = false;
+  out.acceleration_rad_s2.setZero(n);
+  out.drag_nm.setZero(n);
+  if (reactions) {
+    out.constraint_nm.setZero(n);
+    out.reaction_nm.setZero(static_cast<Index>(elements_.size()));
+  } else {
+    out.constraint_nm.resize(0);
+    out.reaction_nm.resize(0);
   }
   const auto wi = wheels();
   const auto ei = owc_member_;
@@ -536,7 +590,7 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
 
   MemberVector w = state.speed_rad_s;
   bool eh = state.engine_held && ei != npos;
-  const double ke0 = 0.5 * w.cwiseProduct(w).dot(inertia_);
+  const double ke0 = kinetic_energy(w, inertia_);
   double e_in = 0, e_drag = 0, e_brake = 0, impact = 0;
   double remaining = dt_s;
   constexpr int kMaxSubsteps = 8;
@@ -545,7 +599,11 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
   DofVector qdot, q;
   RowVector lambda;
   for (int sub = 0; sub < kMaxSubsteps && remaining > 0.0; ++sub) {
-    for (Index i = 0; i < n; ++i) drag[i] = drag_torque(static_cast<std::size_t>(i), w[i]);
+    drag.setZero(n);
+    for (std::size_t k = 0; k < dragged_count_; ++k) {
+      const auto m = static_cast<Index>(dragged_[k]);
+      drag[m] = drag_torque(dragged_[k], w[m]);
+    }
     // Active set of the one-way clutch and the friction brake.
     bool wh = B > 0.0 && w[wI] == 0.0;
     double brake_dir = (B > 0.0 && w[wI] != 0.0) ? (w[wI] > 0.0 ? -1.0 : 1.0) : 0.0;
@@ -555,10 +613,17 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
       if (!v->dynamics_ok)
         throw std::logic_error("Transmission::advance: a free coordinate of mode \"" + desc_.modes[state.mode].name +
                                "\" carries no inertia (set inertia_kgm2 or add external inertia)");
-      tau = applied + drag;
+      for (Index i = 0; i < n; ++i) tau[i] = applied[i] + drag[i];
       if (B > 0.0 && !wh) tau[wI] += brake_dir * B;
-      qdot.noalias() = v->G * tau;
-      lambda.noalias() = v->R * tau;
+      multiply_small(v->G, tau, qdot);
+      // All the reactions, or (the step loop) only those the active set and the brake need.
+      if (reactions) {
+        multiply_small(v->R, tau, lambda);
+      } else {
+        lambda.resize(v->R.rows());
+        if (v->owc_row >= 0) lambda[v->owc_row] = row_times(v->R, v->owc_row, tau);
+        if (v->brake_row >= 0) lambda[v->brake_row] = row_times(v->R, v->brake_row, tau);
+      }
       bool changed = false;
       if (eh && v->owc_row >= 0 && -lambda[v->owc_row] < 0.0) {
         eh = false;  // holding would pull the engine backwards: the torques turn it forward
@@ -571,8 +636,8 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
       }
       if (!changed) break;
     }
-    if (v->dof > 0) wdot.noalias() = v->T * qdot;
-    else wdot.setZero();
+    if (v->dof > 0) multiply_small(v->T, qdot, wdot);
+    else wdot.setZero(n);
 
     // Events inside the sub-step: the engine reaching zero, the braked wheels reaching zero.
     double h = remaining;
@@ -589,24 +654,37 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
     if (last) h = remaining;
 
     q.resize(static_cast<Index>(v->dof));
-    for (std::size_t k = 0; k < v->dof; ++k) q[static_cast<Index>(k)] = w[static_cast<Index>(v->free[k])];
-    q += h * qdot;
-    if (v->dof > 0) w1.noalias() = v->T * q;
-    else w1.setZero();
-    wmid = 0.5 * (w + w1);
-    e_in += h * applied.dot(wmid);
-    e_drag -= h * drag.dot(wmid);
+    for (std::size_t k = 0; k < v->dof; ++k) q[static_cast<Index>(k)] = w[static_cast<Index>(v->free[k])] + h * qdot[static_cast<Index>(k)];
+    if (v->dof > 0) multiply_small(v->T, q, w1);
+    else w1.setZero(n);
+    double p_in = 0.0, p_drag = 0.0;
+    for (Index i = 0; i < n; ++i) {
+      wmid[i] = 0.5 * (w[i] + w1[i]);
+      p_in += applied[i] * wmid[i];
+      p_drag += drag[i] * wmid[i];
+    }
+    e_in += h * p_in;
+    e_drag -= h * p_drag;
     if (B > 0.0 && !wh) e_brake -= h * brake_dir * B * wmid[wI];
 
     out.acceleration_rad_s2 = wdot;
     out.drag_nm = drag;
-    out.reaction_nm.setZero();
-    for (Index r = 0; r < v->A.rows(); ++r) out.reaction_nm[static_cast<Index>(v->row_element[static_cast<std::size_t>(r)])] = -lambda[r];
-    out.constraint_nm.noalias() = -(v->A.transpose() * lambda);
+    if (reactions) {
+      out.reaction_nm.setZero();
+      const Index rows = v->A.rows();
+      for (Index r = 0; r < rows; ++r) out.reaction_nm[static_cast<Index>(v->row_element[static_cast<std::size_t>(r)])] = -lambda[r];
+      // Constraint torque on the members, -A' lambda.
+      const double* a = v->A.data();
+      for (Index j = 0; j < n; ++j) {
+        double c = 0.0;
+        for (Index r = 0; r < rows; ++r) c += a[j * rows + r] * lambda[r];
+        out.constraint_nm[j] = -c;
+      }
+    }
     out.wheels_held = wh || (B > 0.0 && v->wheels_grounded);
     out.wheel_brake_nm = 0.0;
     if (B > 0.0) out.wheel_brake_nm = wh ? (v->brake_row >= 0 ? -lambda[v->brake_row] : 0.0) : brake_dir * B;
-    if (wheel_brake_element_ != npos) out.reaction_nm[static_cast<Index>(wheel_brake_element_)] = out.wheel_brake_nm;
+    if (reactions && wheel_brake_element_ != npos) out.reaction_nm[static_cast<Index>(wheel_brake_element_)] = out.wheel_brake_nm;
 
     const bool engine_crossed = !eh && ei != npos && w1[eI] < 0.0;
     if (event == 1 || engine_crossed) {
@@ -618,10 +696,10 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
     if (event != 0 || engine_crossed || wheels_crossed) {
       // The hold catches the member at (numerically) zero speed: project with the
       // inertia metric (a plastic engagement impulse) so the held speed is exactly 0.
-      const double before = 0.5 * w1.cwiseProduct(w1).dot(inertia_);
-      wmid.noalias() = variant(state.mode, eh, wh).P * w1;
+      const double before = kinetic_energy(w1, inertia_);
+      multiply_small(variant(state.mode, eh, wh).P, w1, wmid);
       w1 = wmid;
-      impact += before - 0.5 * w1.cwiseProduct(w1).dot(inertia_);
+      impact += before - kinetic_energy(w1, inertia_);
     }
     w = w1;
     remaining -= h;
@@ -633,8 +711,7 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
   out.drag_loss_w = e_drag / dt_s;
   out.brake_loss_w = e_brake / dt_s;
   out.impact_loss_j = impact;
-  out.kinetic_energy_change_j = 0.5 * w.cwiseProduct(w).dot(inertia_) - ke0;
-  return out;
+  out.kinetic_energy_change_j = kinetic_energy(w, inertia_) - ke0;
 }
 
 // --- shifts -----------------------------------------------------------------------------

@@ -113,6 +113,8 @@ struct StepResult {
   bool engine_released = false;  // ... or released
 };
 
+enum class StepDetail { powers, reactions };
+
 struct ClutchSlip {
   std::size_t clutch = npos;  // index into clutches()
   double slip_rad_s = 0;      // w_a - w_b (brake: w_member)
@@ -151,7 +153,7 @@ class Transmission final {
   std::size_t member_with_symbol(std::string_view symbol) const;  // npos if none
   std::size_t mode_index(std::string_view name) const;
   std::size_t engine() const { return owc_member_; }  // the one-way clutch's member (npos if none)
-  std::size_t wheels() const { return find_role(Role::wheels); }
+  std::size_t wheels() const { return wheels_member_; }
   bool has_one_way_clutch() const { return owc_member_ != npos; }
 
   // External inertia per member (engine, machine rotors, vehicle m r^2 + wheels at the
@@ -200,6 +202,12 @@ class Transmission final {
   // Does not allocate.
   StepResult advance(TransmissionState& state, const MemberVector& applied_nm, double dt_s,
                      double wheel_brake_nm = 0.0) const;
+  // The same, into a result the caller keeps (the step loop: no copy of the result). With
+  // StepDetail::powers the element reactions and constraint torques are not computed
+  // (reaction_nm and constraint_nm come back empty): the simulation needs only the speeds,
+  // accelerations, brake torque and powers, and the reactions are a third of the step's cost.
+  void advance(TransmissionState& state, const MemberVector& applied_nm, double dt_s, double wheel_brake_nm,
+               StepResult& result, StepDetail detail) const;
 
   // Mode shifts. synchronous_slip reports how far from synchronous each clutch newly
   // engaged by the shift is (state unchanged); shift performs it when all are within the
@@ -244,9 +252,12 @@ class Transmission final {
   std::vector<Eigen::RowVectorXd> element_rows_;  // normalised constraint row of each element
   std::vector<std::vector<std::size_t>> mode_elements_;
   std::vector<Drag> drag_;
+  std::array<std::size_t, kMaxMembers> dragged_{};  // members with a drag curve
+  std::size_t dragged_count_ = 0;
   std::vector<Variant> variants_;
   MemberVector own_inertia_, external_inertia_, inertia_;
   std::size_t owc_member_ = npos, owc_element_ = npos, wheel_brake_element_ = npos;
+  std::size_t wheels_member_ = npos;
   bool drag_enabled_ = true;
 };
 

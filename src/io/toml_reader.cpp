@@ -119,6 +119,12 @@ toml::node* node_at(toml::table& root, const std::string& key) {
 
 void apply_override(toml::table& root, const TomlOverride& o) {
   toml::node* n = node_at(root, o.key);
+  if (o.boolean) {
+    auto* b = n ? n->as_boolean() : nullptr;
+    if (!b) io::fail(o.file, 0, o.key, "override of a key that is not true or false in this file");
+    *b = *o.boolean;
+    return;
+  }
   if (!n || !(n->is_integer() || n->is_floating_point()))
     io::fail(o.file, 0, o.key, "override of a key that is not a number in this file");
   if (auto* i = n->as_integer(); i && std::floor(o.value) == o.value && std::abs(o.value) < 9e15) {
@@ -134,7 +140,7 @@ void apply_override(toml::table& root, const TomlOverride& o) {
 }
 }  // namespace
 
-std::string override_problem(const std::filesystem::path& file, const std::string& key) {
+std::string override_problem(const std::filesystem::path& file, const std::string& key, bool boolean) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return "cannot open " + file.string();
   std::ostringstream ss;
@@ -143,11 +149,22 @@ std::string override_problem(const std::filesystem::path& file, const std::strin
     auto root = toml::parse(ss.str(), file.string());
     const toml::node* n = node_at(root, key);
     if (!n) return "no key \"" + key + "\" in " + file.string();
+    if (boolean) return n->is_boolean() ? std::string() : "\"" + key + "\" in " + file.string() + " is not true or false";
     if (!(n->is_integer() || n->is_floating_point())) return "\"" + key + "\" in " + file.string() + " is not a number";
   } catch (const toml::parse_error& e) {
     return file.string() + ": TOML syntax error: " + std::string(e.description());
   }
   return {};
+}
+
+double number_at(const std::filesystem::path& file, const std::string& key) {
+  if (const auto why = override_problem(file, key); !why.empty()) io::fail(file, 0, key, why);
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  auto root = toml::parse(ss.str(), file.string());
+  const toml::node* n = node_at(root, key);
+  return n->is_integer() ? static_cast<double>(*n->value<int64_t>()) : *n->value<double>();
 }
 
 ScopedTomlOverrides::ScopedTomlOverrides(const std::vector<TomlOverride>& overrides) : previous_(active_overrides) {
@@ -187,6 +204,11 @@ void TomlReader::fail(std::string_view key, std::string_view message) const {
 }
 
 bool TomlReader::has(std::string_view key) const { return impl_->table->contains(key); }
+
+bool TomlReader::holds_boolean(std::string_view key) const {
+  const toml::node* n = impl_->table->get(key);
+  return n && n->is_boolean();
+}
 
 void TomlReader::mark_read(std::string_view key) { impl_->read.emplace(key); }
 

@@ -41,6 +41,7 @@ class TomlReader {
   ~TomlReader();
 
   bool has(std::string_view key) const;
+  bool holds_boolean(std::string_view key) const;  // the key exists and is true or false
   double number(std::string_view key, Range range = any_number);
   double number_or(std::string_view key, double fallback, Range range = any_number);
   long long integer(std::string_view key, long long min = 0, long long max = 1LL << 53);
@@ -77,18 +78,25 @@ class TomlReader {
   std::shared_ptr<Impl> impl_;
 };
 
-// Override layer for parameter sweeps: numbers that replace existing keys of named data
-// files. While a ScopedTomlOverrides lives, TomlReader::open() on this thread applies the
-// overrides of the file it opens (thread-local, so each worker loads its own variant; the
-// loaders stay strict: their range checks see the overridden value).
+// Override layer for parameter sweeps and dimensioning runs: values that replace existing
+// keys of named data files (numbers, or true/false for a boolean key). While a
+// ScopedTomlOverrides lives, TomlReader::open() on this thread applies the overrides of the
+// file it opens (thread-local, so each worker loads its own variant; the loaders stay strict:
+// their range checks see the overridden value).
 struct TomlOverride {
-  std::filesystem::path file;  // the data file (compared after weakly_canonical)
-  std::string key;             // dotted path inside it, e.g. "electric_propulsion.soc_min"
-  double value = 0;            // written as an integer if the key holds one and it is integral
+  std::filesystem::path file;   // the data file (compared after weakly_canonical)
+  std::string key;              // dotted path inside it, e.g. "electric_propulsion.soc_min"
+  double value = 0;             // written as an integer if the key holds one and it is integral
+  std::optional<bool> boolean;  // set: the key holds true/false and takes this value (value unused)
 };
 
-// Empty if `key` names an existing number (integer or float) in `file`, else why not.
-std::string override_problem(const std::filesystem::path& file, const std::string& key);
+// Empty if `key` names an existing number (integer or float; with boolean, an existing
+// true/false) in `file`, else why not.
+std::string override_problem(const std::filesystem::path& file, const std::string& key, bool boolean = false);
+
+// The number at a dotted path of a data file (to scale a key by a factor); a DataError naming
+// the file and the key when there is no number there.
+double number_at(const std::filesystem::path& file, const std::string& key);
 
 class ScopedTomlOverrides {
  public:

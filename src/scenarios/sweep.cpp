@@ -21,10 +21,6 @@ namespace hevsim::scenarios {
 
 namespace fs = std::filesystem;
 
-namespace {
-const char* const kRoles[] = {"engine", "generator", "traction_motor", "battery", "transmission", "control"};
-}
-
 SweepSpec load_sweep(const fs::path& spec_toml) {
   SweepSpec s;
   s.file = spec_toml;
@@ -45,28 +41,20 @@ SweepSpec load_sweep(const fs::path& spec_toml) {
   s.soc_start = r.number_or("soc_start", 0.6, io::fraction);
   const std::string combine = r.has("combine") ? r.choice("combine", {"grid", "list"}) : "grid";
 
-  // The vehicle's files by role (the base data the paths refer to).
-  auto vr = io::TomlReader::open(s.vehicle_toml);
-  auto file_of = [&](const std::string& role) -> fs::path {
-    if (role == "vehicle") return s.vehicle_toml;
-    for (const char* k : kRoles)
-      if (role == k && vr.has(k)) return s.vehicle_toml.parent_path() / vr.string(k);
-    return {};
-  };
-
+  // The vehicle's files by role (the base data the paths refer to), one per parameter.
+  std::vector<fs::path> targets;
   auto v = r.table("variants");
   for (const auto& key : v.keys()) {
     const auto dot = key.find('.');
-    const fs::path target = dot == std::string::npos ? fs::path{} : file_of(key.substr(0, dot));
+    const fs::path target = dot == std::string::npos ? fs::path{} : role_file(s.vehicle_toml, key.substr(0, dot));
     if (target.empty())
-      v.fail(key, "unknown path: expected ROLE.KEY with ROLE one of vehicle, engine, generator, traction_motor, "
-                  "battery, transmission, control");
+      v.fail(key, std::string("unknown path: expected ROLE.KEY with ROLE one of ") + role_list);
     const std::string inner = key.substr(dot + 1);
     if (const auto why = io::override_problem(target, inner); !why.empty()) v.fail(key, "unknown path: " + why);
     SweepParameter p{key, v.numbers(key)};
     if (p.values.empty()) v.fail(key, "expected at least one value");
     s.parameters.push_back(std::move(p));
-    (void)target;
+    targets.push_back(target);
   }
   v.finish();
   r.finish();
@@ -97,7 +85,7 @@ SweepSpec load_sweep(const fs::path& spec_toml) {
       const auto& path = s.parameters[k].path;
       const auto dot = path.find('.');
       const double x = s.parameters[k].values[pick[k]];
-      ovr.push_back({file_of(path.substr(0, dot)), path.substr(dot + 1), x});
+      ovr.push_back({targets[k], path.substr(dot + 1), x, std::nullopt});
       vals.push_back(x);
     }
     s.variants.push_back(std::move(ovr));

@@ -58,3 +58,27 @@ TEST(TomlReader, ChoiceListsTheAllowedValues) {
   EXPECT_EQ(error_of([&] { r.choice("policy", {"clamp", "linear"}); }),
             "v.toml:1: policy: expected one of \"clamp\", \"linear\", found \"wrap\"");
 }
+
+// The override layer (sweeps, dimensioning runs): numbers and booleans of a named file.
+TEST(TomlOverrides, NumbersAndBooleansReplaceExistingKeysWhileTheScopeLives) {
+  const auto f = hevsim::testing::write("machine.toml", "peak_kw = 50\n[limits]\nlifted = false\nratio = 0.5\n");
+  EXPECT_DOUBLE_EQ(hevsim::io::number_at(f, "peak_kw"), 50.0);
+  EXPECT_DOUBLE_EQ(hevsim::io::number_at(f, "limits.ratio"), 0.5);
+  EXPECT_NE(error_of([&] { hevsim::io::number_at(f, "limits.lifted"); }).find("is not a number"), std::string::npos);
+  EXPECT_EQ(hevsim::io::override_problem(f, "limits.lifted", true), "");
+  EXPECT_NE(hevsim::io::override_problem(f, "peak_kw", true).find("is not true or false"), std::string::npos);
+  EXPECT_NE(hevsim::io::override_problem(f, "limits.ratio", true).find("is not true or false"), std::string::npos);
+  const std::vector<hevsim::io::TomlOverride> o{{f, "peak_kw", 200.0, std::nullopt}, {f, "limits.lifted", 0.0, true}};
+  {
+    const hevsim::io::ScopedTomlOverrides scope(o);
+    auto r = TomlReader::open(f);
+    EXPECT_DOUBLE_EQ(r.number("peak_kw"), 200.0);
+    auto l = r.table("limits");
+    EXPECT_TRUE(l.holds_boolean("lifted"));
+    EXPECT_FALSE(l.holds_boolean("ratio"));
+    EXPECT_TRUE(l.boolean("lifted"));
+  }
+  auto r = TomlReader::open(f);  // the scope is gone: the file's own values
+  EXPECT_DOUBLE_EQ(r.number("peak_kw"), 50.0);
+  EXPECT_FALSE(r.table("limits").boolean("lifted"));
+}

@@ -574,8 +574,6 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
     throw std::invalid_argument("Transmission::advance: expected dt_s > 0, one torque per member, brake torque >= 0");
   }
   out.engine_caught = out.engine_released = false;
-  out.acceleration_rad_s2.setZero(n);
-  out.drag_nm.setZero(n);
   if (reactions) {
     out.constraint_nm.setZero(n);
     out.reaction_nm.setZero(static_cast<Index>(elements_.size()));
@@ -588,14 +586,18 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
   const double B = wi == npos ? 0.0 : brake_nm;
   const Index wI = static_cast<Index>(wi), eI = static_cast<Index>(ei);
 
-  MemberVector w = state.speed_rad_s;
+  // Worked on in place (no copies in the loop): the speeds in the state, and the last
+  // sub-step's drag and accelerations in the result.
+  MemberVector& w = state.speed_rad_s;
+  MemberVector& drag = out.drag_nm;
+  MemberVector& wdot = out.acceleration_rad_s2;
   bool eh = state.engine_held && ei != npos;
   const double ke0 = kinetic_energy(w, inertia_);
   double e_in = 0, e_drag = 0, e_brake = 0, impact = 0;
   double remaining = dt_s;
   constexpr int kMaxSubsteps = 8;
 
-  MemberVector drag(n), tau(n), wdot(n), w1(n), wmid(n);
+  MemberVector tau(n), w1(n), wmid(n);
   DofVector qdot, q;
   RowVector lambda;
   for (int sub = 0; sub < kMaxSubsteps && remaining > 0.0; ++sub) {
@@ -667,8 +669,6 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
     e_drag -= h * p_drag;
     if (B > 0.0 && !wh) e_brake -= h * brake_dir * B * wmid[wI];
 
-    out.acceleration_rad_s2 = wdot;
-    out.drag_nm = drag;
     if (reactions) {
       out.reaction_nm.setZero();
       const Index rows = v->A.rows();
@@ -705,7 +705,6 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
     remaining -= h;
     out.substeps = sub + 1;
   }
-  state.speed_rad_s = w;
   state.engine_held = eh;
   out.power_in_w = e_in / dt_s;
   out.drag_loss_w = e_drag / dt_s;

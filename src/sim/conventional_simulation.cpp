@@ -165,19 +165,8 @@ void ConventionalSimulation::step(const driver::DriverCommand& cmd, double grade
 }
 
 Sample ConventionalSimulation::sample(double target_speed_m_s) const {
-  const double r = v_.body().wheel_radius_m;
-  const double wheel_inertia = v_.transmission.inertia_kgm2()(iw_);
-  const double w_torque =
-      wheel_inertia * res_.acceleration_rad_s2(iw_) - applied_(iw_) - res_.wheel_brake_nm - res_.drag_nm(iw_);
-  Sample x{};
-  x.time_s = totals_.time_s;
-  x.target_speed_kmh = target_speed_m_s * m_s_to_kmh;
-  x.speed_kmh = speed_m_s() * m_s_to_kmh;
-  x.acceleration_m_s2 = accel_;
-  x.distance_m = totals_.distance_m;
-  x.grade_percent = grade_ * 100.0;
-  x.pedal = cmd_.pedal;
-  x.brake = cmd_.brake;
+  Sample x = driveline_sample({totals_, target_speed_m_s, speed_m_s(), accel_, grade_, cmd_, v_.transmission, res_,
+                               applied_, iw_, v_.body().wheel_radius_m});
   x.effective_pedal = cmd_.pedal;
   // Conventional car: operating_mode carries the clutch phase (0 open, 1 engaging, 2 locked,
   // 3 shifting), transmission_mode the gear in the gearbox, engine_state 2 (running).
@@ -194,10 +183,6 @@ Sample ConventionalSimulation::sample(double target_speed_m_s) const {
   x.cold_factor = eng_.cold_factor;
   x.soc = soc_;
   x.compensation_torque_nm = clutch_nm_;  // clutch friction torque while slipping
-  x.friction_brake_torque_nm = std::abs(res_.wheel_brake_nm);
-  x.wheel_torque_nm = w_torque;
-  x.traction_force_n = w_torque / r;
-  x.transmission_drag_w = res_.drag_loss_w;
   return x;
 }
 

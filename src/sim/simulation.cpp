@@ -156,20 +156,29 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   last_engine_state_ = out_.engine_state;
 }
 
-Sample Simulation::sample(double target_speed_m_s) const {
-  const double r = v_.body().wheel_radius_m;
-  const double wheel_inertia = v_.transmission.inertia_kgm2()(iw_);
-  const double w_torque =
-      wheel_inertia * res_.acceleration_rad_s2(iw_) - applied_(iw_) - res_.wheel_brake_nm - res_.drag_nm(iw_);
+Sample driveline_sample(const DrivelineReading& d) {
+  const auto iw = d.wheels;
+  const double w_torque = d.transmission.inertia_kgm2()(iw) * d.step.acceleration_rad_s2(iw) - d.applied_nm(iw) -
+                          d.step.wheel_brake_nm - d.step.drag_nm(iw);
   Sample x{};
-  x.time_s = totals_.time_s;
-  x.target_speed_kmh = target_speed_m_s * m_s_to_kmh;
-  x.speed_kmh = speed_m_s() * m_s_to_kmh;
-  x.acceleration_m_s2 = accel_;
-  x.distance_m = totals_.distance_m;
-  x.grade_percent = grade_ * 100.0;
-  x.pedal = cmd_.pedal;
-  x.brake = cmd_.brake;
+  x.time_s = d.totals.time_s;
+  x.target_speed_kmh = d.target_speed_m_s * m_s_to_kmh;
+  x.speed_kmh = d.speed_m_s * m_s_to_kmh;
+  x.acceleration_m_s2 = d.acceleration_m_s2;
+  x.distance_m = d.totals.distance_m;
+  x.grade_percent = d.grade * 100.0;
+  x.pedal = d.command.pedal;
+  x.brake = d.command.brake;
+  x.friction_brake_torque_nm = std::abs(d.step.wheel_brake_nm);
+  x.wheel_torque_nm = w_torque;
+  x.traction_force_n = w_torque / d.wheel_radius_m;
+  x.transmission_drag_w = d.step.drag_loss_w;
+  return x;
+}
+
+Sample Simulation::sample(double target_speed_m_s) const {
+  Sample x = driveline_sample({totals_, target_speed_m_s, speed_m_s(), accel_, grade_, cmd_, v_.transmission, res_,
+                               applied_, iw_, v_.body().wheel_radius_m});
   x.effective_pedal = out_.effective_pedal;
   x.operating_mode = static_cast<double>(out_.mode);
   x.engine_state = static_cast<double>(out_.engine_state);
@@ -194,11 +203,7 @@ Sample Simulation::sample(double target_speed_m_s) const {
   x.battery_voltage_v = batt_.terminal_voltage_v;
   x.soc = v_.battery.soc();
   x.compensation_torque_nm = out_.compensation_torque_nm;
-  x.friction_brake_torque_nm = std::abs(res_.wheel_brake_nm);
   x.regen_wheel_torque_nm = out_.regen_wheel_torque_nm;
-  x.wheel_torque_nm = w_torque;
-  x.traction_force_n = w_torque / r;
-  x.transmission_drag_w = res_.drag_loss_w;
   return x;
 }
 

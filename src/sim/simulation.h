@@ -127,6 +127,21 @@ struct RunResult {
   TimeSeries series;
 };
 
+// The time-series columns every vehicle's simulation fills alike: time, the trace, the
+// pedals, and the wheel torque and brake of the last transmission step (the wheel torque
+// is the one that accelerates the car against its road load, drag and brake).
+struct DrivelineReading {
+  const RunTotals& totals;
+  double target_speed_m_s, speed_m_s, acceleration_m_s2, grade;
+  const driver::DriverCommand& command;
+  const transmission::Transmission& transmission;
+  const transmission::StepResult& step;
+  const transmission::MemberVector& applied_nm;
+  Eigen::Index wheels;
+  double wheel_radius_m;
+};
+Sample driveline_sample(const DrivelineReading& d);
+
 // The cycle `repeat` times back to back (the shared standstill sample once).
 cycle::DriveCycle repeated(const cycle::DriveCycle& c, int repeat);
 

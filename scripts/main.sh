@@ -17,4 +17,4 @@ echo
 $hevsim study reference-hev --out "$out/study"
 echo
 echo "results in $out/: compare.txt, study/ (report.html: open it in a browser; study.json, study.mat,"
-echo "  nedc.mat, nedc/timeseries.csv, fuel_matrix.csv, performance.csv, traction_curves.csv, ...)"
+echo "  nedc.mat, nedc/timeseries.csv, fuel_matrix.csv, performance.csv, dimensioning.csv, traction_curves.csv, ...)"

@@ -11,6 +11,7 @@
 #include "io/error.h"
 #include "report/figures.h"
 #include "report/mat.h"
+#include "scenarios/dimensioning.h"
 #include "sim/conventional_simulation.h"
 #include "sim/simulation.h"
 #include "vehicle/vehicle.h"
@@ -19,7 +20,8 @@ namespace hevsim::cli {
 namespace {
 
 struct CycleArgs {
-  std::string vehicle, cycle, out_dir, report_file, mat_file;
+  std::string vehicle, cycle, out_dir, report_file, mat_file, dimensioning;
+  bool lift_limits = false;
   double soc_start = 0.6, engine_temp_c = 20.0, dt_s = sim::default_step_s, mass_kg = 0.0;
   int repeat = 1;
   bool json = false;
@@ -65,9 +67,26 @@ const CommandRegistration reg(30, [](CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "Write timeseries.csv and summary.json to this folder");
   cmd->add_option("--report", args->report_file, "Write a self-contained HTML report (plots, key figures) to this file");
   cmd->add_option("--mat", args->mat_file, "Write a MATLAB .mat file: one vector per time-series column and a summary struct");
+  cmd->add_flag("--lift-limits", args->lift_limits,
+                "A dimensioning run: the machines' and the battery's limits lifted as data/tests/dimensioning.toml says "
+                "(the report's duty is measured against the real limits)");
+  cmd->add_option("--dimensioning", args->dimensioning, "With --lift-limits: another dimensioning definition file")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] {
-    const auto spec = vehicle::load_vehicle(io::resolve_vehicle(args->vehicle));
+    if (!args->dimensioning.empty() && !args->lift_limits) throw io::DataError("cycle: --dimensioning needs --lift-limits");
+    const auto vehicle_toml = io::resolve_vehicle(args->vehicle);
+    const auto real = vehicle::load_vehicle(vehicle_toml);
+    std::optional<scenarios::DutyLimits> real_limits;
+    vehicle::VehicleSpec spec = real;
+    if (args->lift_limits) {
+      if (real.architecture == vehicle::Architecture::conventional)
+        throw io::DataError(fmt::format("cycle: --lift-limits: {} is a conventional car (no machines or battery to lift)", real.name));
+      const auto def = scenarios::load_dimensioning(args->dimensioning.empty() ? scenarios::default_dimensioning_file()
+                                                                                : std::filesystem::path(args->dimensioning));
+      spec = scenarios::load_lifted_vehicle(def, vehicle_toml);
+      real_limits = scenarios::DutyLimits::of(real);
+    }
     const auto trace = cycle::load_cycle(io::resolve_cycle(args->cycle));
     sim::BuildOptions build;
     if (args->mass_kg > 0) build.mass_kg = args->mass_kg;
@@ -93,6 +112,7 @@ const CommandRegistration reg(30, [](CLI::App& app) {
       result = sim::run_cycle(*hybrid, trace, run);
       view.engine = &hybrid->engine;
       view.hybrid = hybrid.get();
+      if (real_limits) view.limits = &*real_limits;
     }
     if (!args->out_dir.empty()) {
       const std::filesystem::path dir = args->out_dir;
@@ -106,15 +126,23 @@ const CommandRegistration reg(30, [](CLI::App& app) {
       mat.write(args->mat_file);
     }
     if (!args->report_file.empty()) {
-      report::Report rep{fmt::format("hevsim: {} on {}", result.summary.vehicle, result.summary.cycle),
-                         fmt::format("SOC start {:.3f}, engine {:.0f} C, dt {:.3f} s", run.soc_start, run.engine_temp_c, run.dt_s),
+      report::Report rep{fmt::format("hevsim: {} on {}{}", result.summary.vehicle, result.summary.cycle,
+                                     real_limits ? " (limits lifted)" : ""),
+                         fmt::format("SOC start {:.3f}, engine {:.0f} C, dt {:.3f} s{}", run.soc_start, run.engine_temp_c, run.dt_s,
+                                     real_limits ? "; a dimensioning run: the machines' and the battery's limits lifted, the duty "
+                                                   "measured against the real ones"
+                                                 : ""),
                          {},
                          {}};
       report::add_run(rep, result.summary, result.series, view);
       report::write_report(args->report_file, rep);
     }
-    if (args->json) print_json(result.summary.to_json());
-    else print_text(result.summary);
+    if (args->json) {
+      print_json(result.summary.to_json());
+    } else {
+      print_text(result.summary);
+      if (real_limits) std::cout << "  (a dimensioning run: the machines' and the battery's limits lifted)\n";
+    }
   });
 });
 

@@ -12,7 +12,9 @@
 #include "io/data_paths.h"
 #include "io/error.h"
 #include "report/figures.h"
+#include "scenarios/dimensioning.h"
 #include "scenarios/performance.h"
+#include "sim/hybrid_vehicle.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::cli {
@@ -22,7 +24,8 @@ using scenarios::PerformanceConditions;
 using scenarios::PerformanceDefinition;
 
 struct PerfArgs {
-  std::string vehicle, tests, out_dir, report_file;
+  std::string vehicle, tests, out_dir, report_file, dimensioning;
+  bool lift_limits = false;
   double mass_kg = 0.0, soc_start = 0.0, engine_temp_c = 0.0, dt_s = 0.0;
   CLI::Option *soc_opt = nullptr, *temp_opt = nullptr, *dt_opt = nullptr, *from_opt = nullptr, *to_opt = nullptr,
               *speed_opt = nullptr;
@@ -52,8 +55,26 @@ void print_state(const scenarios::SustainedState& s) {
       s.battery_mean_w / 1000.0, s.soc_start, s.soc_end, s.traction_force_n, s.road_load_n);
 }
 
+// The vehicle the report draws on (maps, variogram, machines) and the real limits of the duty.
+struct ReportVehicle {
+  std::unique_ptr<sim::HybridVehicle> hybrid;
+  scenarios::DutyLimits limits;
+  report::VehicleView view() const { return {&hybrid->engine, hybrid.get(), hybrid->spec().body.wheel_radius_m, &limits}; }
+};
+
 void run(const PerfArgs& a, CLI::App& perf) {
-  const auto spec = vehicle::load_vehicle(io::resolve_vehicle(a.vehicle));
+  if (!a.dimensioning.empty() && !a.lift_limits) throw io::DataError("perf: --dimensioning needs --lift-limits");
+  const auto vehicle_toml = io::resolve_vehicle(a.vehicle);
+  const auto real = vehicle::load_vehicle(vehicle_toml);
+  vehicle::VehicleSpec spec = real;
+  if (a.lift_limits) {
+    if (real.architecture != vehicle::Architecture::power_split)
+      throw io::DataError(fmt::format("perf: --lift-limits: {} is not a hybrid (no machines or battery to lift)", real.name));
+    spec = scenarios::load_lifted_vehicle(
+        scenarios::load_dimensioning(a.dimensioning.empty() ? scenarios::default_dimensioning_file()
+                                                            : std::filesystem::path(a.dimensioning)),
+        vehicle_toml);
+  }
   const auto def = scenarios::load_performance_definition(a.tests.empty() ? scenarios::default_performance_file()
                                                                           : std::filesystem::path(a.tests));
   PerformanceConditions c = scenarios::default_conditions(spec, def);
@@ -64,10 +85,22 @@ void run(const PerfArgs& a, CLI::App& perf) {
     c.dt_s = a.dt_s;
     c.record_interval_s = std::max(c.record_interval_s, c.dt_s);
   }
-  if (!a.report_file.empty() && !perf.got_subcommand("traction") && !perf.got_subcommand("summary"))
-    throw io::DataError("perf: --report is offered for traction and summary only");
-  const std::string head = fmt::format("{}, {:.0f} kg, SOC start {:.2f}, engine {:.0f} C, dt {:.3f} s", spec.name,
-                                       c.mass_kg, c.soc_start, c.engine_temp_c, c.dt_s);
+  const bool want_report = !a.report_file.empty();
+  if (want_report) report::load_plotly_js();  // a missing Plotly.js is an error before the runs, not after
+  const std::string head = fmt::format("{}, {:.0f} kg, SOC start {:.2f}, engine {:.0f} C, dt {:.3f} s{}", spec.name,
+                                       c.mass_kg, c.soc_start, c.engine_temp_c, c.dt_s, a.lift_limits ? ", limits lifted" : "");
+  auto report_vehicle = [&] {
+    sim::BuildOptions b;
+    b.mass_kg = c.mass_kg;
+    return ReportVehicle{sim::HybridVehicle::build(spec, b), scenarios::DutyLimits::of(real)};
+  };
+  auto write = [&](const std::string& title, auto&& add) {
+    if (!want_report) return;
+    const auto rv = report_vehicle();
+    report::Report rep{fmt::format("hevsim perf {}: {}", title, spec.name), head, {}, {}};
+    add(rep, rv.view());
+    report::write_report(a.report_file, rep);
+  };
 
   if (perf.got_subcommand("accel")) {
     const double from = a.from_opt->count() > 0 ? a.from_kmh : def.acceleration.standing_from_kmh;
@@ -76,6 +109,8 @@ void run(const PerfArgs& a, CLI::App& perf) {
     const auto r = scenarios::run_acceleration(spec, def, c, from, to);
     const auto j = r.to_json();
     write_out(a, j, &r.series, fmt::format("accel_{:.0f}_{:.0f}", from, to).c_str());
+    write(fmt::format("accel {:.0f}-{:.0f} km/h", from, to),
+          [&](report::Report& rep, const report::VehicleView& v) { report::add_acceleration(rep, r, v); });
     if (a.json) return print_json(j);
     std::cout << fmt::format("acceleration {:.0f}-{:.0f} km/h: {}\n", from, to, head);
     if (from > 0)
@@ -92,6 +127,7 @@ void run(const PerfArgs& a, CLI::App& perf) {
     const auto r = scenarios::run_top_speed(spec, def, c);
     const auto j = r.to_json();
     write_out(a, j, &r.series, "top_speed");
+    write("top-speed", [&](report::Report& rep, const report::VehicleView& v) { report::add_top_speed(rep, r, def, v); });
     if (a.json) return print_json(j);
     std::cout << fmt::format("top speed: {}\n  criterion: {}\n", head, r.criterion);
     if (r.sustained)
@@ -108,6 +144,7 @@ void run(const PerfArgs& a, CLI::App& perf) {
     write_out(a, j, r.grade_percent ? &r.series : nullptr, fmt::format("grade_{:.0f}", speed).c_str());
     if (!a.out_dir.empty() && !r.failing_series.samples.empty())
       r.failing_series.write_csv(std::filesystem::path(a.out_dir) / fmt::format("grade_{:.0f}_failing_timeseries.csv", speed));
+    write(fmt::format("grade at {:.0f} km/h", speed), [&](report::Report& rep, const report::VehicleView& v) { report::add_grade(rep, r, v); });
     if (a.json) return print_json(j);
     std::cout << fmt::format("grade at {:.0f} km/h: {}\n  criterion: {}\n", speed, head, r.criterion);
     for (const auto& t : r.trials)
@@ -126,6 +163,7 @@ void run(const PerfArgs& a, CLI::App& perf) {
     write_out(a, j, r.grade_percent ? &r.series : nullptr, "takeoff");
     if (!a.out_dir.empty() && !r.failing_series.samples.empty())
       r.failing_series.write_csv(std::filesystem::path(a.out_dir) / "takeoff_failing_timeseries.csv");
+    write("takeoff", [&](report::Report& rep, const report::VehicleView& v) { report::add_takeoff(rep, r, v); });
     if (a.json) return print_json(j);
     std::cout << fmt::format("take-off: {}\n  criterion: {}\n", head, r.criterion);
     for (const auto& t : r.trials)
@@ -138,7 +176,6 @@ void run(const PerfArgs& a, CLI::App& perf) {
     else
       std::cout << "  no take-off even on the lowest grade searched\n";
   } else if (perf.got_subcommand("traction")) {
-    if (!a.report_file.empty()) report::load_plotly_js();
     const auto r = scenarios::run_traction(spec, def, c);
     const auto j = r.to_json();
     if (!a.report_file.empty()) {
@@ -176,7 +213,6 @@ void run(const PerfArgs& a, CLI::App& perf) {
     }
     std::cout << "\n  (--json or --out DIR for the curves as data)\n";
   } else if (perf.got_subcommand("summary")) {
-    if (!a.report_file.empty()) report::load_plotly_js();
     const auto rows = scenarios::run_summary(spec, def, c);
     if (!a.report_file.empty()) {
       report::Report rep{fmt::format("hevsim perf summary: {}", spec.name), "", {}, {}};
@@ -213,7 +249,12 @@ const CommandRegistration reg(40, [](CLI::App& app) {
   a->dt_opt = perf->add_option("--dt-s", a->dt_s, "Fixed step, s (default: the test file's)")->check(CLI::Range(1e-4, 0.1));
   perf->add_option("--tests", a->tests, "Performance test definitions (default: data/tests/performance.toml)")
       ->check(CLI::ExistingFile);
-  perf->add_option("--report", a->report_file, "traction and summary: write a self-contained HTML report to this file");
+  perf->add_option("--report", a->report_file, "Write a self-contained HTML report (key figures, plots of the run) to this file");
+  perf->add_flag("--lift-limits", a->lift_limits,
+                 "A dimensioning run: the machines' and the battery's limits lifted as data/tests/dimensioning.toml says "
+                 "(the report's duty is measured against the real limits)");
+  perf->add_option("--dimensioning", a->dimensioning, "With --lift-limits: another dimensioning definition file")
+      ->check(CLI::ExistingFile);
   perf->add_option("--out", a->out_dir, "Write the result (JSON) and its time series (CSV) to this folder");
   perf->add_flag("--json", a->json, "Print the result as JSON");
   perf->require_subcommand(1, 1);

@@ -1,7 +1,7 @@
 // hevsim study VEHICLE --out DIR: the reference study in one go (an NEDC run with its time
 // series, the fuel test matrix with regression and multicycle, the performance summary at
-// both masses, the traction diagrams) written as DIR/report.html with JSON, CSV and .mat
-// exports beside it. The work is the scenario functions'; this only runs and writes them.
+// both masses, the traction diagrams, the dimensioning runs with the limits lifted) written
+// as DIR/report.html with JSON, CSV and .mat exports beside it. The work is the scenario functions'; this only runs and writes them.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -15,6 +15,7 @@
 #include "report/figures.h"
 #include "report/mat.h"
 #include "report/progress.h"
+#include "scenarios/dimensioning.h"
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
 #include "sim/simulation.h"
@@ -26,7 +27,7 @@ namespace {
 namespace sc = scenarios;
 
 struct StudyArgs {
-  std::string vehicle, out_dir, cycle = "nedc";
+  std::string vehicle, out_dir, cycle = "nedc", dimensioning;
   bool no_traction = false;
 };
 
@@ -48,7 +49,8 @@ void print_table(const report::Table& t) {
 }
 
 void run_study(const StudyArgs& a) {
-  const auto spec = vehicle::load_vehicle(io::resolve_vehicle(a.vehicle));
+  const auto vehicle_toml = io::resolve_vehicle(a.vehicle);
+  const auto spec = vehicle::load_vehicle(vehicle_toml);
   if (spec.architecture == vehicle::Architecture::conventional)
     throw io::DataError(fmt::format("study: {} is a conventional car; the reference study is for a hybrid (use cycle, fuel, compare)",
                                     spec.name));
@@ -58,8 +60,11 @@ void run_study(const StudyArgs& a) {
   const auto def = sc::load_performance_definition(sc::default_performance_file());
   const auto cond = sc::default_conditions(spec, def);
   const auto trace = cycle::load_cycle(io::resolve_cycle(a.cycle));
+  const auto dim_def = sc::load_dimensioning(a.dimensioning.empty() ? sc::default_dimensioning_file()
+                                                                     : std::filesystem::path(a.dimensioning));
+  const auto lifted = sc::load_lifted_vehicle(dim_def, vehicle_toml);  // bad overrides: an error before the work
 
-  report::Progress progress("study", static_cast<int>(matrix.entries.size()) + (a.no_traction ? 3 : 4));
+  report::Progress progress("study", static_cast<int>(matrix.entries.size()) + (a.no_traction ? 4 : 5));
 
   // 1. The cycle run with its time series.
   progress.step(trace.name);
@@ -118,11 +123,20 @@ void run_study(const StudyArgs& a) {
     io::write_file_atomic(dir / "road_load.csv", traction->road_load_csv());
   }
 
-  // 4. The report and the summary exports.
+  // 4. Dimensioning: the cycles and the accelerations again with the limits lifted.
+  progress.step("dimensioning");
+  const auto real_limits = sc::DutyLimits::of(spec);
+  const auto dims = sc::run_dimensioning(dim_def, spec, lifted, def, cond, sim::RunOptions{}, &run);
+  const auto dim_table = report::dimensioning_table(dims);
+  io::write_file_atomic(dir / "dimensioning.json", dims.to_json().dump(2) + "\n");
+  io::write_file_atomic(dir / "dimensioning.csv", report::table_csv(dim_table));
+
+  // 5. The report and the summary exports.
   progress.step("report");
   const auto key = report::run_key_figures(run.summary);
   io::write_file_atomic(dir / "key_figures.csv", report::table_csv(key));
-  nlohmann::json study{{"vehicle", spec.name}, {"cycle_run", run.summary.to_json()}, {"fuel", fuel}, {"performance", perf}};
+  nlohmann::json study{{"vehicle", spec.name},   {"cycle_run", run.summary.to_json()}, {"fuel", fuel},
+                       {"performance", perf}, {"dimensioning", dims.to_json()}};
   if (traction) study["traction"] = traction->to_json();
   io::write_file_atomic(dir / "study.json", study.dump(2) + "\n");
   {
@@ -130,13 +144,15 @@ void run_study(const StudyArgs& a) {
     mat.add_struct("cycle_run", run.summary.to_json());
     mat.add_struct("fuel", fuel);
     mat.add_struct("performance", perf);
+    mat.add_struct("dimensioning", dims.to_json());
     mat.write(dir / "study.mat");
   }
   report::Report rep{fmt::format("hevsim reference study: {}", spec.name),
                      fmt::format("{} run (SOC 0.6, 20 C), fuel test matrix {}, performance {}", trace.name,
                                  matrix.file.filename().string(), def.file.filename().string()),
                      {"study.json", "study.mat", "key_figures.csv", "fuel.json", "fuel_matrix.csv", "performance.json",
-                      "performance.csv", trace.name + "/timeseries.csv", trace.name + "/summary.json", trace.name + ".mat"},
+                      "performance.csv", "dimensioning.json", "dimensioning.csv", trace.name + "/timeseries.csv",
+                      trace.name + "/summary.json", trace.name + ".mat"},
                      {}};
   if (traction) rep.files.insert(rep.files.end(), {"traction.json", "traction_curves.csv", "road_load.csv"});
   rep.sections.push_back(report::Section{"Key figures", "", {fuel_table, perf_table, key}, {}});
@@ -146,11 +162,13 @@ void run_study(const StudyArgs& a) {
   rep.sections.back().tables.clear();
   report::add_performance(rep, rows, traction ? &*traction : nullptr);
   rep.sections.back().tables.clear();
+  report::add_dimensioning(rep, dims, real_limits);
   report::write_report(dir / "report.html", rep);
   progress.done();
 
   print_table(fuel_table);
   print_table(perf_table);
+  print_table(dim_table);
   print_table(key);
   std::cout << fmt::format("report: {}\nexports beside it: {}\n", (dir / "report.html").string(), fmt::join(rep.files, ", "));
 }
@@ -162,6 +180,9 @@ const CommandRegistration reg(60, [](CLI::App& app) {
   cmd->add_option("--out", a->out_dir, "Folder for report.html and the exports")->required();
   cmd->add_option("--cycle", a->cycle, "The cycle of the time-series run (default nedc)");
   cmd->add_flag("--no-traction", a->no_traction, "Leave out the traction-force diagrams");
+  cmd->add_option("--dimensioning", a->dimensioning,
+                  "The dimensioning runs' definition (default data/tests/dimensioning.toml: the limits lifted, the runs)")
+      ->check(CLI::ExistingFile);
   cmd->callback([a] { run_study(*a); });
 });
 

@@ -4,96 +4,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "numerics/units.h"
+#include "report/plot.h"
 #include "transmission/figures.h"
 
 namespace hevsim::report {
-namespace {
 
-using nlohmann::json;
-constexpr double rpm_per_rad_s = 30.0 / std::numbers::pi;
+namespace plot {
 
-std::vector<double> col(const sim::TimeSeries& ts, double sim::Sample::*f, double scale = 1.0) {
-  std::vector<double> v;
-  v.reserve(ts.samples.size());
-  for (const auto& s : ts.samples) v.push_back(s.*f * scale);
-  return v;
-}
-
-json line(const std::vector<double>& x, const std::vector<double>& y, const std::string& name, json extra = json::object()) {
-  json t = {{"type", "scatter"}, {"mode", "lines"}, {"name", name}, {"x", x}, {"y", y}};
-  t.update(extra);
-  return t;
-}
-
-json points(const std::vector<double>& x, const std::vector<double>& y, const std::string& name, json extra = json::object()) {
-  json t = {{"type", "scattergl"}, {"mode", "markers"}, {"name", name}, {"x", x}, {"y", y},
-            {"marker", {{"size", 3}, {"opacity", 0.5}}}};
-  t.update(extra);
-  return t;
-}
-
-Figure figure(std::string id, std::string title, json data, const std::string& xlabel, const std::string& ylabel) {
-  Figure f{std::move(id), std::move(title), std::move(data), json::object()};
-  f.layout = {{"xaxis", {{"title", {{"text", xlabel}}}}}, {"yaxis", {{"title", {{"text", ylabel}}}}}};
-  return f;
-}
-
-std::string num(double v, int prec = 2) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : "-"; }
-std::string opt(const std::optional<double>& v, int prec = 2) { return v ? num(*v, prec) : "-"; }
-
-// Time step of each sample (to the next one), for time and energy weights.
-std::vector<double> sample_dt(const sim::TimeSeries& ts) {
-  std::vector<double> dt(ts.samples.size(), 0.0);
-  for (std::size_t i = 0; i + 1 < ts.samples.size(); ++i) dt[i] = ts.samples[i + 1].time_s - ts.samples[i].time_s;
-  return dt;
-}
-
-struct Duty {
-  double peak_abs = 0, rms = 0, peak_pos = 0, peak_neg = 0;
-};
-Duty duty(const std::vector<double>& v, const std::vector<double>& dt) {
-  Duty d;
-  double sq = 0, T = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    d.peak_abs = std::max(d.peak_abs, std::abs(v[i]));
-    d.peak_pos = std::max(d.peak_pos, v[i]);
-    d.peak_neg = std::min(d.peak_neg, v[i]);
-    sq += v[i] * v[i] * dt[i];
-    T += dt[i];
-  }
-  d.rms = T > 0 ? std::sqrt(sq / T) : 0.0;
-  return d;
-}
-
-// Time (s) and energy (kJ, |P| dt) per power bin: the dimensioning histograms.
-Figure power_histogram(const std::string& id, const std::string& title, const std::vector<double>& p_kw,
-                       const std::vector<double>& dt) {
-  double lo = 0, hi = 0;
-  for (double p : p_kw) lo = std::min(lo, p), hi = std::max(hi, p);
-  const double width = std::max(1.0, std::ceil((hi - lo) / 40.0));
-  const double start = std::floor(lo / width) * width;
-  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil((hi - start) / width + 1e-9)));
-  std::vector<double> centers(n), time(n, 0.0), energy(n, 0.0);
-  for (std::size_t k = 0; k < n; ++k) centers[k] = start + (static_cast<double>(k) + 0.5) * width;
-  for (std::size_t i = 0; i < p_kw.size(); ++i) {
-    const auto k = std::min(n - 1, static_cast<std::size_t>(std::max(0.0, std::floor((p_kw[i] - start) / width))));
-    time[k] += dt[i];
-    energy[k] += std::abs(p_kw[i]) * dt[i];
-  }
-  json data = json::array({{{"type", "bar"}, {"name", "time, s"}, {"x", centers}, {"y", time}},
-                           {{"type", "bar"}, {"name", "energy |P| dt, kJ"}, {"x", centers}, {"y", energy}, {"yaxis", "y2"}}});
-  auto f = figure(id, title, data, "electric power, kW (> 0 drawn from the bus)", "time, s");
-  f.layout["barmode"] = "group";
-  f.layout["yaxis2"] = {{"title", {{"text", "energy, kJ"}}}, {"overlaying", "y"}, {"side", "right"}};
-  return f;
-}
-
-Figure machine_envelope(const std::string& id, const std::string& title, const components::Machine& m,
-                        const std::vector<double>& speed_rpm, const std::vector<double>& torque) {
-  const double wmax = m.params().max_speed_rad_s;
+Figure machine_envelope(const std::string& id, const std::string& title, const components::MachineParams& real,
+                        const std::vector<PointSet>& runs) {
+  components::Machine m(real);
+  m.set_limits_lifted(false);
+  const double wmax = real.max_speed_rad_s;
   std::vector<double> w, tmax, tmin, cmax, cmin;
   for (int k = -100; k <= 100; ++k) {
     const double s = wmax * k / 100.0;
@@ -106,41 +30,74 @@ Figure machine_envelope(const std::string& id, const std::string& title, const c
   json data = json::array({line(w, tmax, "peak torque", {{"line", {{"color", "black"}}}}),
                            line(w, tmin, "peak torque (generating)", {{"line", {{"color", "black"}}}}),
                            line(w, cmax, "continuous", {{"line", {{"color", "gray"}, {"dash", "dash"}}}}),
-                           line(w, cmin, "continuous (generating)", {{"line", {{"color", "gray"}, {"dash", "dash"}}}}),
-                           points(speed_rpm, torque, "operating points")});
+                           line(w, cmin, "continuous (generating)", {{"line", {{"color", "gray"}, {"dash", "dash"}}}})});
+  for (const auto& r : runs)
+    data.push_back(points(r.speed_rpm, r.torque_nm, r.name,
+                          r.color.empty() ? json::object() : json{{"marker", {{"size", 3}, {"opacity", 0.5}, {"color", r.color}}}}));
   return figure(id, title, data, "speed, rpm", "torque, N m");
 }
 
-void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string& p) {
-  using S = sim::Sample;
-  const auto t = col(ts, &S::time_s);
-  auto add = [&](std::string id, std::string title, std::string ylabel, json data) {
-    auto f = figure(p + "-" + id, std::move(title), std::move(data), "time, s", ylabel);
-    f.layout["xaxis"]["matches"] = nullptr;
-    sec.figures.push_back(std::move(f));
-  };
-  add("speed", "Vehicle speed against the cycle", "speed, km/h",
-      {line(t, col(ts, &S::target_speed_kmh), "cycle", {{"line", {{"dash", "dot"}, {"color", "black"}}}}),
-       line(t, col(ts, &S::speed_kmh), "vehicle")});
-  add("soc", "Battery state of charge", "SOC, -", {line(t, col(ts, &S::soc), "SOC")});
-  add("mode", "Operating mode (0 el 1, 1 el 2, 2 hybrid 1, 3 hybrid 2, 4 lock-up) and transmission mode", "mode",
-      {line(t, col(ts, &S::operating_mode), "operating mode", {{"line", {{"shape", "hv"}}}}),
-       line(t, col(ts, &S::transmission_mode), "transmission mode", {{"line", {{"shape", "hv"}, {"dash", "dot"}}}}),
-       line(t, col(ts, &S::engine_state), "engine state (0 off, 1 crank, 2 run, 3 stop)", {{"line", {{"shape", "hv"}}}})});
-  add("engine-speed", "Engine speed and set point", "speed, rpm",
-      {line(t, col(ts, &S::engine_speed_rpm), "engine speed"),
-       line(t, col(ts, &S::engine_set_point_rpm), "set point", {{"line", {{"dash", "dash"}}}}),
-       line(t, col(ts, &S::engine_raw_set_point_rpm), "variogram set point (pedal)", {{"line", {{"dash", "dot"}}}})});
-  add("machine-torque", "Machine and engine torques", "torque, N m",
-      {line(t, col(ts, &S::generator_torque_nm), "generator"), line(t, col(ts, &S::traction_motor_torque_nm), "traction motor"),
-       line(t, col(ts, &S::engine_torque_nm), "engine")});
-  add("machine-power", "Machine electric powers (> 0 drawn from the bus)", "power, kW",
-      {line(t, col(ts, &S::generator_electric_power_w, 1e-3), "generator"),
-       line(t, col(ts, &S::traction_motor_electric_power_w, 1e-3), "traction motor")});
-  add("battery-power", "Battery power (> 0 discharge) and the SOCogram set point", "power, kW",
-      {line(t, col(ts, &S::battery_power_w, 1e-3), "battery"),
-       line(t, col(ts, &S::battery_power_set_w, 1e-3), "set point", {{"line", {{"dash", "dot"}}}})});
+Figure power_histogram(const std::string& id, const std::string& title, const std::vector<double>& p_kw,
+                       const std::vector<double>& dt, const std::vector<double>& limits_kw) {
+  double lo = 0, hi = 0;
+  for (double p : p_kw) lo = std::min(lo, p), hi = std::max(hi, p);
+  const double width = std::max(1.0, std::ceil((hi - lo) / 40.0));
+  const double start = std::floor(lo / width) * width;
+  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil((hi - start) / width + 1e-9)));
+  std::vector<double> centers(n), time(n, 0.0), energy(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) centers[k] = start + (static_cast<double>(k) + 0.5) * width;
+  for (std::size_t i = 0; i < p_kw.size(); ++i) {
+    const auto k = std::min(n - 1, static_cast<std::size_t>(std::max(0.0, std::floor((p_kw[i] - start) / width))));
+    time[k] += dt[i];
+    energy[k] += std::abs(p_kw[i]) * dt[i];
+  }
+  // Side by side on their two axes (offset groups; "group" alone does not group across axes).
+  json data = json::array({{{"type", "bar"}, {"name", "time, s"}, {"x", centers}, {"y", time}, {"offsetgroup", 1}},
+                           {{"type", "bar"}, {"name", "energy |P| dt, kJ"}, {"x", centers}, {"y", energy}, {"yaxis", "y2"},
+                            {"offsetgroup", 2}}});
+  auto f = figure(id, title, data, "electric power, kW (> 0 drawn from the bus)", "time, s");
+  f.layout["barmode"] = "group";
+  f.layout["yaxis2"] = {{"title", {{"text", "energy, kJ"}}}, {"overlaying", "y"}, {"side", "right"}};
+  if (!limits_kw.empty()) {
+    json shapes = json::array();
+    for (double x : limits_kw) shapes.push_back(vline(x, "red"));
+    f.layout["shapes"] = shapes;
+    f.title += " (dashed: the real limits)";
+  }
+  return f;
 }
+
+Table duty_table(const std::string& title, const std::vector<std::pair<std::string, scenarios::ComponentDuty>>& rows) {
+  Table t{title,
+          {"", "peak |torque| N m", "RMS torque N m", "peak motoring kW", "peak generating kW", "RMS power kW",
+           "real limits", "time beyond the limits %", "energy beyond %", "time beyond continuous %"},
+          {}};
+  auto pct = [](double share) { return num(100.0 * share, 1); };
+  for (const auto& [label, d] : rows) {
+    if (d.machine) {
+      t.rows.push_back({label, num(d.peak_torque_nm, 1), num(d.rms_torque_nm, 1), num(d.peak_motoring_kw, 1),
+                        num(d.peak_generating_kw, 1), num(d.rms_power_kw, 1),
+                        fmt::format("{:.0f} N m, {:.0f} kW peak / {:.0f} kW continuous", d.limit_torque_nm, d.limit_motoring_kw,
+                                    d.limit_continuous_kw),
+                        pct(d.time_above_share), pct(d.energy_above_share), pct(d.time_above_continuous_share)});
+    } else {
+      t.rows.push_back({label + ": power (discharge > 0)", "-", "-", num(d.peak_motoring_kw, 1), num(d.peak_generating_kw, 1),
+                        num(d.rms_power_kw, 1),
+                        fmt::format("{:.0f} kW discharge / {:.0f} kW charge, {:.0f} A", d.limit_motoring_kw, d.limit_generating_kw,
+                                    d.limit_current_a),
+                        pct(d.time_above_share), pct(d.energy_above_share), "-"});
+      t.rows.push_back({label + ": current A (discharge > 0)", "-", "-", num(d.peak_discharge_current_a, 1),
+                        num(d.peak_charge_current_a, 1), num(d.rms_current_a, 1) + " (RMS A)", "-", "-", "-", "-"});
+    }
+  }
+  return t;
+}
+
+}  // namespace plot
+
+namespace {
+
+using namespace plot;
 
 Figure engine_map(const std::string& id, const components::Engine& e, const sim::TimeSeries& ts) {
   const auto& p = e.params();
@@ -252,37 +209,6 @@ void add_socogram(Section& sec, const std::string& p, const sim::HybridVehicle& 
   }
 }
 
-void add_duty(Section& sec, const std::string& p, const sim::HybridVehicle& v, const sim::TimeSeries& ts) {
-  using S = sim::Sample;
-  const auto dt = sample_dt(ts);
-  const auto gt = col(ts, &S::generator_torque_nm), mt = col(ts, &S::traction_motor_torque_nm);
-  const auto gp = col(ts, &S::generator_electric_power_w, 1e-3), mp = col(ts, &S::traction_motor_electric_power_w, 1e-3);
-  const auto bp = col(ts, &S::battery_power_w, 1e-3), bi = col(ts, &S::battery_current_a);
-  Table t{"Duty for dimensioning (peak and RMS over the run)",
-          {"", "peak |torque| N m", "RMS torque N m", "peak motoring kW", "peak generating kW", "RMS power kW", "rating kW (peak / continuous)"},
-          {}};
-  auto row = [&](const std::string& name, const std::vector<double>& tq, const std::vector<double>& pw, const std::string& rating) {
-    const auto dq = duty(tq, dt), dp = duty(pw, dt);
-    t.rows.push_back({name, tq.empty() ? "-" : num(dq.peak_abs, 1), tq.empty() ? "-" : num(dq.rms, 1), num(dp.peak_pos, 1),
-                      num(-dp.peak_neg, 1), num(dp.rms, 1), rating});
-  };
-  row("generator", gt, gp, fmt::format("{:.0f} / {:.0f}", v.generator.params().peak_power_w * 1e-3, v.generator.params().continuous_power_w * 1e-3));
-  row("traction motor", mt, mp,
-      fmt::format("{:.0f} / {:.0f}", v.traction_motor.params().peak_power_w * 1e-3, v.traction_motor.params().continuous_power_w * 1e-3));
-  row("battery (discharge > 0)", {}, bp,
-      fmt::format("{:.0f} discharge / {:.0f} charge", v.battery.params().max_discharge_power_w * 1e-3, v.battery.params().max_charge_power_w * 1e-3));
-  const auto di = duty(bi, dt);
-  t.rows.push_back({"battery current A", "-", "-", num(di.peak_pos, 1), num(-di.peak_neg, 1), num(di.rms, 1) + " (RMS A)", "-"});
-  sec.tables.push_back(std::move(t));
-  sec.figures.push_back(machine_envelope(p + "-generator-envelope", "Generator operating points over its torque-speed envelope", v.generator,
-                                         col(ts, &S::generator_speed_rpm), gt));
-  sec.figures.push_back(machine_envelope(p + "-traction-motor-envelope", "Traction-motor operating points over its torque-speed envelope",
-                                         v.traction_motor, col(ts, &S::traction_motor_speed_rpm), mt));
-  sec.figures.push_back(power_histogram(p + "-generator-histogram", "Generator: time and energy per electric power", gp, dt));
-  sec.figures.push_back(power_histogram(p + "-traction-motor-histogram", "Traction motor: time and energy per electric power", mp, dt));
-  sec.figures.push_back(power_histogram(p + "-battery-histogram", "Battery: time and energy per terminal power (> 0 discharge)", bp, dt));
-}
-
 void add_audit(Section& sec, const std::string& p, const sim::EnergyAudit& a) {
   Table t{"Energy audit, kJ", {"flow", "kJ"}, {}};
   const auto j = a.to_json();
@@ -336,6 +262,79 @@ void add_audit(Section& sec, const std::string& p, const sim::EnergyAudit& a) {
 
 }  // namespace
 
+void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string& p, const SeriesPlots& o) {
+  using S = sim::Sample;
+  const auto t = col(ts, &S::time_s);
+  auto add = [&](std::string id, std::string title, std::string ylabel, json data) {
+    auto f = figure(p + "-" + id, std::move(title), std::move(data), "time, s", ylabel);
+    f.layout["xaxis"]["matches"] = nullptr;
+    sec.figures.push_back(std::move(f));
+    return sec.figures.size() - 1;
+  };
+  json speed = json::array();
+  if (o.trace)
+    speed.push_back(line(t, col(ts, &S::target_speed_kmh), o.trace_name, {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
+  speed.push_back(line(t, col(ts, &S::speed_kmh), o.others.empty() ? "vehicle" : "vehicle (this run)"));
+  for (const auto& [name, other] : o.others) speed.push_back(line(col(*other, &S::time_s), col(*other, &S::speed_kmh), name));
+  const auto k = add("speed", o.speed_title, "speed, km/h", speed);
+  if (!o.speed_lines_kmh.empty()) {
+    json shapes = json::array();
+    for (double v : o.speed_lines_kmh) shapes.push_back(hline(v));
+    sec.figures[k].layout["shapes"] = shapes;
+  }
+  add("pedal", "Pedals: accelerator, brake, and the effective pedal the control unit uses", "pedal, -",
+      {line(t, col(ts, &S::pedal), "accelerator"), line(t, col(ts, &S::brake), "brake"),
+       line(t, col(ts, &S::effective_pedal), "effective pedal", {{"line", {{"dash", "dot"}}}})});
+  add("mode", "Operating mode (0 el 1, 1 el 2, 2 hybrid 1, 3 hybrid 2, 4 lock-up) and transmission mode", "mode",
+      {line(t, col(ts, &S::operating_mode), "operating mode", {{"line", {{"shape", "hv"}}}}),
+       line(t, col(ts, &S::transmission_mode), "transmission mode", {{"line", {{"shape", "hv"}, {"dash", "dot"}}}}),
+       line(t, col(ts, &S::engine_state), "engine state (0 off, 1 crank, 2 run, 3 stop)", {{"line", {{"shape", "hv"}}}})});
+  add("engine-speed", "Engine speed and set point", "speed, rpm",
+      {line(t, col(ts, &S::engine_speed_rpm), "engine speed"),
+       line(t, col(ts, &S::engine_set_point_rpm), "set point", {{"line", {{"dash", "dash"}}}}),
+       line(t, col(ts, &S::engine_raw_set_point_rpm), "variogram set point (pedal)", {{"line", {{"dash", "dot"}}}})});
+  add("machine-torque", "Machine and engine torques", "torque, N m",
+      {line(t, col(ts, &S::generator_torque_nm), "generator"), line(t, col(ts, &S::traction_motor_torque_nm), "traction motor"),
+       line(t, col(ts, &S::engine_torque_nm), "engine")});
+  add("machine-power", "Machine electric powers (> 0 drawn from the bus)", "power, kW",
+      {line(t, col(ts, &S::generator_electric_power_w, 1e-3), "generator"),
+       line(t, col(ts, &S::traction_motor_electric_power_w, 1e-3), "traction motor")});
+  add("battery-power", "Battery power (> 0 discharge) and the SOCogram set point", "power, kW",
+      {line(t, col(ts, &S::battery_power_w, 1e-3), "battery"),
+       line(t, col(ts, &S::battery_power_set_w, 1e-3), "set point", {{"line", {{"dash", "dot"}}}})});
+  add("soc", "Battery state of charge", "SOC, -", {line(t, col(ts, &S::soc), "SOC")});
+}
+
+void add_operating_maps(Section& sec, const sim::TimeSeries& ts, const VehicleView& v, const std::string& p, bool socogram) {
+  if (v.engine) sec.figures.push_back(engine_map(p + "-engine-map", *v.engine, ts));
+  if (!v.hybrid) return;
+  sec.figures.push_back(variogram(p + "-variogram", *v.hybrid, v.wheel_radius_m, ts));
+  sec.figures.push_back(speed_ratio(p + "-speed-ratio", *v.hybrid, v.wheel_radius_m, ts));
+  if (socogram) add_socogram(sec, p, *v.hybrid, ts);
+}
+
+void add_duty(Section& sec, const sim::TimeSeries& ts, const scenarios::DutyLimits& limits, const std::string& p) {
+  using S = sim::Sample;
+  const auto d = scenarios::duty_of(ts, limits);
+  sec.tables.push_back(duty_table("Duty for dimensioning (peak and RMS over the run; beyond: outside the real limits)",
+                                  {{"generator", d[0]}, {"traction motor", d[1]}, {"battery", d[2]}}));
+  const auto dt = sample_dt(ts);
+  sec.figures.push_back(machine_envelope(p + "-generator-envelope", "Generator operating points over its torque-speed envelope",
+                                         limits.generator,
+                                         {{"operating points", col(ts, &S::generator_speed_rpm), col(ts, &S::generator_torque_nm), ""}}));
+  sec.figures.push_back(machine_envelope(
+      p + "-traction-motor-envelope", "Traction-motor operating points over its torque-speed envelope", limits.traction_motor,
+      {{"operating points", col(ts, &S::traction_motor_speed_rpm), col(ts, &S::traction_motor_torque_nm), ""}}));
+  const double gk = limits.generator.peak_power_w * 1e-3, tk = limits.traction_motor.peak_power_w * 1e-3;
+  sec.figures.push_back(power_histogram(p + "-generator-histogram", "Generator: time and energy per electric power",
+                                        col(ts, &S::generator_electric_power_w, 1e-3), dt, {-gk, gk}));
+  sec.figures.push_back(power_histogram(p + "-traction-motor-histogram", "Traction motor: time and energy per electric power",
+                                        col(ts, &S::traction_motor_electric_power_w, 1e-3), dt, {-tk, tk}));
+  sec.figures.push_back(power_histogram(p + "-battery-histogram", "Battery: time and energy per terminal power (> 0 discharge)",
+                                        col(ts, &S::battery_power_w, 1e-3), dt,
+                                        {-limits.battery.max_charge_power_w * 1e-3, limits.battery.max_discharge_power_w * 1e-3}));
+}
+
 Table run_key_figures(const sim::RunSummary& s) {
   Table t{"Key figures", {"figure", "value"}, {}};
   auto add = [&](std::string k, std::string v) { t.rows.push_back({std::move(k), std::move(v)}); };
@@ -358,13 +357,8 @@ Table run_key_figures(const sim::RunSummary& s) {
 void add_run(Report& r, const sim::RunSummary& s, const sim::TimeSeries& ts, const VehicleView& v, const std::string& p) {
   Section sec{fmt::format("{} on {}", s.vehicle, s.cycle), "", {run_key_figures(s)}, {}};
   add_time_series(sec, ts, p);
-  if (v.engine) sec.figures.push_back(engine_map(p + "-engine-map", *v.engine, ts));
-  if (v.hybrid) {
-    sec.figures.push_back(variogram(p + "-variogram", *v.hybrid, v.wheel_radius_m, ts));
-    sec.figures.push_back(speed_ratio(p + "-speed-ratio", *v.hybrid, v.wheel_radius_m, ts));
-    add_socogram(sec, p, *v.hybrid, ts);
-    add_duty(sec, p, *v.hybrid, ts);
-  }
+  add_operating_maps(sec, ts, v, p, true);
+  if (v.hybrid) add_duty(sec, ts, v.limits ? *v.limits : scenarios::DutyLimits::of(v.hybrid->spec()), p);
   add_audit(sec, p, s.audit);
   r.sections.push_back(std::move(sec));
 }

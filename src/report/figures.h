@@ -3,9 +3,12 @@
 // and the vehicle's own data (fuel map, variogram, SOCogram, machine envelopes). Nothing here
 // computes physics: it only arranges what the simulation and the data already hold.
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "report/html.h"
+#include "scenarios/dimensioning.h"
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
 #include "sim/hybrid_vehicle.h"
@@ -14,11 +17,13 @@
 namespace hevsim::report {
 
 // What a run's plots draw on: the engine always; the hybrid's control data and machines when
-// the vehicle is a hybrid.
+// the vehicle is a hybrid; the real limits the duty is measured against (default: the
+// hybrid's own, which are the real ones unless the run was a dimensioning run).
 struct VehicleView {
   const components::Engine* engine = nullptr;
   const sim::HybridVehicle* hybrid = nullptr;
   double wheel_radius_m = 0;
+  const scenarios::DutyLimits* limits = nullptr;
 };
 
 // Key figures of a run, its time-series plots, the engine map with the operating points,
@@ -27,6 +32,29 @@ struct VehicleView {
 void add_run(Report& r, const sim::RunSummary& s, const sim::TimeSeries& ts, const VehicleView& v,
              const std::string& prefix = "run");
 
+// The pieces add_run is made of, for the performance and dimensioning sections.
+struct SeriesPlots {
+  bool trace = true;  // the speed plot draws the cycle's trace (the samples' target speed)
+  std::string trace_name = "cycle";
+  std::string speed_title = "Vehicle speed against the cycle";
+  std::vector<std::pair<std::string, const sim::TimeSeries*>> others;  // more runs on the speed plot
+  std::vector<double> speed_lines_kmh;                                  // dashed marks (a test's end speed)
+};
+// Speed, pedals, operating and transmission mode, engine speed with its set points, machine
+// and engine torques, machine electric powers, battery power with its set point, SOC:
+// ids PREFIX-speed, -pedal, -mode, -engine-speed, -machine-torque, -machine-power,
+// -battery-power, -soc.
+void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string& prefix, const SeriesPlots& o = {});
+// The engine map (PREFIX-engine-map) and, for a hybrid, the variogram and the speed-ratio
+// diagram with the run (PREFIX-variogram, -speed-ratio) and, with socogram, the SOCograms.
+void add_operating_maps(Section& sec, const sim::TimeSeries& ts, const VehicleView& v, const std::string& prefix,
+                        bool socogram);
+// The duty table (peak, RMS, shares beyond the real limits), the machines' operating points
+// over their real envelopes and the time and energy histograms of the machines and the
+// battery (PREFIX-generator-envelope, -traction-motor-envelope, -generator-histogram,
+// -traction-motor-histogram, -battery-histogram).
+void add_duty(Section& sec, const sim::TimeSeries& ts, const scenarios::DutyLimits& limits, const std::string& prefix);
+
 // The fuel matrix table and the regression plots (fuel against delta SOC).
 void add_fuel(Report& r, const std::vector<scenarios::CycleFuelResult>& entries,
               const std::vector<scenarios::CombinedFuelResult>& combined);
@@ -34,6 +62,31 @@ void add_fuel(Report& r, const std::vector<scenarios::CycleFuelResult>& entries,
 // The performance summary table and, when given, the traction-force diagrams with road load.
 void add_performance(Report& r, const std::vector<scenarios::SummaryRow>& rows,
                      const scenarios::TractionResult* traction);
+
+// One performance test (hevsim perf VEHICLE TEST --report): its key figures first, then the
+// plots of its run (ids accel-*, top-speed-*, grade-*, takeoff-*).
+// Acceleration: the run's time series (speed with the end speed, pedal, modes, engine speed,
+// machine torques and powers, battery power, SOC), the engine map and variogram, and the duty.
+void add_acceleration(Report& r, const scenarios::AccelerationResult& a, const VehicleView& v);
+// Top speed: the approach (speed, engine speed, modes, battery power, SOC), the power balance
+// over the run and over the sustained window (top-speed-power, top-speed-balance).
+void add_top_speed(Report& r, const scenarios::TopSpeedResult& t, const scenarios::PerformanceDefinition& def,
+                   const VehicleView& v);
+// Grade at speed: the trials (grade-trials: speed and battery power per grade) and the run at
+// the largest grade held, the lowest failing grade beside it on the speed plot.
+void add_grade(Report& r, const scenarios::GradeResult& g, const VehicleView& v);
+// Take-off: the trials (takeoff-trials: time to the target speed per grade) and the run at
+// the largest grade, the lowest failing grade beside it.
+void add_takeoff(Report& r, const scenarios::TakeoffResult& t, const VehicleView& v);
+
+// Dimensioning: the demand of the lifted runs against the real limits, one table over every
+// run, then per run the outcome (real against lifted), the duty of both, the speed, the
+// machines' operating points of both over the real envelopes, battery power, and the
+// histograms of the lifted run (ids dim-RUN-speed, -generator-envelope,
+// -traction-motor-envelope, -battery-power, -generator-histogram, -traction-motor-histogram,
+// -battery-histogram; RUN the run's id, e.g. cycle-nedc, accel-0-100).
+void add_dimensioning(Report& r, const scenarios::DimensioningResult& d, const scenarios::DutyLimits& limits);
+Table dimensioning_table(const scenarios::DimensioningResult& d);
 
 // Key figures as a table (the study's terminal output uses the same rows).
 Table run_key_figures(const sim::RunSummary& s);

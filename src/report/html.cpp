@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -67,6 +68,20 @@ const char* const boot = R"(
 })();
 )";
 
+// The plots' numbers to 6 significant digits (a plot needs no more; the exports beside the
+// report keep full precision): halves the file of a long run. Integers stay as they are.
+void round_numbers(nlohmann::json& j) {
+  if (j.is_number_float()) {
+    const double x = j.get<double>();
+    if (std::isfinite(x) && std::abs(x) > 1e-200 && std::abs(x) < 1e200) {
+      const double scale = std::pow(10.0, 5 - static_cast<int>(std::floor(std::log10(std::abs(x)))));
+      j = std::round(x * scale) / scale;
+    }
+  } else if (j.is_array() || j.is_object()) {
+    for (auto& v : j) round_numbers(v);
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> Report::figure_ids() const {
@@ -103,6 +118,7 @@ std::string render_html(const Report& report, const std::string& plotly_js) {
     for (const auto& f : s.figures) {
       if (!ids.insert(f.id).second) throw std::logic_error("report: duplicated figure id " + f.id);
       figs.push_back({{"id", f.id}, {"title", f.title}, {"data", f.data}, {"layout", f.layout}});
+      round_numbers(figs.back()["data"]);
     }
 
   std::string h;

@@ -1,4 +1,5 @@
 hevsim_add_tests(report_mat_test SOURCES mat_test.cpp LIBS hevsim_report PkgConfig::MATIO)
+hevsim_add_tests(report_html_test SOURCES html_test.cpp LIBS hevsim_report)
 
 if(HEVSIM_BUILD_TESTS)
   # The browser test: `hevsim cycle --report` writes a report, Debian's chromium (driven by
@@ -6,33 +7,101 @@ if(HEVSIM_BUILD_TESTS)
   find_program(HEVSIM_NODE node)
   set(HEVSIM_NODE_MODULES "${PROJECT_SOURCE_DIR}/build/npm/node_modules" CACHE PATH "npm packages for the browser test (playwright-core)")
   set(browser_dir ${CMAKE_CURRENT_BINARY_DIR}/browser)
-  set(cycle_plots run-speed run-soc run-mode run-engine-speed run-machine-torque run-machine-power run-battery-power
-      run-engine-map run-variogram run-speed-ratio run-socogram-1 run-socogram-2 run-socogram-3 run-generator-envelope
-      run-traction-motor-envelope run-generator-histogram run-traction-motor-histogram run-battery-histogram run-energy-flow)
-  string(REPLACE ";" "," cycle_plots "${cycle_plots}")
+  # The plots every run section draws (report/figures.h), by prefix.
+  set(series speed pedal mode engine-speed machine-torque machine-power battery-power soc)
+  set(maps engine-map variogram speed-ratio)
+  set(duty generator-envelope traction-motor-envelope generator-histogram traction-motor-histogram battery-histogram)
+  function(hevsim_plot_ids out prefix)
+    set(ids)
+    foreach(id ${ARGN})
+      list(APPEND ids ${prefix}-${id})
+    endforeach()
+    set(${out} ${ids} PARENT_SCOPE)
+  endfunction()
+  hevsim_plot_ids(cycle_plots run ${series} ${maps} socogram-1 socogram-2 socogram-3 ${duty} energy-flow)
+  hevsim_plot_ids(accel_plots accel ${series} ${maps} ${duty})
+  hevsim_plot_ids(top_speed_plots top-speed ${series} power balance ${maps})
+  hevsim_plot_ids(grade_plots grade trials ${series} ${maps} ${duty})
+  hevsim_plot_ids(takeoff_plots takeoff trials ${series} ${maps} ${duty})
+  foreach(v cycle accel top_speed grade takeoff)
+    string(REPLACE ";" "," ${v}_plots "${${v}_plots}")
+  endforeach()
+
   add_test(NAME report_browser_generate
     COMMAND hevsim cycle reference-hev nedc --report ${browser_dir}/cycle.html --mat ${browser_dir}/cycle.mat)
-  # The study's other plots, from the single commands (the whole study is too long for a test).
+  # The study's other plots, from the single commands.
   add_test(NAME report_browser_generate_fuel
     COMMAND hevsim fuel reference-hev ec-highway --method regression --soc 0.5,0.7 --report ${browser_dir}/fuel.html)
   add_test(NAME report_browser_generate_traction
     COMMAND hevsim perf reference-hev traction --report ${browser_dir}/traction.html)
+  # The single performance tests' reports (hevsim perf VEHICLE TEST --report).
+  add_test(NAME report_browser_generate_accel
+    COMMAND hevsim perf reference-hev accel --from 0 --to 100 --report ${browser_dir}/accel.html)
+  add_test(NAME report_browser_generate_top_speed
+    COMMAND hevsim perf reference-hev top-speed --report ${browser_dir}/top_speed.html)
+  add_test(NAME report_browser_generate_grade
+    COMMAND hevsim perf reference-hev grade --speed 90 --report ${browser_dir}/grade.html)
+  add_test(NAME report_browser_generate_takeoff
+    COMMAND hevsim perf reference-hev takeoff --report ${browser_dir}/takeoff.html)
+  set(generated cycle fuel traction accel top_speed grade takeoff)
   set_tests_properties(report_browser_generate report_browser_generate_fuel report_browser_generate_traction
-    PROPERTIES FIXTURES_SETUP report_browser)
-  foreach(case "cycle|${cycle_plots}" "fuel|fuel-regression-ec-highway" "traction|traction-pedal,traction-soc")
+    report_browser_generate_accel report_browser_generate_top_speed report_browser_generate_grade
+    report_browser_generate_takeoff PROPERTIES FIXTURES_SETUP report_browser)
+  set(cases "cycle|${cycle_plots}" "fuel|fuel-regression-ec-highway" "traction|traction-pedal,traction-soc"
+      "accel|${accel_plots}" "top_speed|${top_speed_plots}" "grade|${grade_plots}" "takeoff|${takeoff_plots}")
+
+  # The whole study report (hevsim study reference-hev: the NEDC run, the fuel matrix, the
+  # performance summary, traction, the dimensioning runs), every plot it lists. It takes
+  # about 15 s in a Release build but several minutes under the sanitizers, so it is defined
+  # only when not sanitized (scripts/test.sh's build-asan, -DHEVSIM_SANITIZE=ON, leaves it out;
+  # the sanitized build still runs every report builder through the single commands above).
+  if(NOT HEVSIM_SANITIZE)
+    set(fuel_names ec-city ec-highway ec-combined us-city us-highway us06 wltc3b)
+    set(dim_runs cycle-nedc cycle-wltc3b cycle-us06 accel-0-100 accel-80-120)
+    hevsim_plot_ids(study_plots cycle ${series} ${maps} socogram-1 socogram-2 socogram-3 ${duty} energy-flow)
+    hevsim_plot_ids(fuel_plots fuel-regression ${fuel_names})
+    list(APPEND study_plots ${fuel_plots} traction-pedal traction-soc)
+    foreach(run ${dim_runs})
+      hevsim_plot_ids(dim_plots dim-${run} speed generator-envelope traction-motor-envelope battery-power
+                      generator-histogram traction-motor-histogram battery-histogram)
+      list(APPEND study_plots ${dim_plots})
+    endforeach()
+    string(REPLACE ";" "," study_plots "${study_plots}")
+    add_test(NAME report_browser_generate_study COMMAND hevsim study reference-hev --out ${browser_dir}/study)
+    set_tests_properties(report_browser_generate_study PROPERTIES FIXTURES_SETUP report_browser_study TIMEOUT 600
+      LABELS study)
+    list(APPEND cases "study|${study_plots}")
+  endif()
+
+  foreach(case ${cases})
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)
     list(GET parts 1 plots)
     set(test report_browser_${name})
+    set(html ${browser_dir}/${name}.html)
+    set(fixture report_browser)
+    set(timeout 120)
+    if(name STREQUAL "study")
+      set(html ${browser_dir}/study/report.html)
+      set(fixture report_browser_study)
+      set(timeout 300)
+    endif()
     if(HEVSIM_NODE)
       add_test(NAME ${test}
         COMMAND ${HEVSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.js ${HEVSIM_NODE_MODULES}
-                ${browser_dir}/${name}.html ${browser_dir}/${name}.png ${plots})
+                ${html} ${browser_dir}/${name}.png ${plots})
     else()
       add_test(NAME ${test} COMMAND sh -c "echo 'node not found: run scripts/setup.sh' >&2; exit 1")
     endif()
     # One browser at a time: two cores.
-    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED report_browser TIMEOUT 120 RESOURCE_LOCK chromium)
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED ${fixture} TIMEOUT ${timeout} RESOURCE_LOCK chromium)
+  endforeach()
+
+  # The performance tests' reports open with their key figures, before any plot.
+  foreach(name accel top_speed grade takeoff)
+    add_test(NAME report_key_figures_first_${name}
+      COMMAND ${CMAKE_COMMAND} -DREPORT=${browser_dir}/${name}.html -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_key_figures_first.cmake)
+    set_tests_properties(report_key_figures_first_${name} PROPERTIES FIXTURES_REQUIRED report_browser)
   endforeach()
 
   # Bad input: clear errors, non-zero exit, nothing half-written.
@@ -47,6 +116,27 @@ if(HEVSIM_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "Plotly.js not found at '/no/such/plotly.min.js': run scripts/setup.sh")
   add_test(NAME report_cli_study_conventional COMMAND hevsim study conventional-96kw --out ${browser_dir}/never)
   set_tests_properties(report_cli_study_conventional PROPERTIES WILL_FAIL ON)
-  add_test(NAME report_cli_perf_report_accel COMMAND hevsim perf reference-hev accel --report ${browser_dir}/never.html)
-  set_tests_properties(report_cli_perf_report_accel PROPERTIES WILL_FAIL ON)
+  # perf --report checks Plotly.js before the runs, as cycle does.
+  add_test(NAME report_cli_perf_report_missing_plotly
+    COMMAND ${CMAKE_COMMAND} -E env HEVSIM_PLOTLY_JS=/no/such/plotly.min.js
+            $<TARGET_FILE:hevsim> perf reference-hev accel --report ${browser_dir}/never.html)
+  set_tests_properties(report_cli_perf_report_missing_plotly PROPERTIES
+    PASS_REGULAR_EXPRESSION "Plotly.js not found at '/no/such/plotly.min.js'")
+  # A dimensioning definition naming a key the vehicle does not have: its file, line and key;
+  # --lift-limits on a conventional car (no machines to lift); --dimensioning alone.
+  set(bad_dim ${HEVSIM_DATA_DIR}/tests/bad_dimensioning/unknown_key.toml)
+  foreach(case
+      "dimensioning_unknown_key|cycle;reference-hev;nedc;--lift-limits;--dimensioning;${bad_dim}|unknown_key\\.toml:4: scale\\.\"traction_motor\\.peak_torque_newton_metres\": unknown path: no key"
+      "perf_dimensioning_unknown_key|perf;reference-hev;--lift-limits;--dimensioning;${bad_dim};accel|unknown_key\\.toml:4: scale\\."
+      "lift_limits_conventional|cycle;conventional-96kw;nedc;--lift-limits|conventional-96kw is a conventional car"
+      "dimensioning_without_lift|cycle;reference-hev;nedc;--dimensioning;${bad_dim}|--dimensioning needs --lift-limits")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts -1 expect)
+    list(REMOVE_AT parts 0 -1)
+    string(REPLACE ";" "," args "${parts}")
+    add_test(NAME report_cli_${name}
+      COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=${args}" "-DEXPECT=${expect}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+  endforeach()
 endif()

@@ -1,0 +1,236 @@
+// The reports of single performance tests (hevsim perf VEHICLE accel|top-speed|grade|takeoff
+// --report): key figures first, then the plots of the run, made of the cycle run's builders.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "numerics/units.h"
+#include "report/figures.h"
+#include "report/plot.h"
+
+namespace hevsim::report {
+namespace {
+
+using namespace plot;
+
+struct KeyTable {
+  Table t{"Key figures", {"figure", "value"}, {}};
+  void add(std::string k, std::string v) { t.rows.push_back({std::move(k), std::move(v)}); }
+};
+
+scenarios::DutyLimits limits_of(const VehicleView& v) {
+  return v.limits ? *v.limits : scenarios::DutyLimits::of(v.hybrid->spec());
+}
+
+std::string modes(int lo, int hi) { return lo == hi ? std::to_string(lo) : fmt::format("{} ... {}", lo, hi); }
+
+// A shaded band over [t0, t1] (the sustained window).
+json band(double t0, double t1) {
+  return {{"type", "rect"}, {"xref", "x"}, {"yref", "paper"}, {"x0", t0}, {"x1", t1}, {"y0", 0}, {"y1", 1},
+          {"fillcolor", "rgba(255, 200, 0, 0.15)"}, {"line", {{"width", 0}}}};
+}
+
+// Every k-th sample (and the last) so that a long run's plots keep about max_points points; a
+// plot, not a result: the exports keep every sample.
+sim::TimeSeries thinned(const sim::TimeSeries& ts, std::size_t max_points) {
+  const std::size_t n = ts.samples.size();
+  if (n <= max_points) return ts;
+  const std::size_t k = (n + max_points - 1) / max_points;
+  sim::TimeSeries out;
+  for (std::size_t i = 0; i < n; i += k) out.samples.push_back(ts.samples[i]);
+  if ((n - 1) % k != 0) out.samples.push_back(ts.samples.back());
+  return out;
+}
+
+}  // namespace
+
+void add_acceleration(Report& r, const scenarios::AccelerationResult& a, const VehicleView& v) {
+  KeyTable k;
+  k.add("test", fmt::format("{:.0f}-{:.0f} km/h, {}", a.from_kmh, a.to_kmh,
+                            a.from_kmh > 0 ? "rolling start, kickdown after levelling" : "standing start, full pedal"));
+  k.add("time, s", a.reached ? num(a.time_s, 2) : "NOT REACHED within " + num(a.time_s, 0) + " s");
+  k.add("distance, m", num(a.distance_m, 1));
+  k.add("mass, kg", num(a.mass_kg, 0));
+  k.add("SOC start -> end", num(a.soc_start, 3) + " -> " + num(a.soc_end, 3));
+  if (a.from_kmh > 0) {
+    k.add("levelling before the kickdown, s", num(a.level_time_s, 1));
+    k.add("lock-up at the kickdown", a.lockup_at_kickdown ? "yes" : "no");
+  }
+  k.add("transmission modes during the test", modes(a.min_transmission_mode, a.max_transmission_mode));
+  for (std::size_t m = 0; m < 3; ++m) k.add(fmt::format("time in transmission mode {}, s", m + 1), num(a.transmission_mode_time_s[m], 2));
+  Section sec{fmt::format("Acceleration {:.0f}-{:.0f} km/h", a.from_kmh, a.to_kmh),
+              "Time 0 is the first full-pedal step (a rolling start levels at the start speed before it).", {k.t}, {}};
+  SeriesPlots o;
+  o.trace = false;
+  o.speed_title = a.from_kmh > 0 ? "Vehicle speed (dashed: the start and end speeds)" : "Vehicle speed (dashed: the end speed)";
+  o.speed_lines_kmh = {a.to_kmh};
+  if (a.from_kmh > 0) o.speed_lines_kmh.push_back(a.from_kmh);
+  add_time_series(sec, a.series, "accel", o);
+  add_operating_maps(sec, a.series, v, "accel", false);
+  if (v.hybrid) add_duty(sec, a.series, limits_of(v), "accel");
+  r.sections.push_back(std::move(sec));
+}
+
+void add_top_speed(Report& r, const scenarios::TopSpeedResult& t, const scenarios::PerformanceDefinition& def,
+                   const VehicleView& v) {
+  const auto& st = t.state;
+  KeyTable k;
+  k.add("top speed, km/h", t.sustained ? num(t.top_speed_kmh, 1) : "NOT SUSTAINED");
+  k.add(t.sustained ? "steady after, s" : "run length, s", num(t.time_to_steady_s, 0));
+  k.add("momentary peak speed, km/h", num(t.peak_speed_kmh, 1));
+  k.add("mass, kg", num(t.mass_kg, 0));
+  k.add("SOC start", num(t.soc_start, 3));
+  k.add(fmt::format("last {:.0f} s: speed, km/h", def.sustained.window_s),
+        fmt::format("{} ({} ... {})", num(st.mean_speed_kmh, 2), num(st.speed_min_kmh, 2), num(st.speed_max_kmh, 2)));
+  k.add("engine power, kW (mean)", num(st.engine_mean_power_w * 1e-3, 1));
+  k.add("engine reserve, kW (full load minus power, mean)", num(st.engine_reserve_w * 1e-3, 1));
+  k.add("engine load, % of full load; speed, rpm", num(100.0 * st.engine_load_fraction, 1) + " %; " + num(st.engine_speed_rpm, 0));
+  k.add("battery power, kW (mean, > 0 discharge)", num(st.battery_mean_w * 1e-3, 2));
+  k.add("traction force against road load, N", num(st.traction_force_n, 0) + " / " + num(st.road_load_n, 0));
+  k.add("SOC over the window", num(st.soc_start, 3) + " -> " + num(st.soc_end, 3));
+  k.add("transmission mode at the end", std::to_string(st.transmission_mode));
+  const auto series = thinned(t.series, 4000);
+  std::string note = "Criterion: " + t.criterion + ".";
+  if (series.samples.size() < t.series.samples.size())
+    note += fmt::format(" The plots show {} of the run's {} samples (--out writes them all).", series.samples.size(),
+                        t.series.samples.size());
+  Section sec{"Top speed", note, {k.t}, {}};
+  SeriesPlots o;
+  o.trace = false;
+  o.speed_title = "Approach to the top speed (kickdown from a rolling start; dashed: the top speed)";
+  if (t.sustained) o.speed_lines_kmh = {t.top_speed_kmh};
+  add_time_series(sec, series, "top-speed", o);
+
+  // The power balance over the run, and its mean over the window that decided the result.
+  using S = sim::Sample;
+  std::vector<double> time, engine, wheels;
+  for (const auto& s : series.samples) {
+    time.push_back(s.time_s);
+    engine.push_back(s.engine_torque_nm * s.engine_speed_rpm / rpm_per_rad_s * 1e-3);
+    wheels.push_back(s.traction_force_n * s.speed_kmh * units::kmh_to_m_s * 1e-3);
+  }
+  auto f = figure("top-speed-power", "Power balance: engine, machines, battery and traction power at the wheels (shaded: the window)",
+                  json::array({line(time, engine, "engine (torque x speed)"), line(time, wheels, "at the wheels (traction force x speed)"),
+                               line(time, col(series, &S::battery_power_w, 1e-3), "battery (> 0 discharge)"),
+                               line(time, col(series, &S::generator_electric_power_w, 1e-3), "generator electric"),
+                               line(time, col(series, &S::traction_motor_electric_power_w, 1e-3), "traction motor electric")}),
+                  "time, s", "power, kW");
+  if (!time.empty()) f.layout["shapes"] = json::array({band(time.back() - def.sustained.window_s, time.back())});
+  sec.figures.push_back(std::move(f));
+  const double v_m_s = st.mean_speed_kmh * units::kmh_to_m_s;
+  const std::vector<std::string> names{"engine power", "engine reserve", "battery power", "traction power (force x speed)",
+                                       "road-load power"};
+  const std::vector<double> kw{st.engine_mean_power_w * 1e-3, st.engine_reserve_w * 1e-3, st.battery_mean_w * 1e-3,
+                               st.traction_force_n * v_m_s * 1e-3, st.road_load_n * v_m_s * 1e-3};
+  sec.figures.push_back(figure("top-speed-balance",
+                               fmt::format("Sustained power balance, mean over the last {:.0f} s", def.sustained.window_s),
+                               json::array({{{"type", "bar"}, {"x", names}, {"y", kw}, {"name", "kW"}}}), "", "power, kW"));
+  add_operating_maps(sec, series, v, "top-speed", false);
+  r.sections.push_back(std::move(sec));
+}
+
+void add_grade(Report& r, const scenarios::GradeResult& g, const VehicleView& v) {
+  KeyTable k;
+  k.add("largest grade held, %", g.grade_percent ? num(*g.grade_percent, 1) + (g.at_search_limit ? " (the search limit)" : "")
+                                                 : "none (not held on the lowest grade searched)");
+  k.add("speed, km/h", num(g.speed_kmh, 0));
+  k.add("mass, kg", num(g.mass_kg, 0));
+  k.add("SOC start", num(g.soc_start, 3));
+  k.add("trials", std::to_string(g.trials.size()));
+  Table trials{"Trials (bisection on the grade)",
+               {"grade %", "held", "speed km/h (mean)", "min km/h", "change km/h", "battery kW (mean)", "engine reserve kW",
+                "transmission mode"},
+               {}};
+  auto sorted = g.trials;
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.grade_percent < b.grade_percent; });
+  std::vector<double> gx, sp, bat;
+  std::vector<std::string> color;
+  for (const auto& t : sorted) {
+    trials.rows.push_back({num(t.grade_percent, 2), t.held ? "held" : "not held", num(t.state.mean_speed_kmh, 2),
+                           num(t.state.speed_min_kmh, 2), num(t.state.speed_change_kmh, 2), num(t.state.battery_mean_w * 1e-3, 1),
+                           num(t.state.engine_reserve_w * 1e-3, 1), std::to_string(t.state.transmission_mode)});
+    gx.push_back(t.grade_percent);
+    sp.push_back(t.state.mean_speed_kmh);
+    bat.push_back(t.state.battery_mean_w * 1e-3);
+    color.push_back(t.held ? "green" : "red");
+  }
+  Section sec{fmt::format("Largest grade at {:.0f} km/h", g.speed_kmh), "Criterion: " + g.criterion, {k.t, trials}, {}};
+  auto f = figure("grade-trials", "Trials: speed over the last window per grade (green held, red not) and battery power",
+                  json::array({{{"type", "scatter"}, {"mode", "markers"}, {"name", "speed (mean over the window)"}, {"x", gx}, {"y", sp},
+                                {"marker", {{"size", 9}, {"color", color}}}},
+                               {{"type", "scatter"}, {"mode", "markers"}, {"name", "battery power, kW (mean)"}, {"x", gx}, {"y", bat},
+                                {"yaxis", "y2"}, {"marker", {{"size", 7}, {"symbol", "diamond-open"}, {"color", "gray"}}}}}),
+                  "grade, %", "speed, km/h");
+  f.layout["yaxis2"] = {{"title", {{"text", "battery power, kW"}}}, {"overlaying", "y"}, {"side", "right"}};
+  sec.figures.push_back(std::move(f));
+  const bool held = g.grade_percent && !g.series.samples.empty();
+  const auto& run = held ? g.series : g.failing_series;
+  if (!run.samples.empty()) {
+    SeriesPlots o;
+    o.trace_name = "target speed";
+    o.speed_title = held ? fmt::format("The run at the largest grade held, {:.1f} %", *g.grade_percent)
+                         : "The run at the lowest grade tried (not held)";
+    double failing = 0;
+    bool any = false;
+    for (const auto& t : g.trials)
+      if (!t.held && (!any || t.grade_percent < failing)) failing = t.grade_percent, any = true;
+    if (held && !g.failing_series.samples.empty())
+      o.others.push_back({fmt::format("lowest grade not held, {:.1f} %", failing), &g.failing_series});
+    add_time_series(sec, run, "grade", o);
+    add_operating_maps(sec, run, v, "grade", false);
+    if (v.hybrid) add_duty(sec, run, limits_of(v), "grade");
+  }
+  r.sections.push_back(std::move(sec));
+}
+
+void add_takeoff(Report& r, const scenarios::TakeoffResult& t, const VehicleView& v) {
+  KeyTable k;
+  k.add("largest take-off grade, %", t.grade_percent ? num(*t.grade_percent, 1) + (t.at_search_limit ? " (the search limit)" : "")
+                                                     : "none (no take-off on the lowest grade searched)");
+  k.add("target", fmt::format("{:.0f} km/h within {:.0f} s", t.target_kmh, t.within_s));
+  k.add("mass, kg", num(t.mass_kg, 0));
+  k.add("SOC start", num(t.soc_start, 3));
+  k.add("trials", std::to_string(t.trials.size()));
+  Table trials{"Trials (bisection on the grade)", {"grade %", "reached", "time s"}, {}};
+  auto sorted = t.trials;
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.grade_percent < b.grade_percent; });
+  std::vector<double> gx, time;
+  std::vector<std::string> color;
+  for (const auto& x : sorted) {
+    trials.rows.push_back({num(x.grade_percent, 2), x.reached ? "yes" : "no", num(x.time_s, 2)});
+    gx.push_back(x.grade_percent);
+    time.push_back(x.time_s);
+    color.push_back(x.reached ? "green" : "red");
+  }
+  Section sec{"Take-off grade", "Criterion: " + t.criterion, {k.t, trials}, {}};
+  auto f = figure("takeoff-trials",
+                  fmt::format("Trials: time to {:.0f} km/h per grade (green reached within {:.0f} s, red not: the run's length)",
+                              t.target_kmh, t.within_s),
+                  json::array({{{"type", "scatter"}, {"mode", "markers"}, {"name", "time"}, {"x", gx}, {"y", time},
+                                {"marker", {{"size", 9}, {"color", color}}}}}),
+                  "grade, %", "time, s");
+  f.layout["shapes"] = json::array({hline(t.within_s)});
+  sec.figures.push_back(std::move(f));
+  const bool reached = t.grade_percent && !t.series.samples.empty();
+  const auto& run = reached ? t.series : t.failing_series;
+  if (!run.samples.empty()) {
+    SeriesPlots o;
+    o.trace = false;
+    o.speed_title = reached ? fmt::format("The take-off at the largest grade, {:.1f} % (dashed: the target speed)", *t.grade_percent)
+                            : "The take-off at the lowest grade tried (not reached)";
+    o.speed_lines_kmh = {t.target_kmh};
+    double failing = 0;
+    bool any = false;
+    for (const auto& x : t.trials)
+      if (!x.reached && (!any || x.grade_percent < failing)) failing = x.grade_percent, any = true;
+    if (reached && !t.failing_series.samples.empty())
+      o.others.push_back({fmt::format("lowest grade not reached, {:.1f} %", failing), &t.failing_series});
+    add_time_series(sec, run, "takeoff", o);
+    add_operating_maps(sec, run, v, "takeoff", false);
+    if (v.hybrid) add_duty(sec, run, limits_of(v), "takeoff");
+  }
+  r.sections.push_back(std::move(sec));
+}
+
+}  // namespace hevsim::report

@@ -1,0 +1,93 @@
+#pragma once
+// Building blocks of the report's figures, shared by the run, performance and dimensioning
+// sections (internal to the report library).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "components/machine.h"
+#include "report/html.h"
+#include "scenarios/dimensioning.h"
+#include "sim/time_series.h"
+
+namespace hevsim::report::plot {
+
+using nlohmann::json;
+inline constexpr double rpm_per_rad_s = 30.0 / std::numbers::pi;
+
+inline std::vector<double> col(const sim::TimeSeries& ts, double sim::Sample::*f, double scale = 1.0) {
+  std::vector<double> v;
+  v.reserve(ts.samples.size());
+  for (const auto& s : ts.samples) v.push_back(s.*f * scale);
+  return v;
+}
+
+inline json line(const std::vector<double>& x, const std::vector<double>& y, const std::string& name,
+                 json extra = json::object()) {
+  json t = {{"type", "scatter"}, {"mode", "lines"}, {"name", name}, {"x", x}, {"y", y}};
+  t.update(extra);
+  return t;
+}
+
+inline json points(const std::vector<double>& x, const std::vector<double>& y, const std::string& name,
+                   json extra = json::object()) {
+  json t = {{"type", "scattergl"}, {"mode", "markers"}, {"name", name}, {"x", x}, {"y", y},
+            {"marker", {{"size", 3}, {"opacity", 0.5}}}};
+  t.update(extra);
+  return t;
+}
+
+inline Figure figure(std::string id, std::string title, json data, const std::string& xlabel, const std::string& ylabel) {
+  Figure f{std::move(id), std::move(title), std::move(data), json::object()};
+  f.layout = {{"xaxis", {{"title", {{"text", xlabel}}}}}, {"yaxis", {{"title", {{"text", ylabel}}}}}};
+  return f;
+}
+
+// A vertical dashed marker line across the plot at x (limits on histograms).
+inline json vline(double x, const std::string& color = "gray") {
+  return {{"type", "line"}, {"xref", "x"}, {"yref", "paper"}, {"x0", x}, {"x1", x}, {"y0", 0}, {"y1", 1},
+          {"line", {{"dash", "dash"}, {"color", color}, {"width", 1.5}}}};
+}
+inline json hline(double y, const std::string& color = "gray") {
+  return {{"type", "line"}, {"xref", "paper"}, {"yref", "y"}, {"x0", 0}, {"x1", 1}, {"y0", y}, {"y1", y},
+          {"line", {{"dash", "dash"}, {"color", color}, {"width", 1.5}}}};
+}
+
+inline std::string num(double v, int prec = 2) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : "-"; }
+template <class Opt>
+std::string opt(const Opt& v, int prec = 2) {
+  return v ? num(*v, prec) : "-";
+}
+
+// Time step of each sample (to the next one), for time and energy weights.
+inline std::vector<double> sample_dt(const sim::TimeSeries& ts) {
+  std::vector<double> dt(ts.samples.size(), 0.0);
+  for (std::size_t i = 0; i + 1 < ts.samples.size(); ++i) dt[i] = ts.samples[i + 1].time_s - ts.samples[i].time_s;
+  return dt;
+}
+
+// Operating points of one run on a machine's envelope.
+struct PointSet {
+  std::string name;
+  std::vector<double> speed_rpm, torque_nm;
+  std::string color;  // empty: Plotly's
+};
+
+// The machine's real peak and continuous torque-speed envelope (its limits_lifted switch is
+// ignored: the rated envelope is drawn) with the runs' operating points.
+Figure machine_envelope(const std::string& id, const std::string& title, const components::MachineParams& real,
+                        const std::vector<PointSet>& runs);
+
+// Time (s) and energy (kJ, |P| dt) per power bin: the dimensioning histograms; `limits_kw`
+// are drawn as dashed lines (a machine's rated peak power, a battery's power limits).
+Figure power_histogram(const std::string& id, const std::string& title, const std::vector<double>& p_kw,
+                       const std::vector<double>& dt, const std::vector<double>& limits_kw = {});
+
+// The duty table: one row per (label, duty); a battery gives a power and a current row.
+Table duty_table(const std::string& title, const std::vector<std::pair<std::string, scenarios::ComponentDuty>>& rows);
+
+}  // namespace hevsim::report::plot

@@ -14,11 +14,23 @@ out=bench/results.md
   echo "Run by scripts/bench.sh on $(date -u +%Y-%m-%d) at commit $(git rev-parse --short HEAD 2>/dev/null || echo '?')."
   echo "Machine: $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')."
   echo
-  echo '## Google Benchmark (one core)'
+  echo '## Google Benchmark (one core; 5 repetitions: mean, median, spread)'
+  echo
+  echo 'The virtual machine shows occasional slow spells (a run 50 % slower on one core than on the'
+  echo 'other a minute apart): the median is the figure to read.'
   echo
   echo '```'
-  taskset -c 0 $b/bench/hevsim_bench --benchmark_min_time=1 2>&1 | grep -vE '^\*\*\*|^$'
+  gb=$(mktemp)
+  taskset -c 0 $b/bench/hevsim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true 2>&1 | grep -vE '^\*\*\*|^$' >"$gb"
+  cat "$gb"
   echo '```'
+  echo
+  # Targets of issue 9 (NEDC: 1180 s simulated): 50 000 x real time (< 23.6 ms) with the
+  # summary only, 20 000 x (< 59 ms) with the time series.
+  awk '/BM_NedcSummaryOnly_median/ {s=$4} /BM_NedcWithTimeSeries_median/ {t=$4}
+       END {printf "Targets: summary only %.1f ms = %.0f x real time (target 50 000 x: %s); with the time series %.1f ms = %.0f x (target 20 000 x: %s)\n",
+            s, 1180000/s, (1180000/s >= 50000 ? "met" : "NOT met"), t, 1180000/t, (1180000/t >= 20000 ? "met" : "NOT met")}' "$gb"
+  rm -f "$gb"
   echo
   echo '## Whole command: `hevsim cycle reference-hev nedc --json` (10 runs, one core)'
   echo

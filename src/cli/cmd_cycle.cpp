@@ -67,11 +67,7 @@ const CommandRegistration reg(30, [](CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "Write timeseries.csv and summary.json to this folder");
   cmd->add_option("--report", args->report_file, "Write a self-contained HTML report (plots, key figures) to this file");
   cmd->add_option("--mat", args->mat_file, "Write a MATLAB .mat file: one vector per time-series column and a summary struct");
-  cmd->add_flag("--lift-limits", args->lift_limits,
-                "A dimensioning run: the machines' and the battery's limits lifted as data/tests/dimensioning.toml says "
-                "(the report's duty is measured against the real limits)");
-  cmd->add_option("--dimensioning", args->dimensioning, "With --lift-limits: another dimensioning definition file")
-      ->check(CLI::ExistingFile);
+  add_dimensioning_options(*cmd, args->lift_limits, args->dimensioning);
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] {
     if (!args->dimensioning.empty() && !args->lift_limits) throw io::DataError("cycle: --dimensioning needs --lift-limits");

@@ -250,11 +250,7 @@ const CommandRegistration reg(40, [](CLI::App& app) {
   perf->add_option("--tests", a->tests, "Performance test definitions (default: data/tests/performance.toml)")
       ->check(CLI::ExistingFile);
   perf->add_option("--report", a->report_file, "Write a self-contained HTML report (key figures, plots of the run) to this file");
-  perf->add_flag("--lift-limits", a->lift_limits,
-                 "A dimensioning run: the machines' and the battery's limits lifted as data/tests/dimensioning.toml says "
-                 "(the report's duty is measured against the real limits)");
-  perf->add_option("--dimensioning", a->dimensioning, "With --lift-limits: another dimensioning definition file")
-      ->check(CLI::ExistingFile);
+  add_dimensioning_options(*perf, a->lift_limits, a->dimensioning);
   perf->add_option("--out", a->out_dir, "Write the result (JSON) and its time series (CSV) to this folder");
   perf->add_flag("--json", a->json, "Print the result as JSON");
   perf->require_subcommand(1, 1);

@@ -19,4 +19,7 @@ void add_registered_commands(CLI::App& app);
 // Prints a JSON document (pretty) to stdout.
 void print_json(const nlohmann::json& j);
 
+// --lift-limits and --dimensioning FILE, alike on every command that offers dimensioning runs.
+void add_dimensioning_options(CLI::App& cmd, bool& lift_limits, std::string& dimensioning_file);
+
 }  // namespace hevsim::cli

@@ -22,6 +22,14 @@ void add_registered_commands(CLI::App& app) {
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
 
+void add_dimensioning_options(CLI::App& cmd, bool& lift_limits, std::string& dimensioning_file) {
+  cmd.add_flag("--lift-limits", lift_limits,
+               "A dimensioning run: the machines' and the battery's limits lifted as data/tests/dimensioning.toml says "
+               "(the report's duty is measured against the real limits)");
+  cmd.add_option("--dimensioning", dimensioning_file, "With --lift-limits: another dimensioning definition file")
+      ->check(CLI::ExistingFile);
+}
+
 }  // namespace hevsim::cli
 
 int main(int argc, char** argv) {

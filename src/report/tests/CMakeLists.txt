@@ -137,6 +137,6 @@ if(HEVSIM_BUILD_TESTS)
     string(REPLACE ";" "," args "${parts}")
     add_test(NAME report_cli_${name}
       COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=${args}" "-DEXPECT=${expect}"
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+              -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
   endforeach()
 endif()

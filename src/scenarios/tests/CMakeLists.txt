@@ -18,7 +18,7 @@ if(HEVSIM_BUILD_TESTS)
     list(GET parts 0 file)
     list(GET parts 1 expect)
     add_test(NAME cli_cycle_bad_${file}
-      COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> -DVEHICLE=reference-hev -DCYCLE=${bad_cycles}/${file}.csv
-              "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_cycle_error.cmake)
+      COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=cycle,reference-hev,${bad_cycles}/${file}.csv"
+              "-DEXPECT=${expect}" -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
   endforeach()
 endif()

@@ -12,8 +12,8 @@ if(HEVSIM_BUILD_TESTS)
     ENVIRONMENT HEVSIM_DATA=${check_data}
     PASS_REGULAR_EXPRESSION "\"peak_power_kw\": 95\\.9")
   add_test(NAME cli_check_bad_vehicle
-    COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> -DVEHICLE=${check_data}/vehicles/bad-mass/vehicle.toml
+    COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=check,${check_data}/vehicles/bad-mass/vehicle.toml"
             "-DEXPECT=vehicle.toml:[0-9]+: body.test_mass_kg: expected a positive number, found the number -1700"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_check_error.cmake)
+            -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
   set_tests_properties(cli_check_bad_vehicle PROPERTIES FIXTURES_REQUIRED check_data)
 endif()

@@ -1,5 +1,5 @@
 # Runs hevsim with ARGS (comma-separated) and requires exit code 2 (a data error) with EXPECT (a
-# regular expression) on stderr: a clear error, not a crash and not a success.
+# regular expression) on stderr: a clear error, not a crash and not a success. Used by the CLI tests.
 string(REPLACE "," ";" args "${ARGS}")
 execute_process(COMMAND ${HEVSIM} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 2)

@@ -34,6 +34,15 @@ void require_ascending(io::TomlReader& t, std::string_view lo_key, double lo, st
   if (!(hi > lo)) t.fail(hi_key, fmt::format("must be greater than {} ({})", lo_key, lo));
 }
 
+// The gradient search of the grade and take-off tests: its bracket and resolution.
+template <class GradeSearch>
+void read_grade_search(io::TomlReader& s, GradeSearch& g) {
+  g.grade_min_percent = s.number("grade_min_percent", io::between(-50.0, 100.0));
+  g.grade_max_percent = s.number("grade_max_percent", io::between(-50.0, 100.0));
+  require_ascending(s, "grade_min_percent", g.grade_min_percent, "grade_max_percent", g.grade_max_percent);
+  g.resolution_percent = s.number("resolution_percent", io::positive);
+}
+
 }  // namespace
 
 PerformanceDefinition load_performance_definition(const std::filesystem::path& file) {
@@ -97,10 +106,7 @@ PerformanceDefinition load_performance_definition(const std::filesystem::path& f
     g.settle_s = s.number("settle_s", io::positive);
     if (g.settle_s <= d.sustained.window_s) s.fail("settle_s", "must be longer than sustained.window_s");
     g.speed_tolerance_kmh = s.number("speed_tolerance_kmh", io::positive);
-    g.grade_min_percent = s.number("grade_min_percent", io::between(-50.0, 100.0));
-    g.grade_max_percent = s.number("grade_max_percent", io::between(-50.0, 100.0));
-    require_ascending(s, "grade_min_percent", g.grade_min_percent, "grade_max_percent", g.grade_max_percent);
-    g.resolution_percent = s.number("resolution_percent", io::positive);
+    read_grade_search(s, g);
     s.finish();
   }
   {
@@ -108,10 +114,7 @@ PerformanceDefinition load_performance_definition(const std::filesystem::path& f
     auto& g = d.takeoff;
     g.target_kmh = s.number("target_kmh", io::positive);
     g.within_s = s.number("within_s", io::positive);
-    g.grade_min_percent = s.number("grade_min_percent", io::between(-50.0, 100.0));
-    g.grade_max_percent = s.number("grade_max_percent", io::between(-50.0, 100.0));
-    require_ascending(s, "grade_min_percent", g.grade_min_percent, "grade_max_percent", g.grade_max_percent);
-    g.resolution_percent = s.number("resolution_percent", io::positive);
+    read_grade_search(s, g);
     s.finish();
   }
   {

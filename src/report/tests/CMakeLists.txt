@@ -105,23 +105,19 @@ if(HEVSIM_BUILD_TESTS)
   endforeach()
 
   # Bad input: clear errors, non-zero exit, nothing half-written.
-  add_test(NAME report_cli_missing_plotly
-    COMMAND ${CMAKE_COMMAND} -E env HEVSIM_PLOTLY_JS=/no/such/plotly.min.js
-            $<TARGET_FILE:hevsim> cycle reference-hev eudc --report ${browser_dir}/never.html)
-  set_tests_properties(report_cli_missing_plotly PROPERTIES WILL_FAIL ON)
-  add_test(NAME report_cli_missing_plotly_message
-    COMMAND ${CMAKE_COMMAND} -E env HEVSIM_PLOTLY_JS=/no/such/plotly.min.js
-            $<TARGET_FILE:hevsim> cycle reference-hev eudc --report ${browser_dir}/never.html)
-  set_tests_properties(report_cli_missing_plotly_message PROPERTIES
-    PASS_REGULAR_EXPRESSION "Plotly.js not found at '/no/such/plotly.min.js': run scripts/setup.sh")
+  # A missing Plotly.js: exit code 2 and the way out, before any run (cycle and perf alike).
+  foreach(case "missing_plotly|cycle,reference-hev,eudc" "perf_report_missing_plotly|perf,reference-hev,accel")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 args)
+    add_test(NAME report_cli_${name}
+      COMMAND ${CMAKE_COMMAND} -E env HEVSIM_PLOTLY_JS=/no/such/plotly.min.js
+              ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=${args},--report,${browser_dir}/never.html"
+              "-DEXPECT=Plotly.js not found at '/no/such/plotly.min.js': run scripts/setup.sh"
+              -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
+  endforeach()
   add_test(NAME report_cli_study_conventional COMMAND hevsim study conventional-96kw --out ${browser_dir}/never)
   set_tests_properties(report_cli_study_conventional PROPERTIES WILL_FAIL ON)
-  # perf --report checks Plotly.js before the runs, as cycle does.
-  add_test(NAME report_cli_perf_report_missing_plotly
-    COMMAND ${CMAKE_COMMAND} -E env HEVSIM_PLOTLY_JS=/no/such/plotly.min.js
-            $<TARGET_FILE:hevsim> perf reference-hev accel --report ${browser_dir}/never.html)
-  set_tests_properties(report_cli_perf_report_missing_plotly PROPERTIES
-    PASS_REGULAR_EXPRESSION "Plotly.js not found at '/no/such/plotly.min.js'")
   # A dimensioning definition naming a key the vehicle does not have: its file, line and key;
   # --lift-limits on a conventional car (no machines to lift); --dimensioning alone.
   set(bad_dim ${HEVSIM_DATA_DIR}/tests/bad_dimensioning/unknown_key.toml)

@@ -19,7 +19,11 @@ const char* to_string(BatteryLimit limit) {
   return "?";
 }
 
-Battery::Battery(BatteryParams params) : p_(std::move(params)), soc_(0.5 * (p_.soc_min + p_.soc_max)) {
+Battery::Battery(BatteryParams params)
+    : p_(std::move(params)),
+      soc_(0.5 * (p_.soc_min + p_.soc_max)),
+      shared_soc_axis_(p_.module_ocv_v.same_axis(p_.module_r_discharge_ohm) &&
+                       p_.module_ocv_v.same_axis(p_.module_r_charge_ohm)) {
   update_at_soc();
 }
 
@@ -29,9 +33,21 @@ void Battery::set_soc(double soc) {
 }
 
 void Battery::update_at_soc() {
-  at_soc_.voc_v = p_.modules_in_series * p_.module_ocv_v(soc_);
-  at_soc_.r_discharge_ohm = p_.module_r_discharge_ohm(soc_) * p_.modules_in_series / p_.parallel_strings;
-  at_soc_.r_charge_ohm = p_.module_r_charge_ohm(soc_) * p_.modules_in_series / p_.parallel_strings;
+  double voc, r_discharge, r_charge;
+  if (shared_soc_axis_) {
+    // One search on the common SOC axis (this runs every step the current flows).
+    const auto at = p_.module_ocv_v.position(soc_);
+    voc = p_.module_ocv_v.at(at);
+    r_discharge = p_.module_r_discharge_ohm.at(at);
+    r_charge = p_.module_r_charge_ohm.at(at);
+  } else {
+    voc = p_.module_ocv_v(soc_);
+    r_discharge = p_.module_r_discharge_ohm(soc_);
+    r_charge = p_.module_r_charge_ohm(soc_);
+  }
+  at_soc_.voc_v = p_.modules_in_series * voc;
+  at_soc_.r_discharge_ohm = r_discharge * p_.modules_in_series / p_.parallel_strings;
+  at_soc_.r_charge_ohm = r_charge * p_.modules_in_series / p_.parallel_strings;
   at_soc_.discharge = discharge_bound();
   at_soc_.charge = charge_bound();
 }
@@ -79,22 +95,22 @@ Battery::Bound Battery::charge_bound() const {
 double Battery::max_discharge_power_w() const { return at_soc_.discharge.power_w; }
 double Battery::max_charge_power_w() const { return at_soc_.charge.power_w; }
 
-BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
-  BatteryOutput out;
-  double p = terminal_power_request_w;
+Battery::Bound Battery::limited(double p) const {
   if (p > 0) {
     const Bound& b = at_soc_.discharge;
-    if (p > b.power_w) {
-      p = b.power_w;
-      out.limit = b.limit;
-    }
+    if (p > b.power_w) return {b.power_w, b.limit};
   } else if (p < 0) {
     const Bound& b = at_soc_.charge;
-    if (-p > b.power_w) {
-      p = -b.power_w;
-      out.limit = b.limit;
-    }
+    if (-p > b.power_w) return {-b.power_w, b.limit};
   }
+  return {p, BatteryLimit::none};
+}
+
+BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
+  BatteryOutput out;
+  const Bound allowed = limited(terminal_power_request_w);
+  const double p = allowed.power_w;
+  out.limit = allowed.limit;
   const double voc = open_circuit_voltage_v();
   const double r = p >= 0 ? discharge_resistance_ohm() : charge_resistance_ohm();
   // At the matched load the discriminant is zero up to rounding: never negative.

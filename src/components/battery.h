@@ -65,6 +65,9 @@ class Battery {
 
   const BatteryParams& params() const { return p_; }
   BatteryOutput evaluate(double terminal_power_request_w) const;
+  // The terminal power evaluate() would deliver for this request (the request within the
+  // present limits), without the electrical solution: the step's limit check.
+  double allowed_power_w(double terminal_power_request_w) const { return limited(terminal_power_request_w).power_w; }
   // Largest terminal powers at the present SOC, both as positive magnitudes.
   double max_discharge_power_w() const;
   double max_charge_power_w() const;
@@ -91,9 +94,11 @@ class Battery {
   };
   Bound discharge_bound() const;
   Bound charge_bound() const;
+  Bound limited(double terminal_power_request_w) const;  // the request within the bounds
   void update_at_soc();
   BatteryParams p_;
   double soc_;
+  bool shared_soc_axis_;  // the three module tables on one SOC axis
   AtSoc at_soc_;
 };
 

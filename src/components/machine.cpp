@@ -35,15 +35,6 @@ double Machine::max_continuous_torque_nm(double speed_rad_s) const {
 
 double Machine::min_continuous_torque_nm(double speed_rad_s) const { return -max_continuous_torque_nm(speed_rad_s); }
 
-double Machine::loss_w(double speed_rad_s, double torque_nm) const {
-  const double sign = speed_rad_s < 0 ? -1.0 : 1.0;
-  return p_.map_loss_w(std::abs(speed_rad_s) * inv_speed_scale_, sign * torque_nm * inv_torque_scale_) * loss_scale_;
-}
-
-double Machine::electric_power_w(double speed_rad_s, double torque_nm) const {
-  return speed_rad_s * torque_nm + loss_w(speed_rad_s, torque_nm);
-}
-
 MachineOutput Machine::evaluate(double speed_rad_s, double torque_request_nm) const {
   MachineOutput out;
   const double t_max = max_torque_nm(speed_rad_s);
@@ -63,7 +54,8 @@ double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric
   double lo = -hi;
   // P_e rises with T for w > 0 and falls for w < 0: g(T) = dir * (P_e(T) - P) is increasing.
   const double dir = speed_rad_s > 0 ? 1.0 : -1.0;
-  auto g = [&](double t) { return dir * (this->electric_power_w(speed_rad_s, t) - electric_power_w); };
+  const AtSpeed at = at_speed(speed_rad_s);
+  auto g = [&](double t) { return dir * (this->electric_power_w(at, t) - electric_power_w); };
   const double g_lo = g(lo), g_hi = g(hi);
   if (g_lo >= 0.0) return lo;
   if (g_hi <= 0.0) return hi;
@@ -76,8 +68,9 @@ double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric
   const auto& map = p_.map_loss_w;
   const auto& ys = map.y();
   const std::size_t ny = ys.size();
-  const auto sx = numerics::locate(map.x(), std::abs(speed_rad_s) * inv_speed_scale_);
-  const double tx = map.policy() == numerics::Extrapolation::clamp ? std::clamp(sx.t, 0.0, 1.0) : sx.t;
+  // The speed segment and fraction loss_w() uses, so that the root is the exact inverse of it.
+  const auto sx = at.map_row;
+  const double tx = sx.t;
   const double sign = speed_rad_s < 0 ? -1.0 : 1.0;  // as in loss_w
   const double k = loss_scale_;
   double t_prev = lo, g_prev = g_lo, t_root = 0.0;

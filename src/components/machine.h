@@ -22,6 +22,7 @@
 // With limits_lifted the torque is not limited (dimensioning runs; the losses extrapolate).
 //
 // evaluate() and the inverse neither allocate nor do I/O.
+#include <cmath>
 #include <string>
 
 #include "numerics/table.h"
@@ -62,8 +63,26 @@ class Machine {
   double max_continuous_torque_nm(double speed_rad_s) const;
   double min_continuous_torque_nm(double speed_rad_s) const;
 
-  double loss_w(double speed_rad_s, double torque_nm) const;
-  double electric_power_w(double speed_rad_s, double torque_nm) const;
+  double loss_w(double speed_rad_s, double torque_nm) const { return loss_w(at_speed(speed_rad_s), torque_nm); }
+  double electric_power_w(double speed_rad_s, double torque_nm) const {
+    return electric_power_w(at_speed(speed_rad_s), torque_nm);
+  }
+  // The same at one speed for several torques (the control's torque split iterates at the
+  // measured speeds): the loss map's speed segment found once.
+  struct AtSpeed {
+    double speed_rad_s;
+    numerics::Table2D::Row map_row;
+  };
+  AtSpeed at_speed(double speed_rad_s) const {
+    return {speed_rad_s, p_.map_loss_w.row(std::abs(speed_rad_s) * inv_speed_scale_)};
+  }
+  double loss_w(const AtSpeed& at, double torque_nm) const {
+    const double sign = at.speed_rad_s < 0 ? -1.0 : 1.0;
+    return p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_) * loss_scale_;
+  }
+  double electric_power_w(const AtSpeed& at, double torque_nm) const {
+    return at.speed_rad_s * torque_nm + loss_w(at, torque_nm);
+  }
   MachineOutput evaluate(double speed_rad_s, double torque_request_nm) const;
 
   // Torque (within the limits) whose DC power equals electric_power_w. P_e(T) rises with T for

@@ -22,23 +22,38 @@ double DriveCycle::distance_m() const {
 double DriveCycle::max_speed_m_s() const { return *std::max_element(speed_m_s.begin(), speed_m_s.end()); }
 
 namespace {
-double interpolate(const std::vector<double>& t, const std::vector<double>& y, double at) {
+double interpolate(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at) {
   if (at <= t.front()) return y.front();
   if (at >= t.back()) return y.back();
-  const auto s = numerics::locate(t, at);
+  const auto s = numerics::locate_scaled(t, inv_step, at);
   return y[s.i] + s.t * (y[s.i + 1] - y[s.i]);
+}
+double slope(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at) {
+  if (at < t.front() || at >= t.back()) return 0.0;
+  const auto i = numerics::segment_index(t, inv_step, at);
+  return (y[i + 1] - y[i]) / (t[i + 1] - t[i]);
 }
 }  // namespace
 
-double DriveCycle::speed_at(double t_s) const { return interpolate(time_s, speed_m_s, t_s); }
-
-double DriveCycle::grade_at(double t_s) const { return grade.empty() ? 0.0 : interpolate(time_s, grade, t_s); }
-
-double DriveCycle::accel_at(double t_s) const {
-  if (t_s < time_s.front() || t_s >= time_s.back()) return 0.0;
-  const auto s = numerics::locate(time_s, t_s);
-  return (speed_m_s[s.i + 1] - speed_m_s[s.i]) / (time_s[s.i + 1] - time_s[s.i]);
+double DriveCycle::speed_at(double t_s) const {
+  return interpolate(time_s, speed_m_s, numerics::inv_mean_step(time_s), t_s);
 }
+
+double DriveCycle::grade_at(double t_s) const {
+  return grade.empty() ? 0.0 : interpolate(time_s, grade, numerics::inv_mean_step(time_s), t_s);
+}
+
+double DriveCycle::accel_at(double t_s) const { return slope(time_s, speed_m_s, numerics::inv_mean_step(time_s), t_s); }
+
+TraceLookup::TraceLookup(const DriveCycle& cycle) : c_(cycle), inv_step_(numerics::inv_mean_step(cycle.time_s)) {}
+
+double TraceLookup::speed_at(double t_s) const { return interpolate(c_.time_s, c_.speed_m_s, inv_step_, t_s); }
+
+double TraceLookup::grade_at(double t_s) const {
+  return c_.grade.empty() ? 0.0 : interpolate(c_.time_s, c_.grade, inv_step_, t_s);
+}
+
+double TraceLookup::accel_at(double t_s) const { return slope(c_.time_s, c_.speed_m_s, inv_step_, t_s); }
 
 DriveCycle DriveCycle::resample(double dt_s) const {
   if (!(dt_s > 0) || !std::isfinite(dt_s)) throw std::invalid_argument("resample: expected a positive step, found " + std::to_string(dt_s));

@@ -30,6 +30,21 @@ struct DriveCycle {
   DriveCycle resample(double dt_s) const;
 };
 
+// The step loop's view of a cycle: the same lookups as DriveCycle's (bit for bit), with the
+// time axis' mean step computed once rather than per call. Holds a reference: the cycle must
+// outlive it and keep its samples.
+class TraceLookup {
+ public:
+  explicit TraceLookup(const DriveCycle& cycle);
+  double speed_at(double t_s) const;
+  double accel_at(double t_s) const;
+  double grade_at(double t_s) const;
+
+ private:
+  const DriveCycle& c_;
+  double inv_step_;
+};
+
 DriveCycle load_cycle(const std::filesystem::path& file);
 
 }  // namespace hevsim::cycle

@@ -24,9 +24,6 @@ void require_strictly_increasing(std::span<const double> axis, const std::string
 }
 
 namespace {
-double inv_mean_step(std::span<const double> axis) {
-  return static_cast<double>(axis.size() - 1) / (axis.back() - axis.front());
-}
 std::vector<double> inv_widths(std::span<const double> axis) {
   std::vector<double> w(axis.size() - 1);
   for (std::size_t i = 0; i + 1 < axis.size(); ++i) w[i] = 1.0 / (axis[i + 1] - axis[i]);
@@ -61,10 +58,9 @@ Table1D::Table1D(std::vector<double> x, std::vector<double> y, Extrapolation pol
   x_inv_width_ = inv_widths(x_);
 }
 
-double Table1D::operator()(double x) const {
+Table1D::Position Table1D::position(double x) const {
   const std::size_t i = segment_index(x_, x_inv_step_, x);
-  const double t = apply_policy((x - x_[i]) * x_inv_width_[i], policy_);
-  return y_[i] + t * (y_[i + 1] - y_[i]);
+  return {i, apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
 }
 
 double Table1D::y_max() const { return *std::max_element(y_.begin(), y_.end()); }
@@ -86,13 +82,17 @@ Table2D::Table2D(std::vector<double> x, std::vector<double> y, std::vector<doubl
   y_inv_width_ = inv_widths(y_);
 }
 
-double Table2D::operator()(double x, double y) const {
+Table2D::Row Table2D::row(double x) const {
   const std::size_t i = segment_index(x_, x_inv_step_, x);
+  return {i, apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
+}
+
+double Table2D::at(Row r, double y) const {
   const std::size_t j = segment_index(y_, y_inv_step_, y);
-  const double tx = apply_policy((x - x_[i]) * x_inv_width_[i], policy_);
+  const double tx = r.t;
   const double ty = apply_policy((y - y_[j]) * y_inv_width_[j], policy_);
   const std::size_t ny = y_.size();
-  const double* row0 = v_.data() + i * ny + j;
+  const double* row0 = v_.data() + r.i * ny + j;
   const double* row1 = row0 + ny;
   const double v00 = row0[0], v01 = row0[1], v10 = row1[0], v11 = row1[1];
   const double a = v00 + ty * (v01 - v00);

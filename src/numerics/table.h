@@ -27,7 +27,15 @@ class Table1D {
   Table1D(std::vector<double> x, std::vector<double> y, Extrapolation policy = Extrapolation::clamp,
           std::string name = "table");
 
-  double operator()(double x) const;
+  double operator()(double x) const { return at(position(x)); }
+  // The lookup in two halves, for tables on one axis: find the position once, read several.
+  struct Position {
+    std::size_t i;  // segment
+    double t;       // fraction along it, after the extrapolation policy
+  };
+  Position position(double x) const;
+  double at(Position p) const { return y_[p.i] + p.t * (y_[p.i + 1] - y_[p.i]); }
+  bool same_axis(const Table1D& other) const { return x_ == other.x_ && policy_ == other.policy_; }
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
   const std::string& name() const { return name_; }
@@ -52,7 +60,15 @@ class Table2D {
   Table2D(std::vector<double> x, std::vector<double> y, std::vector<double> values,
           Extrapolation policy = Extrapolation::clamp, std::string name = "table");
 
-  double operator()(double x, double y) const;
+  double operator()(double x, double y) const { return at(row(x), y); }
+  // The lookup in two halves, for several lookups at one x (a slice of the map): the row
+  // segment and fraction once, then the column lookups.
+  struct Row {
+    std::size_t i;  // segment of the row axis
+    double t;       // fraction along it, after the extrapolation policy
+  };
+  Row row(double x) const;
+  double at(Row r, double y) const;
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
   const std::vector<double>& values() const { return v_; }
@@ -90,6 +106,11 @@ inline std::size_t segment_index(std::span<const double> axis, double inv_mean_s
   while (i > 0 && axis[i] > v) --i;
   while (i < last && axis[i + 1] <= v) ++i;
   return i;
+}
+
+// (size - 1) / (back - front): the inv_mean_step argument of segment_index() and locate_scaled().
+inline double inv_mean_step(std::span<const double> axis) {
+  return static_cast<double>(axis.size() - 1) / (axis.back() - axis.front());
 }
 
 inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v) {

@@ -94,19 +94,15 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   gen_ = v_.generator.evaluate(w_gen, out_.generator_torque_nm);
   tm_ = v_.traction_motor.evaluate(w_tm, out_.traction_motor_torque_nm);
   double bus = gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w;
-  batt_ = v_.battery.evaluate(bus);
-  if (std::abs(batt_.terminal_power_w - bus) > 1e-6) {
+  if (const double allowed = v_.battery.allowed_power_w(bus); std::abs(allowed - bus) > 1e-6) {
     ++totals_.battery_limited_steps;
-    const double allowed = batt_.terminal_power_w;
     tm_ = v_.traction_motor.evaluate(
         w_tm, v_.traction_motor.torque_for_electric_power_nm(w_tm, allowed - gen_.electric_power_w - body.auxiliary_load_w));
     bus = gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w;
     if (std::abs(bus - allowed) > 1.0) {
       gen_ = v_.generator.evaluate(
           w_gen, v_.generator.torque_for_electric_power_nm(w_gen, allowed - tm_.electric_power_w - body.auxiliary_load_w));
-      bus = gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w;
     }
-    batt_ = v_.battery.evaluate(bus);
   }
 
   // 6. Transmission dynamics.

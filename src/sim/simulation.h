@@ -185,14 +185,15 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   double rep_fuel0 = 0, rep_dist0 = 0;
   int rep_index = 0;
 
+  const cycle::TraceLookup lookup(trace);
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const double h = std::min(dt, duration - t);
     // 2. Driver: feedback on the trace at the end of this step, feed-forward from ahead.
-    const double target = trace.speed_at(t + h);
-    const auto cmd = driver.step(target, trace.speed_at(t + look), trace.accel_at(t + look), sim.speed_m_s(),
-                                 trace.grade_at(t + look), h);
-    sim.step(cmd, trace.grade_at(t), h);
+    const double target = lookup.speed_at(t + h);
+    const auto cmd = driver.step(target, lookup.speed_at(t + look), lookup.accel_at(t + look), sim.speed_m_s(),
+                                 lookup.grade_at(t + look), h);
+    sim.step(cmd, lookup.grade_at(t), h);
 
     // Trace following.
     const double err_kmh = (sim.speed_m_s() - target) * m_s_to_kmh;

@@ -524,12 +524,12 @@ double Transmission::drag_torque(std::size_t member, double w) const {
 // --- the step ---------------------------------------------------------------------------
 
 namespace {
-// y = M x, for the small matrices of advance() (at most 16 x 16): coefficient-wise, inline.
-// Eigen's general matrix-vector kernel costs more in dispatch than these sizes need.
-template <class Matrix, class In, class Out>
-inline void multiply_small(const Matrix& m, const In& x, Out& y) {
+// y = M x, for the small matrices of advance() (at most 16 x 16): coefficient-wise, inline,
+// on plain arrays. Eigen's general kernel, its resizes and its memset/memcpy calls cost more
+// than these sizes need.
+template <class Matrix>
+inline void multiply_small(const Matrix& m, const double* x, double* y) {
   const Index rows = m.rows(), cols = m.cols();
-  y.resize(rows);
   const double* a = m.data();  // column-major, leading dimension = rows
   if (cols == 0) {
     for (Index i = 0; i < rows; ++i) y[i] = 0.0;
@@ -543,8 +543,8 @@ inline void multiply_small(const Matrix& m, const In& x, Out& y) {
   }
 }
 // Row r of m times x, summed in the order multiply_small() sums it (so bit for bit the same).
-template <class Matrix, class In>
-inline double row_times(const Matrix& m, Index r, const In& x) {
+template <class Matrix>
+inline double row_times(const Matrix& m, Index r, const double* x) {
   const Index rows = m.rows(), cols = m.cols();
   const double* a = m.data();
   if (cols == 0) return 0.0;
@@ -552,9 +552,9 @@ inline double row_times(const Matrix& m, Index r, const In& x) {
   for (Index j = 1; j < cols; ++j) y += a[j * rows + r] * x[j];
   return y;
 }
-inline double kinetic_energy(const MemberVector& w, const MemberVector& inertia) {
+inline double kinetic_energy(const double* w, const double* inertia, Index n) {
   double e = 0.0;
-  for (Index i = 0; i < w.size(); ++i) e += w[i] * w[i] * inertia[i];
+  for (Index i = 0; i < n; ++i) e += w[i] * w[i] * inertia[i];
   return 0.5 * e;
 }
 }  // namespace
@@ -566,12 +566,13 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
   return out;
 }
 
-void Transmission::advance(TransmissionState& state, const MemberVector& applied, double dt_s, double brake_nm,
+void Transmission::advance(TransmissionState& state, const MemberVector& applied_nm, double dt_s, double brake_nm,
                            StepResult& out, StepDetail detail) const {
   const bool reactions = detail == StepDetail::reactions;
   const auto n = static_cast<Index>(member_count());
-  if (!(dt_s > 0.0) || applied.size() != n || !(brake_nm >= 0.0)) {
-    throw std::invalid_argument("Transmission::advance: expected dt_s > 0, one torque per member, brake torque >= 0");
+  if (!(dt_s > 0.0) || applied_nm.size() != n || !(brake_nm >= 0.0) || state.speed_rad_s.size() != n) {
+    throw std::invalid_argument(
+        "Transmission::advance: expected dt_s > 0, one speed and one torque per member, brake torque >= 0");
   }
   out.engine_caught = out.engine_released = false;
   if (reactions) {
@@ -581,27 +582,29 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
     out.constraint_nm.resize(0);
     out.reaction_nm.resize(0);
   }
+  out.drag_nm.resize(n);
+  out.acceleration_rad_s2.resize(n);
   const auto wi = wheels();
   const auto ei = owc_member_;
   const double B = wi == npos ? 0.0 : brake_nm;
   const Index wI = static_cast<Index>(wi), eI = static_cast<Index>(ei);
 
-  // Worked on in place (no copies in the loop): the speeds in the state, and the last
-  // sub-step's drag and accelerations in the result.
-  MemberVector& w = state.speed_rad_s;
-  MemberVector& drag = out.drag_nm;
-  MemberVector& wdot = out.acceleration_rad_s2;
+  // Worked on in place: the speeds in the state, the last sub-step's drag and accelerations
+  // in the result; the rest on the stack.
+  double* w = state.speed_rad_s.data();
+  double* drag = out.drag_nm.data();
+  double* wdot = out.acceleration_rad_s2.data();
+  const double* applied = applied_nm.data();
+  const double* inertia = inertia_.data();
   bool eh = state.engine_held && ei != npos;
-  const double ke0 = kinetic_energy(w, inertia_);
+  const double ke0 = kinetic_energy(w, inertia, n);
   double e_in = 0, e_drag = 0, e_brake = 0, impact = 0;
   double remaining = dt_s;
   constexpr int kMaxSubsteps = 8;
 
-  MemberVector tau(n), w1(n), wmid(n);
-  DofVector qdot, q;
-  RowVector lambda;
+  double tau[kMaxMembers], w1[kMaxMembers], wmid[kMaxMembers], qdot[kMaxDof], q[kMaxDof], lambda[kMaxRows];
   for (int sub = 0; sub < kMaxSubsteps && remaining > 0.0; ++sub) {
-    drag.setZero(n);
+    for (Index i = 0; i < n; ++i) drag[i] = 0.0;
     for (std::size_t k = 0; k < dragged_count_; ++k) {
       const auto m = static_cast<Index>(dragged_[k]);
       drag[m] = drag_torque(dragged_[k], w[m]);
@@ -622,7 +625,6 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
       if (reactions) {
         multiply_small(v->R, tau, lambda);
       } else {
-        lambda.resize(v->R.rows());
         if (v->owc_row >= 0) lambda[v->owc_row] = row_times(v->R, v->owc_row, tau);
         if (v->brake_row >= 0) lambda[v->brake_row] = row_times(v->R, v->brake_row, tau);
       }
@@ -638,8 +640,9 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
       }
       if (!changed) break;
     }
-    if (v->dof > 0) multiply_small(v->T, qdot, wdot);
-    else wdot.setZero(n);
+    const auto dof = static_cast<Index>(v->dof);
+    if (dof > 0) multiply_small(v->T, qdot, wdot);
+    else for (Index i = 0; i < n; ++i) wdot[i] = 0.0;
 
     // Events inside the sub-step: the engine reaching zero, the braked wheels reaching zero.
     double h = remaining;
@@ -655,10 +658,9 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
     }
     if (last) h = remaining;
 
-    q.resize(static_cast<Index>(v->dof));
-    for (std::size_t k = 0; k < v->dof; ++k) q[static_cast<Index>(k)] = w[static_cast<Index>(v->free[k])] + h * qdot[static_cast<Index>(k)];
-    if (v->dof > 0) multiply_small(v->T, q, w1);
-    else w1.setZero(n);
+    for (Index k = 0; k < dof; ++k) q[k] = w[static_cast<Index>(v->free[static_cast<std::size_t>(k)])] + h * qdot[k];
+    if (dof > 0) multiply_small(v->T, q, w1);
+    else for (Index i = 0; i < n; ++i) w1[i] = 0.0;
     double p_in = 0.0, p_drag = 0.0;
     for (Index i = 0; i < n; ++i) {
       wmid[i] = 0.5 * (w[i] + w1[i]);
@@ -696,12 +698,12 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
     if (event != 0 || engine_crossed || wheels_crossed) {
       // The hold catches the member at (numerically) zero speed: project with the
       // inertia metric (a plastic engagement impulse) so the held speed is exactly 0.
-      const double before = kinetic_energy(w1, inertia_);
+      const double before = kinetic_energy(w1, inertia, n);
       multiply_small(variant(state.mode, eh, wh).P, w1, wmid);
-      w1 = wmid;
-      impact += before - kinetic_energy(w1, inertia_);
+      for (Index i = 0; i < n; ++i) w1[i] = wmid[i];
+      impact += before - kinetic_energy(w1, inertia, n);
     }
-    w = w1;
+    for (Index i = 0; i < n; ++i) w[i] = w1[i];
     remaining -= h;
     out.substeps = sub + 1;
   }
@@ -710,7 +712,7 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
   out.drag_loss_w = e_drag / dt_s;
   out.brake_loss_w = e_brake / dt_s;
   out.impact_loss_j = impact;
-  out.kinetic_energy_change_j = kinetic_energy(w, inertia_) - ke0;
+  out.kinetic_energy_change_j = kinetic_energy(w, inertia, n) - ke0;
 }
 
 // --- shifts -----------------------------------------------------------------------------

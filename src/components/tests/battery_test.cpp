@@ -155,3 +155,36 @@ TEST(BatteryLoad, BadFilesGiveThePreciseMessage) {
   EXPECT_EQ(error_of([&] { components::load_battery(h); }),
             bad_head.string() + ":1: column 4: expected SOC values in [0, 1], strictly increasing, found soc=0");
 }
+
+// The step's limit check: allowed_power_w() is the terminal power evaluate() delivers, for
+// requests inside and beyond the bounds, in both directions, at the window's edges too.
+TEST(Battery, AllowedPowerIsWhatEvaluateDelivers) {
+  const auto p = reference_params();
+  for (double soc : {p.soc_min, 0.3, 0.6, 0.75, p.soc_max}) {
+    const Battery b = at_soc(p, soc);
+    for (double w = -80e3; w <= 80e3; w += 1234.5) {
+      const auto out = b.evaluate(w);
+      ASSERT_EQ(b.allowed_power_w(w), out.terminal_power_w) << soc << " " << w;
+      ASSERT_EQ(out.limit == BatteryLimit::none, out.terminal_power_w == w) << soc << " " << w;
+    }
+  }
+}
+
+// The module tables on their common SOC axis are read with one search; a module file whose
+// tables had different axes would take the per-table path. Both give the tables' values.
+TEST(Battery, SocFiguresAreTheModuleTablesOnOrOffACommonAxis) {
+  auto p = reference_params();
+  const auto check = [](const components::BatteryParams& q) {
+    for (double soc = 0.0; soc <= 1.0; soc += 0.0137) {
+      const Battery b = at_soc(q, soc);
+      ASSERT_EQ(b.open_circuit_voltage_v(), q.modules_in_series * q.module_ocv_v(soc)) << soc;
+      ASSERT_EQ(b.discharge_resistance_ohm(), q.module_r_discharge_ohm(soc) * q.modules_in_series / q.parallel_strings);
+      ASSERT_EQ(b.charge_resistance_ohm(), q.module_r_charge_ohm(soc) * q.modules_in_series / q.parallel_strings);
+    }
+  };
+  ASSERT_TRUE(p.module_ocv_v.same_axis(p.module_r_charge_ohm));
+  check(p);
+  p.module_r_charge_ohm = numerics::Table1D({0.0, 0.4, 1.0}, {0.03, 0.02, 0.025});
+  ASSERT_FALSE(p.module_ocv_v.same_axis(p.module_r_charge_ohm));
+  check(p);
+}

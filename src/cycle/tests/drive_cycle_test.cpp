@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <filesystem>
 
 #include "cycle/drive_cycle.h"
@@ -87,4 +88,26 @@ TEST(DriveCycle, BadFilesGiveThePreciseMessage) {
   write("c.csv", "time_s,speed_kmh,slope\n0,0,0\n1,1,0\n");
   EXPECT_EQ(error_of([&] { cycle::load_cycle(f); }),
             f.string() + ":1: slope: unknown column (expected time_s, speed_kmh and optionally grade_percent)");
+}
+
+// The step loop's lookups give the cycle's own values bit for bit: at the samples, between
+// them, before the start and past the end, on a cycle with a grade trace and on a level one.
+TEST(TraceLookup, SameValuesAsTheCycle) {
+  const auto level = cycle::load_cycle(shipped("ftp75"));
+  cycle::DriveCycle graded = level;
+  graded.grade.resize(graded.time_s.size());
+  for (std::size_t i = 0; i < graded.grade.size(); ++i) graded.grade[i] = 0.01 * std::sin(0.01 * static_cast<double>(i));
+  for (const cycle::DriveCycle* c : std::initializer_list<const cycle::DriveCycle*>{&level, &graded}) {
+    const cycle::TraceLookup lookup(*c);
+    for (double t = -3.0; t <= c->duration_s() + 3.0; t += 0.0173) {
+      ASSERT_EQ(lookup.speed_at(t), c->speed_at(t)) << t;
+      ASSERT_EQ(lookup.accel_at(t), c->accel_at(t)) << t;
+      ASSERT_EQ(lookup.grade_at(t), c->grade_at(t)) << t;
+    }
+    for (double t : c->time_s) {
+      ASSERT_EQ(lookup.speed_at(t), c->speed_at(t)) << t;
+      ASSERT_EQ(lookup.accel_at(t), c->accel_at(t)) << t;
+    }
+  }
+  EXPECT_NE(cycle::TraceLookup(graded).grade_at(500.5), 0.0);
 }

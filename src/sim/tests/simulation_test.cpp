@@ -164,6 +164,22 @@ TEST(Simulation, TimeSeriesRecordsEveryModulesState) {
   EXPECT_TRUE(seen[1] && seen[3] && seen[4]);
 }
 
+// The control unit's view of the machine maps keeps the last speed's map segment: whatever
+// the order of speeds and torques asked, the answers are the machines' own, bit for bit.
+TEST(ComponentMaps, CachedSpeedSegmentGivesTheMachinesOwnPowers) {
+  auto car = sim::HybridVehicle::build(spec());
+  const sim::ComponentMaps maps(car->generator, car->traction_motor);
+  const double speeds[] = {300.0, 300.0, -150.0, 0.0, -0.0, 1200.0, 300.0, 42.5, 42.5, 1e-3};
+  for (double w : speeds)
+    for (double t = -160.0; t <= 160.0; t += 37.3) {
+      ASSERT_EQ(maps.generator_electric_power_w(w, t), car->generator.electric_power_w(w, t)) << w << " " << t;
+      ASSERT_EQ(maps.traction_motor_electric_power_w(w, t), car->traction_motor.electric_power_w(w, t)) << w;
+      // Interleaved with another speed on the other machine and on the same one.
+      ASSERT_EQ(maps.generator_electric_power_w(-w + 7.0, t), car->generator.electric_power_w(-w + 7.0, t));
+      ASSERT_EQ(maps.generator_electric_power_w(w, -t), car->generator.electric_power_w(w, -t));
+    }
+}
+
 TEST(Simulation, TheStepAllocatesNothing) {
   auto car = sim::HybridVehicle::build(spec());
   sim::Simulation s(*car, {0.6, 20.0, 0.0});

@@ -23,6 +23,24 @@ scenarios::DutyLimits limits_of(const VehicleView& v) {
   return v.limits ? *v.limits : scenarios::DutyLimits::of(v.hybrid->spec());
 }
 
+// A performance run's plots: the time series, the operating maps and (hybrid) the duty.
+void add_run_plots(Section& sec, const sim::TimeSeries& run, const VehicleView& v, const std::string& prefix,
+                   const SeriesPlots& o) {
+  add_time_series(sec, run, prefix, o);
+  add_operating_maps(sec, run, v, prefix, false);
+  if (v.hybrid) add_duty(sec, run, limits_of(v), prefix);
+}
+
+// The lowest grade among the trials that failed (0 when none did).
+template <class Trials, class Failed>
+double lowest_failed_grade(const Trials& trials, Failed failed) {
+  double lowest = 0;
+  bool any = false;
+  for (const auto& t : trials)
+    if (failed(t) && (!any || t.grade_percent < lowest)) lowest = t.grade_percent, any = true;
+  return lowest;
+}
+
 std::string modes(int lo, int hi) { return lo == hi ? std::to_string(lo) : fmt::format("{} ... {}", lo, hi); }
 
 // A shaded band over [t0, t1] (the sustained window).
@@ -66,9 +84,7 @@ void add_acceleration(Report& r, const scenarios::AccelerationResult& a, const V
   o.speed_title = a.from_kmh > 0 ? "Vehicle speed (dashed: the start and end speeds)" : "Vehicle speed (dashed: the end speed)";
   o.speed_lines_kmh = {a.to_kmh};
   if (a.from_kmh > 0) o.speed_lines_kmh.push_back(a.from_kmh);
-  add_time_series(sec, a.series, "accel", o);
-  add_operating_maps(sec, a.series, v, "accel", false);
-  if (v.hybrid) add_duty(sec, a.series, limits_of(v), "accel");
+  add_run_plots(sec, a.series, v, "accel", o);
   r.sections.push_back(std::move(sec));
 }
 
@@ -171,15 +187,10 @@ void add_grade(Report& r, const scenarios::GradeResult& g, const VehicleView& v)
     o.trace_name = "target speed";
     o.speed_title = held ? fmt::format("The run at the largest grade held, {:.1f} %", *g.grade_percent)
                          : "The run at the lowest grade tried (not held)";
-    double failing = 0;
-    bool any = false;
-    for (const auto& t : g.trials)
-      if (!t.held && (!any || t.grade_percent < failing)) failing = t.grade_percent, any = true;
+    const double failing = lowest_failed_grade(g.trials, [](const auto& t) { return !t.held; });
     if (held && !g.failing_series.samples.empty())
       o.others.push_back({fmt::format("lowest grade not held, {:.1f} %", failing), &g.failing_series});
-    add_time_series(sec, run, "grade", o);
-    add_operating_maps(sec, run, v, "grade", false);
-    if (v.hybrid) add_duty(sec, run, limits_of(v), "grade");
+    add_run_plots(sec, run, v, "grade", o);
   }
   r.sections.push_back(std::move(sec));
 }
@@ -220,15 +231,10 @@ void add_takeoff(Report& r, const scenarios::TakeoffResult& t, const VehicleView
     o.speed_title = reached ? fmt::format("The take-off at the largest grade, {:.1f} % (dashed: the target speed)", *t.grade_percent)
                             : "The take-off at the lowest grade tried (not reached)";
     o.speed_lines_kmh = {t.target_kmh};
-    double failing = 0;
-    bool any = false;
-    for (const auto& x : t.trials)
-      if (!x.reached && (!any || x.grade_percent < failing)) failing = x.grade_percent, any = true;
+    const double failing = lowest_failed_grade(t.trials, [](const auto& x) { return !x.reached; });
     if (reached && !t.failing_series.samples.empty())
       o.others.push_back({fmt::format("lowest grade not reached, {:.1f} %", failing), &t.failing_series});
-    add_time_series(sec, run, "takeoff", o);
-    add_operating_maps(sec, run, v, "takeoff", false);
-    if (v.hybrid) add_duty(sec, run, limits_of(v), "takeoff");
+    add_run_plots(sec, run, v, "takeoff", o);
   }
   r.sections.push_back(std::move(sec));
 }

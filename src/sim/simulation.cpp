@@ -117,12 +117,14 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   tx.advance(state_, applied_, h, out_.friction_brake_torque_nm, res_, transmission::StepDetail::powers);
 
   // 7. Integrate component states; energy audit at mid-step speeds. The machines' electric
-  // power over the step is taken at the mid-step speeds too, so that the battery sees the
-  // same energy the shafts exchanged (second-order accurate, and the audit closes).
+  // power over the step is their shaft power at the mid-step speeds plus their loss, so that
+  // the battery sees the same energy the shafts exchanged and the audit closes. The loss is
+  // the one at the step's start (the speed moves by a fraction of a per cent in a step, the
+  // loss by less: re-reading the maps at the mid-step speed moved the cycles' fuel by at most
+  // 1.4e-5 of it, on the FTP-75, and cost two map lookups a step).
   auto mid = [&](Eigen::Index i) { return 0.5 * (old_speeds(i) + state_.speed_rad_s(i)); };
-  // (The torques stay as applied: no re-limiting at the mid-step speed.)
-  gen_.electric_power_w = v_.generator.electric_power_w(mid(ig_), gen_.torque_nm);
-  tm_.electric_power_w = v_.traction_motor.electric_power_w(mid(it_), tm_.torque_nm);
+  gen_.electric_power_w = gen_.torque_nm * mid(ig_) + gen_.loss_w;
+  tm_.electric_power_w = tm_.torque_nm * mid(it_) + tm_.loss_w;
   batt_ = v_.battery.evaluate(gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w);
   v_.engine.advance(h, eng_, w_engine);
   v_.battery.advance(h, batt_);

@@ -526,7 +526,8 @@ double Transmission::drag_torque(std::size_t member, double w) const {
 namespace {
 // y = M x, for the small matrices of advance() (at most 16 x 16): coefficient-wise, inline,
 // on plain arrays. Eigen's general kernel, its resizes and its memset/memcpy calls cost more
-// than these sizes need.
+// than these sizes need. Summed as y_i = m_i0 x_0 + m_i1 x_1 + ... in that order whatever the
+// kernel, so the specialised ones below give bit for bit the same results.
 template <class Matrix>
 inline void multiply_small(const Matrix& m, const double* x, double* y) {
   const Index rows = m.rows(), cols = m.cols();
@@ -540,6 +541,38 @@ inline void multiply_small(const Matrix& m, const double* x, double* y) {
     const double xj = x[j];
     const double* col = a + j * rows;
     for (Index i = 0; i < rows; ++i) y[i] += col[i] * xj;
+  }
+}
+// The step's two products with the mode's degrees of freedom d known at compile time (one or
+// two in every practical mode): G tau (d x n) and T q (n x d).
+template <int D>
+inline void dof_by_member(const double* g, const double* x, Index n, double* y) {
+  double acc[D];
+  for (int k = 0; k < D; ++k) acc[k] = g[k] * x[0];
+  for (Index j = 1; j < n; ++j)
+    for (int k = 0; k < D; ++k) acc[k] += g[j * D + k] * x[j];
+  for (int k = 0; k < D; ++k) y[k] = acc[k];
+}
+template <int D>
+inline void member_by_dof(const double* t, const double* q, Index n, double* y) {
+  for (Index i = 0; i < n; ++i) {
+    double acc = t[i] * q[0];
+    for (int k = 1; k < D; ++k) acc += t[k * n + i] * q[k];
+    y[i] = acc;
+  }
+}
+inline void times_g(const DofByMember& g, const double* tau, double* qdot) {
+  switch (g.rows()) {
+    case 1: dof_by_member<1>(g.data(), tau, g.cols(), qdot); break;
+    case 2: dof_by_member<2>(g.data(), tau, g.cols(), qdot); break;
+    default: multiply_small(g, tau, qdot);
+  }
+}
+inline void times_t(const KinematicMap& t, const double* q, double* w) {
+  switch (t.cols()) {
+    case 1: member_by_dof<1>(t.data(), q, t.rows(), w); break;
+    case 2: member_by_dof<2>(t.data(), q, t.rows(), w); break;
+    default: multiply_small(t, q, w);
   }
 }
 // Row r of m times x, summed in the order multiply_small() sums it (so bit for bit the same).
@@ -597,15 +630,18 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
   const double* applied = applied_nm.data();
   const double* inertia = inertia_.data();
   bool eh = state.engine_held && ei != npos;
-  const double ke0 = kinetic_energy(w, inertia, n);
+  // The kinetic energy change is a check for the tests (reactions); the step loop audits the
+  // energies itself.
+  const double ke0 = reactions ? kinetic_energy(w, inertia, n) : 0.0;
   double e_in = 0, e_drag = 0, e_brake = 0, impact = 0;
   double remaining = dt_s;
   constexpr int kMaxSubsteps = 8;
 
   double tau[kMaxMembers], w1[kMaxMembers], wmid[kMaxMembers], qdot[kMaxDof], q[kMaxDof], lambda[kMaxRows];
+  for (Index i = 0; i < n; ++i) drag[i] = 0.0;  // members without drag stay at 0
+  const std::size_t dragged = drag_enabled_ ? dragged_count_ : 0;
   for (int sub = 0; sub < kMaxSubsteps && remaining > 0.0; ++sub) {
-    for (Index i = 0; i < n; ++i) drag[i] = 0.0;
-    for (std::size_t k = 0; k < dragged_count_; ++k) {
+    for (std::size_t k = 0; k < dragged; ++k) {
       const auto m = static_cast<Index>(dragged_[k]);
       drag[m] = drag_torque(dragged_[k], w[m]);
     }
@@ -620,7 +656,7 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
                                "\" carries no inertia (set inertia_kgm2 or add external inertia)");
       for (Index i = 0; i < n; ++i) tau[i] = applied[i] + drag[i];
       if (B > 0.0 && !wh) tau[wI] += brake_dir * B;
-      multiply_small(v->G, tau, qdot);
+      times_g(v->G, tau, qdot);
       // All the reactions, or (the step loop) only those the active set and the brake need.
       if (reactions) {
         multiply_small(v->R, tau, lambda);
@@ -641,7 +677,7 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
       if (!changed) break;
     }
     const auto dof = static_cast<Index>(v->dof);
-    if (dof > 0) multiply_small(v->T, qdot, wdot);
+    if (dof > 0) times_t(v->T, qdot, wdot);
     else for (Index i = 0; i < n; ++i) wdot[i] = 0.0;
 
     // Events inside the sub-step: the engine reaching zero, the braked wheels reaching zero.
@@ -659,7 +695,7 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
     if (last) h = remaining;
 
     for (Index k = 0; k < dof; ++k) q[k] = w[static_cast<Index>(v->free[static_cast<std::size_t>(k)])] + h * qdot[k];
-    if (dof > 0) multiply_small(v->T, q, w1);
+    if (dof > 0) times_t(v->T, q, w1);
     else for (Index i = 0; i < n; ++i) w1[i] = 0.0;
     double p_in = 0.0, p_drag = 0.0;
     for (Index i = 0; i < n; ++i) {
@@ -712,7 +748,7 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
   out.drag_loss_w = e_drag / dt_s;
   out.brake_loss_w = e_brake / dt_s;
   out.impact_loss_j = impact;
-  out.kinetic_energy_change_j = kinetic_energy(w, inertia, n) - ke0;
+  out.kinetic_energy_change_j = reactions ? kinetic_energy(w, inertia, n) - ke0 : 0.0;
 }
 
 // --- shifts -----------------------------------------------------------------------------

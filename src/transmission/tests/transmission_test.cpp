@@ -189,6 +189,45 @@ void check_energy(bool drag) {
 TEST(Pergear, EnergyBalanceWithoutDrag) { check_energy(false); }
 TEST(Pergear, EnergyBalanceWithDrag) { check_energy(true); }
 
+TEST(Pergear, StepForTheSimulationIsTheFullStepBitForBit) {
+  // The step loop asks for the powers only (no reactions, no kinetic-energy check): the motion
+  // must be exactly that of the full step, in every mode, engine free or held, braked or not.
+  const Transmission t = make_pergear(true);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0;
+  for (std::size_t m = 0; m < t.mode_count(); ++m)
+    for (int held = 0; held < 2; ++held) {
+      if (held && t.degrees_of_freedom(m, true) == t.degrees_of_freedom(m, false)) continue;
+      for (int k = 0; k < 200; ++k) {
+        TransmissionState full = random_state(t, m, held == 1, rng), lean = full;
+        MemberVector tau = torques(t, rng);
+        if (held) tau[static_cast<Index>(t.engine())] = -2500.0 * u(rng);
+        const double brake = k % 3 == 0 ? 3000.0 * u(rng) : 0.0;
+        for (int step = 0; step < 5; ++step) {
+          StepResult a, b;
+          t.advance(full, tau, 0.01, brake, a, StepDetail::reactions);
+          t.advance(lean, tau, 0.01, brake, b, StepDetail::powers);
+          ASSERT_EQ(full.engine_held, lean.engine_held);
+          for (Index i = 0; i < full.speed_rad_s.size(); ++i) {
+            ASSERT_EQ(full.speed_rad_s[i], lean.speed_rad_s[i]) << "mode " << m << " member " << i;
+            ASSERT_EQ(a.acceleration_rad_s2[i], b.acceleration_rad_s2[i]);
+            ASSERT_EQ(a.drag_nm[i], b.drag_nm[i]);
+          }
+          ASSERT_EQ(a.power_in_w, b.power_in_w);
+          ASSERT_EQ(a.drag_loss_w, b.drag_loss_w);
+          ASSERT_EQ(a.brake_loss_w, b.brake_loss_w);
+          ASSERT_EQ(a.wheel_brake_nm, b.wheel_brake_nm);
+          ASSERT_EQ(a.substeps, b.substeps);
+          EXPECT_EQ(b.reaction_nm.size(), 0);
+          EXPECT_EQ(b.kinetic_energy_change_j, 0.0);
+          ++compared;
+        }
+      }
+    }
+  EXPECT_GE(compared, 4000);
+}
+
 TEST(Pergear, DragOpposesMotionAndIsSmoothAtRest) {
   const auto t = make_pergear(true);
   const auto mode = t.mode_index("mode_1");

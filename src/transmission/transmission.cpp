@@ -511,8 +511,8 @@ double Transmission::kinetic_energy_j(const TransmissionState& s) const {
 }
 
 double Transmission::drag_torque(std::size_t member, double w) const {
-  const auto& g = drag_[member];
-  if (!drag_enabled_ || !g.active || w == 0.0) return 0.0;
+  const auto& g = drag_[member];  // an active curve: advance() asks only for those, with drag on
+  if (w == 0.0) return 0.0;
   const double a = std::abs(w);
   const double magnitude = g.table.empty() ? g.c0 + g.c1 * a + g.c2 * a * a : std::max(0.0, g.table(a));
   // tanh(x) is exactly +-1 in double beyond |x| = 22 (glibc returns it there): skip the call.

@@ -63,9 +63,18 @@ class Machine {
   double max_continuous_torque_nm(double speed_rad_s) const;
   double min_continuous_torque_nm(double speed_rad_s) const;
 
-  double loss_w(double speed_rad_s, double torque_nm) const { return loss_w(at_speed(speed_rad_s), torque_nm); }
+  // The loss at the last speed and torque asked for is kept: the control unit and the plant ask
+  // for the same point in the same step (an electric step, a step at rest), and the control's
+  // torque split several times at one measured speed (the map's speed segment is kept too).
+  // Same numbers as without the cache. A machine belongs to one vehicle, which runs in one
+  // simulation at a time (the components hold the run's state), so this is no less thread-safe.
+  double loss_w(double speed_rad_s, double torque_nm) const {
+    if (torque_nm == last_.torque_nm && speed_rad_s == last_.speed_rad_s) return last_.loss_w;
+    if (!(speed_rad_s == row_.speed_rad_s)) row_ = at_speed(speed_rad_s);
+    return loss_w(row_, torque_nm);
+  }
   double electric_power_w(double speed_rad_s, double torque_nm) const {
-    return electric_power_w(at_speed(speed_rad_s), torque_nm);
+    return speed_rad_s * torque_nm + loss_w(speed_rad_s, torque_nm);
   }
   // The same at one speed for several torques (the control's torque split iterates at the
   // measured speeds): the loss map's speed segment found once.
@@ -77,8 +86,10 @@ class Machine {
     return {speed_rad_s, p_.map_loss_w.row(std::abs(speed_rad_s) * inv_speed_scale_)};
   }
   double loss_w(const AtSpeed& at, double torque_nm) const {
+    if (torque_nm == last_.torque_nm && at.speed_rad_s == last_.speed_rad_s) return last_.loss_w;
     const double sign = at.speed_rad_s < 0 ? -1.0 : 1.0;
-    return p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_) * loss_scale_;
+    last_ = {at.speed_rad_s, torque_nm, p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_) * loss_scale_};
+    return last_.loss_w;
   }
   double electric_power_w(const AtSpeed& at, double torque_nm) const {
     return at.speed_rad_s * torque_nm + loss_w(at, torque_nm);
@@ -99,6 +110,11 @@ class Machine {
   bool limits_lifted_;
   // The map's scaling, as factors: loss_w() runs several times a step.
   double inv_speed_scale_ = 1, inv_torque_scale_ = 1, loss_scale_ = 1;
+  struct LastPoint {
+    double speed_rad_s, torque_nm, loss_w;
+  };
+  mutable LastPoint last_{std::nan(""), std::nan(""), 0.0};
+  mutable AtSpeed row_{std::nan(""), {0, 0.0}};
 };
 
 }  // namespace hevsim::components

@@ -55,6 +55,22 @@ double TraceLookup::grade_at(double t_s) const {
 
 double TraceLookup::accel_at(double t_s) const { return slope(c_.time_s, c_.speed_m_s, inv_step_, t_s); }
 
+TraceLookup::Point TraceLookup::point_at(double t_s) const {
+  const auto& t = c_.time_s;
+  const auto& v = c_.speed_m_s;
+  const auto& g = c_.grade;
+  // The edges as interpolate() and slope() treat them.
+  if (t_s < t.front() || t_s >= t.back()) {
+    const bool before = t_s <= t.front();
+    return {before ? v.front() : v.back(), 0.0, g.empty() ? 0.0 : before ? g.front() : g.back()};
+  }
+  const auto s = numerics::locate_scaled(t, inv_step_, t_s);
+  const std::size_t i = s.i;
+  Point p{t_s <= t.front() ? v.front() : v[i] + s.t * (v[i + 1] - v[i]), (v[i + 1] - v[i]) / (t[i + 1] - t[i]), 0.0};
+  if (!g.empty()) p.grade = t_s <= t.front() ? g.front() : g[i] + s.t * (g[i + 1] - g[i]);
+  return p;
+}
+
 DriveCycle DriveCycle::resample(double dt_s) const {
   if (!(dt_s > 0) || !std::isfinite(dt_s)) throw std::invalid_argument("resample: expected a positive step, found " + std::to_string(dt_s));
   DriveCycle out{name, {}, {}, {}};

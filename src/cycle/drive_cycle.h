@@ -39,6 +39,11 @@ class TraceLookup {
   double speed_at(double t_s) const;
   double accel_at(double t_s) const;
   double grade_at(double t_s) const;
+  // speed_at, accel_at and grade_at at one time, with one search (the driver's look ahead).
+  struct Point {
+    double speed_m_s, accel_m_s2, grade;
+  };
+  Point point_at(double t_s) const;
 
  private:
   const DriveCycle& c_;

@@ -40,24 +40,12 @@ class ComponentMaps final : public control::MachineMaps {
   double traction_motor_torque_for_power_nm(double w, double p) const override {
     return tm_.torque_for_electric_power_nm(w, p);
   }
-  // The control unit asks these several times a step at the same measured speed: the loss
-  // maps' speed segment is kept from the last call (the same numbers as without it).
-  double generator_electric_power_w(double w, double t) const override {
-    if (!(w == gen_at_.speed_rad_s)) gen_at_ = gen_.at_speed(w);
-    return gen_.electric_power_w(gen_at_, t);
-  }
-  double traction_motor_electric_power_w(double w, double t) const override {
-    if (!(w == tm_at_.speed_rad_s)) tm_at_ = tm_.at_speed(w);
-    return tm_.electric_power_w(tm_at_, t);
-  }
+  double generator_electric_power_w(double w, double t) const override { return gen_.electric_power_w(w, t); }
+  double traction_motor_electric_power_w(double w, double t) const override { return tm_.electric_power_w(w, t); }
 
  private:
   const components::Machine& gen_;
   const components::Machine& tm_;
-  // One vehicle runs in one simulation at a time (its components hold the run's state), so
-  // this cache is no less thread-safe than the vehicle.
-  mutable components::Machine::AtSpeed gen_at_{std::numeric_limits<double>::quiet_NaN(), {0, 0.0}};
-  mutable components::Machine::AtSpeed tm_at_{std::numeric_limits<double>::quiet_NaN(), {0, 0.0}};
 };
 
 class HybridVehicle {

@@ -109,12 +109,29 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   const double f_aero = components::aerodynamic_force_n(body, speed);
   const double f_roll = components::rolling_force_n(body, speed, grade, mass);
   const double f_grade = components::grade_force_n(body, grade, mass);
+  const double wheel_load_nm = -(f_aero + f_roll + f_grade) * r;
+  const double brake_nm = out_.friction_brake_torque_nm;
+  // Standing with the wheels and the engine held, the same torques as in the last step (which
+  // stood still too) give the same step: the transmission is not solved again (a quarter of the
+  // NEDC stands; same numbers as solving it).
+  const bool repeat_rest = at_rest_ && state_.mode == rest_mode_ && state_.engine_held == rest_engine_held_ &&
+                           h == rest_h_ && brake_nm == rest_brake_nm_ && applied_(ie_) == eng_.torque_nm &&
+                           applied_(ig_) == gen_.torque_nm && applied_(it_) == tm_.torque_nm &&
+                           applied_(iw_) == wheel_load_nm;
   applied_(ie_) = eng_.torque_nm;
   applied_(ig_) = gen_.torque_nm;
   applied_(it_) = tm_.torque_nm;
-  applied_(iw_) = -(f_aero + f_roll + f_grade) * r;
+  applied_(iw_) = wheel_load_nm;
   const transmission::MemberVector old_speeds = state_.speed_rad_s;
-  tx.advance(state_, applied_, h, out_.friction_brake_torque_nm, res_, transmission::StepDetail::powers);
+  if (!repeat_rest) {
+    rest_mode_ = state_.mode;
+    rest_engine_held_ = state_.engine_held;
+    tx.advance(state_, applied_, h, brake_nm, res_, transmission::StepDetail::powers);
+    at_rest_ = state_.mode == rest_mode_ && state_.engine_held == rest_engine_held_ &&
+               (old_speeds.array() == 0.0).all() && (state_.speed_rad_s.array() == 0.0).all();
+    rest_h_ = h;
+    rest_brake_nm_ = brake_nm;
+  }
 
   // 7. Integrate component states; energy audit at mid-step speeds. The machines' electric
   // power over the step is their shaft power at the mid-step speeds plus their loss, so that

@@ -85,6 +85,11 @@ class Simulation {
   Eigen::Index ie_, ig_, it_, iw_;
   double ke_start_ = 0, accel_ = 0, grade_ = 0;
   control::EngineState last_engine_state_ = control::EngineState::off;
+  // The last transmission step stood still (speeds zero before and after, the same mode and
+  // holds): its inputs, to repeat it without solving.
+  bool at_rest_ = false, rest_engine_held_ = false;
+  std::size_t rest_mode_ = 0;
+  double rest_h_ = 0, rest_brake_nm_ = 0;
   RunTotals totals_;
 };
 
@@ -191,8 +196,8 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
     const double h = std::min(dt, duration - t);
     // 2. Driver: feedback on the trace at the end of this step, feed-forward from ahead.
     const double target = lookup.speed_at(t + h);
-    const auto cmd = driver.step(target, lookup.speed_at(t + look), lookup.accel_at(t + look), sim.speed_m_s(),
-                                 lookup.grade_at(t + look), h);
+    const auto ahead = lookup.point_at(t + look);
+    const auto cmd = driver.step(target, ahead.speed_m_s, ahead.accel_m_s2, sim.speed_m_s(), ahead.grade, h);
     sim.step(cmd, lookup.grade_at(t), h);
 
     // Trace following.

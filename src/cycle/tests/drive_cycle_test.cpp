@@ -103,10 +103,18 @@ TEST(TraceLookup, SameValuesAsTheCycle) {
       ASSERT_EQ(lookup.speed_at(t), c->speed_at(t)) << t;
       ASSERT_EQ(lookup.accel_at(t), c->accel_at(t)) << t;
       ASSERT_EQ(lookup.grade_at(t), c->grade_at(t)) << t;
+      const auto p = lookup.point_at(t);  // the three at once
+      ASSERT_EQ(p.speed_m_s, c->speed_at(t)) << t;
+      ASSERT_EQ(p.accel_m_s2, c->accel_at(t)) << t;
+      ASSERT_EQ(p.grade, c->grade_at(t)) << t;
     }
     for (double t : c->time_s) {
       ASSERT_EQ(lookup.speed_at(t), c->speed_at(t)) << t;
       ASSERT_EQ(lookup.accel_at(t), c->accel_at(t)) << t;
+      const auto p = lookup.point_at(t);
+      ASSERT_EQ(p.speed_m_s, c->speed_at(t)) << t;
+      ASSERT_EQ(p.accel_m_s2, c->accel_at(t)) << t;
+      ASSERT_EQ(p.grade, c->grade_at(t)) << t;
     }
   }
   EXPECT_NE(cycle::TraceLookup(graded).grade_at(500.5), 0.0);

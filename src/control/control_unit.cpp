@@ -157,9 +157,10 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
   const double tm_min = maps_.traction_motor_min_torque_nm(in.traction_motor_rad_s);
   const double tm_max = maps_.traction_motor_max_torque_nm(in.traction_motor_rad_s);
   const double brake_demand_nm = std::clamp(in.brake, 0.0, 1.0) * in.brake_max_torque_nm;
-  const double regen_line_w =
-      std::max(cal_.socogram.regen_power_w(in.soc), in.battery_max_charge_w);  // both <= 0
   const bool regen_possible = braking && v > cal_.regen_speed_min_m_s;
+  // Only braking reads it (a lookup a step saved otherwise).
+  const double regen_line_w =
+      regen_possible ? std::max(cal_.socogram.regen_power_w(in.soc), in.battery_max_charge_w) : 0.0;  // both <= 0
 
   double t_engine = 0.0, t_gen = 0.0, t_tm = 0.0, regen_wheel = 0.0;
   int wanted = tmode;
@@ -240,11 +241,18 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       const int e_mode = std::min(tmode, 1);
       const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
       const double q_floor =
-          fade * plant_.electric[e_mode].per_wheel[traction_motor] * ev_torque_[e_mode](std::min(in.pedal, 1.0));
+          fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] * ev_torque_[e_mode](std::min(in.pedal, 1.0))
+                     : 0.0;
+      // The split's invariants, out of its five passes.
+      const double a_engine = k.per_engine[engine];
+      const double b_engine = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
+      const double det = a6 * w8 - a8 * w6;
+      const bool regular =
+          std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0});
+      const bool floor_applies = !braking && std::abs(b8) > 1e-9;
       auto split = [&](double t_eng, double p_mech, bool want_loss = true) {
-        const double rhs = u - k.per_engine[engine] * t_eng;
-        const double det = a6 * w8 - a8 * w6;
-        if (std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0})) {
+        const double rhs = u - a_engine * t_eng;
+        if (regular) {
           t_g = (rhs * w8 - a8 * p_mech) / det;
           t_m = (a6 * p_mech - w6 * rhs) / det;
         } else {
@@ -263,10 +271,9 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
         // Near standstill the motor cannot take the power the battery target asks for (its
         // speed is near zero): there it gives at least the electric take-off's wheel torque
         // for this pedal, fading out by the match speed, and never a braking torque.
-        const double q_wheels = k.per_wheel[engine] * t_eng + k.per_wheel[generator] * t_g +
-                                k.per_wheel[traction_motor] * t_m;
-        if (!braking && q_wheels < q_floor && std::abs(k.per_wheel[traction_motor]) > 1e-9) {
-          t_m = std::clamp(t_m + (q_floor - q_wheels) / k.per_wheel[traction_motor], tm_min, tm_max);
+        const double q_wheels = b_engine * t_eng + b6 * t_g + b8 * t_m;
+        if (floor_applies && q_wheels < q_floor) {
+          t_m = std::clamp(t_m + (q_floor - q_wheels) / b8, tm_min, tm_max);
           if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
         }
         if (!want_loss) return 0.0;

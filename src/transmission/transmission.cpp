@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "io/error.h"
 
@@ -561,28 +562,29 @@ inline void member_by_dof(const double* t, const double* q, Index n, double* y) 
     y[i] = acc;
   }
 }
-inline void times_g(const DofByMember& g, const double* tau, double* qdot) {
+// n: the member count (G's columns, T's rows), a compile-time constant where the caller has one.
+inline void times_g(const DofByMember& g, const double* tau, Index n, double* qdot) {
   switch (g.rows()) {
-    case 1: dof_by_member<1>(g.data(), tau, g.cols(), qdot); break;
-    case 2: dof_by_member<2>(g.data(), tau, g.cols(), qdot); break;
+    case 1: dof_by_member<1>(g.data(), tau, n, qdot); break;
+    case 2: dof_by_member<2>(g.data(), tau, n, qdot); break;
     default: multiply_small(g, tau, qdot);
   }
 }
-inline void times_t(const KinematicMap& t, const double* q, double* w) {
+inline void times_t(const KinematicMap& t, const double* q, Index n, double* w) {
   switch (t.cols()) {
-    case 1: member_by_dof<1>(t.data(), q, t.rows(), w); break;
-    case 2: member_by_dof<2>(t.data(), q, t.rows(), w); break;
+    case 1: member_by_dof<1>(t.data(), q, n, w); break;
+    case 2: member_by_dof<2>(t.data(), q, n, w); break;
     default: multiply_small(t, q, w);
   }
 }
-// Row r of m times x, summed in the order multiply_small() sums it (so bit for bit the same).
+// Row r of m (n columns) times x, summed in the order multiply_small() sums it (so bit for bit the same).
 template <class Matrix>
-inline double row_times(const Matrix& m, Index r, const double* x) {
-  const Index rows = m.rows(), cols = m.cols();
+inline double row_times(const Matrix& m, Index r, const double* x, Index n) {
+  const Index rows = m.rows();
   const double* a = m.data();
-  if (cols == 0) return 0.0;
+  if (n == 0) return 0.0;
   double y = a[r] * x[0];
-  for (Index j = 1; j < cols; ++j) y += a[j * rows + r] * x[j];
+  for (Index j = 1; j < n; ++j) y += a[j * rows + r] * x[j];
   return y;
 }
 inline double kinetic_energy(const double* w, const double* inertia, Index n) {
@@ -601,8 +603,20 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
 
 void Transmission::advance(TransmissionState& state, const MemberVector& applied_nm, double dt_s, double brake_nm,
                            StepResult& out, StepDetail detail) const {
+  // The step's loops run over the members: with their count a compile-time constant they are
+  // unrolled (a third fewer instructions a step; the same operations in the same order).
+  static constexpr auto by_count = []<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array{&Transmission::advance_members<static_cast<int>(I)>...};
+  }(std::make_index_sequence<kMaxMembers + 1>{});
+  const std::size_t n = member_count();
+  (this->*by_count[n <= static_cast<std::size_t>(kMaxMembers) ? n : 0])(state, applied_nm, dt_s, brake_nm, out, detail);
+}
+
+template <int N>
+void Transmission::advance_members(TransmissionState& state, const MemberVector& applied_nm, double dt_s,
+                                   double brake_nm, StepResult& out, StepDetail detail) const {
   const bool reactions = detail == StepDetail::reactions;
-  const auto n = static_cast<Index>(member_count());
+  const Index n = N > 0 ? Index{N} : static_cast<Index>(member_count());
   if (!(dt_s > 0.0) || applied_nm.size() != n || !(brake_nm >= 0.0) || state.speed_rad_s.size() != n) {
     throw std::invalid_argument(
         "Transmission::advance: expected dt_s > 0, one speed and one torque per member, brake torque >= 0");
@@ -656,13 +670,13 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
                                "\" carries no inertia (set inertia_kgm2 or add external inertia)");
       for (Index i = 0; i < n; ++i) tau[i] = applied[i] + drag[i];
       if (B > 0.0 && !wh) tau[wI] += brake_dir * B;
-      times_g(v->G, tau, qdot);
+      times_g(v->G, tau, n, qdot);
       // All the reactions, or (the step loop) only those the active set and the brake need.
       if (reactions) {
         multiply_small(v->R, tau, lambda);
       } else {
-        if (v->owc_row >= 0) lambda[v->owc_row] = row_times(v->R, v->owc_row, tau);
-        if (v->brake_row >= 0) lambda[v->brake_row] = row_times(v->R, v->brake_row, tau);
+        if (v->owc_row >= 0) lambda[v->owc_row] = row_times(v->R, v->owc_row, tau, n);
+        if (v->brake_row >= 0) lambda[v->brake_row] = row_times(v->R, v->brake_row, tau, n);
       }
       bool changed = false;
       if (eh && v->owc_row >= 0 && -lambda[v->owc_row] < 0.0) {
@@ -677,7 +691,7 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
       if (!changed) break;
     }
     const auto dof = static_cast<Index>(v->dof);
-    if (dof > 0) times_t(v->T, qdot, wdot);
+    if (dof > 0) times_t(v->T, qdot, n, wdot);
     else for (Index i = 0; i < n; ++i) wdot[i] = 0.0;
 
     // Events inside the sub-step: the engine reaching zero, the braked wheels reaching zero.
@@ -695,7 +709,7 @@ void Transmission::advance(TransmissionState& state, const MemberVector& applied
     if (last) h = remaining;
 
     for (Index k = 0; k < dof; ++k) q[k] = w[static_cast<Index>(v->free[static_cast<std::size_t>(k)])] + h * qdot[k];
-    if (dof > 0) times_t(v->T, q, w1);
+    if (dof > 0) times_t(v->T, q, n, w1);
     else for (Index i = 0; i < n; ++i) w1[i] = 0.0;
     double p_in = 0.0, p_drag = 0.0;
     for (Index i = 0; i < n; ++i) {

@@ -26,7 +26,24 @@ void derive_engine_figures(EngineParams& p) {
   for (double w = p.idle_speed_rad_s; w <= p.max_speed_rad_s; w += units::rpm(1.0)) visit(w);
 }
 
-Engine::Engine(EngineParams params) : p_(std::move(params)), coolant_temp_c_(p_.thermal.ambient_temp_c) {}
+Engine::Engine(EngineParams params)
+    : p_(std::move(params)),
+      coolant_temp_c_(p_.thermal.ambient_temp_c),
+      curves_share_axis_(p_.max_torque_nm.same_axis(p_.motoring_torque_nm)) {}
+
+const Engine::Curves& Engine::curves_at(double speed_rad_s) const {
+  if (speed_rad_s == curves_.speed_rad_s) return curves_;
+  curves_.speed_rad_s = speed_rad_s;
+  if (curves_share_axis_ && speed_rad_s >= 0.0) {
+    const auto at = p_.max_torque_nm.position(speed_rad_s);
+    curves_.max_torque_nm = std::max(0.0, p_.max_torque_nm.at(at));
+    curves_.motoring_torque_nm = std::min(0.0, p_.motoring_torque_nm.at(at));
+  } else {
+    curves_.max_torque_nm = max_torque_nm(speed_rad_s);
+    curves_.motoring_torque_nm = motoring_torque_nm(speed_rad_s);
+  }
+  return curves_;
+}
 
 double Engine::max_torque_nm(double speed_rad_s) const { return std::max(0.0, p_.max_torque_nm(speed_rad_s)); }
 
@@ -65,13 +82,14 @@ double Engine::cold_factor(double speed_rad_s, double torque_nm) const {
 
 EngineOutput Engine::evaluate(double speed_rad_s, double torque_request_nm, bool fuel_on) const {
   EngineOutput out;
-  const double t_mot = motoring_torque_nm(speed_rad_s);
+  const Curves& c = curves_at(speed_rad_s);
+  const double t_mot = c.motoring_torque_nm;
   if (!fuel_on || speed_rad_s < p_.firing_speed_rad_s || torque_request_nm <= t_mot) {
     out.torque_nm = t_mot;
     out.fuel_cut = true;
     return out;
   }
-  const double t_max = max_torque_nm(speed_rad_s);
+  const double t_max = c.max_torque_nm;
   out.torque_limited = torque_request_nm > t_max;
   out.torque_nm = std::min(torque_request_nm, t_max);
   out.cold_factor = cold_factor(speed_rad_s, out.torque_nm);

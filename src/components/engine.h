@@ -23,6 +23,7 @@
 //
 // Sign convention: positive torque drives the shaft; the motoring torque is negative.
 // evaluate() and advance() neither allocate nor do I/O.
+#include <cmath>
 #include <string>
 
 #include "numerics/table.h"
@@ -102,8 +103,18 @@ class Engine {
   void set_coolant_temp_c(double temp_c) { coolant_temp_c_ = temp_c; }
 
  private:
+  // The full-load and closed-throttle torques at the last speed evaluate() saw (at rest or
+  // stopped the engine is evaluated at 0 rad/s step after step; running, both curves share one
+  // speed search when they share the axis). The same numbers as the lookups; an engine belongs
+  // to one vehicle, which runs in one simulation at a time.
+  struct Curves {
+    double speed_rad_s, max_torque_nm, motoring_torque_nm;
+  };
+  const Curves& curves_at(double speed_rad_s) const;
   EngineParams p_;
   double coolant_temp_c_;
+  bool curves_share_axis_;
+  mutable Curves curves_{std::nan(""), 0.0, 0.0};
 };
 
 }  // namespace hevsim::components

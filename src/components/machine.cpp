@@ -11,7 +11,17 @@ Machine::Machine(MachineParams params)
       limits_lifted_(p_.limits_lifted),
       inv_speed_scale_(1.0 / p_.speed_scale),
       inv_torque_scale_(1.0 / p_.torque_scale),
-      loss_scale_(p_.speed_scale * p_.torque_scale) {}
+      loss_scale_(p_.speed_scale * p_.torque_scale) {
+  // Per speed row of the map, the steepest loss slope in torque (map units): above the speed
+  // k_w times that, P_e is strictly monotonic in torque (see torque_for_electric_power_nm).
+  const auto& map = p_.map_loss_w;
+  const auto& ys = map.y();
+  row_max_loss_slope_.assign(map.x().size(), 0.0);
+  for (std::size_t i = 0; i < map.x().size(); ++i)
+    for (std::size_t j = 0; j + 1 < ys.size(); ++j)
+      row_max_loss_slope_[i] =
+          std::max(row_max_loss_slope_[i], std::abs(map.value(i, j + 1) - map.value(i, j)) / (ys[j + 1] - ys[j]));
+}
 
 namespace {
 double limit_curve(double torque_nm, double power_w, double speed_rad_s) {
@@ -73,6 +83,39 @@ double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric
   const double tx = sx.t;
   const double sign = speed_rad_s < 0 ? -1.0 : 1.0;  // as in loss_w
   const double k = loss_scale_;
+  // Knot n in increasing torque: the axis runs with T for w > 0, against it for w < 0.
+  auto knot_torque = [&](std::size_t n) { return sign * p_.torque_scale * ys[sign > 0 ? n : ny - 1 - n]; };
+  auto knot_g = [&](std::size_t n, double t_knot) {
+    const std::size_t j = sign > 0 ? n : ny - 1 - n;
+    const double a = map.value(sx.i, j), b = map.value(sx.i + 1, j);
+    return dir * (speed_rad_s * t_knot + (a + tx * (b - a)) * k - electric_power_w);
+  };
+
+  // Well above the steepest loss slope of the two map rows around this speed, P_e is strictly
+  // monotonic in T: a single sign change, found by bisecting the knots instead of walking them
+  // all, with the very root the walk below gives (the lock-up and the battery limit ask for this
+  // every step). A root on a knot, or a speed beyond the map's rows: the walk.
+  if (tx >= 0.0 && tx <= 1.0 && std::abs(speed_rad_s) > 1.1 * p_.speed_scale *
+                                                            std::max(row_max_loss_slope_[sx.i], row_max_loss_slope_[sx.i + 1]) +
+                                                        1.0) {
+    std::size_t n0 = 0, n1 = ny;  // the knots inside (lo, hi): n0 <= n < n1
+    while (n0 < ny && !(knot_torque(n0) > lo)) ++n0;
+    while (n1 > n0 && !(knot_torque(n1 - 1) < hi)) --n1;
+    // The first knot inside with g >= 0 (g rises with the knot index).
+    std::size_t first = n0, last = n1;
+    while (first < last) {
+      const std::size_t mid = first + (last - first) / 2;
+      if (knot_g(mid, knot_torque(mid)) < 0.0) first = mid + 1;
+      else last = mid;
+    }
+    const double t_prev = first > n0 ? knot_torque(first - 1) : lo;
+    const double g_prev = first > n0 ? knot_g(first - 1, t_prev) : g_lo;
+    const double t_next = first < n1 ? knot_torque(first) : hi;
+    const double g_next = first < n1 ? knot_g(first, t_next) : g_hi;
+    if (g_next != 0.0 && g_prev < 0.0 && !(g_next < 0.0))
+      return std::clamp(t_prev + (0.0 - g_prev) * (t_next - t_prev) / (g_next - g_prev), lo, hi);
+  }
+
   double t_prev = lo, g_prev = g_lo, t_root = 0.0;
   int crossings = 0;
   bool unique = true;

@@ -24,6 +24,7 @@
 // evaluate() and the inverse neither allocate nor do I/O.
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "numerics/table.h"
 
@@ -71,7 +72,7 @@ class Machine {
   double loss_w(double speed_rad_s, double torque_nm) const {
     if (torque_nm == last_.torque_nm && speed_rad_s == last_.speed_rad_s) return last_.loss_w;
     if (!(speed_rad_s == row_.speed_rad_s)) row_ = at_speed(speed_rad_s);
-    return loss_w(row_, torque_nm);
+    return remember_loss(row_, torque_nm);
   }
   double electric_power_w(double speed_rad_s, double torque_nm) const {
     return speed_rad_s * torque_nm + loss_w(speed_rad_s, torque_nm);
@@ -87,9 +88,7 @@ class Machine {
   }
   double loss_w(const AtSpeed& at, double torque_nm) const {
     if (torque_nm == last_.torque_nm && at.speed_rad_s == last_.speed_rad_s) return last_.loss_w;
-    const double sign = at.speed_rad_s < 0 ? -1.0 : 1.0;
-    last_ = {at.speed_rad_s, torque_nm, p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_) * loss_scale_};
-    return last_.loss_w;
+    return remember_loss(at, torque_nm);
   }
   double electric_power_w(const AtSpeed& at, double torque_nm) const {
     return at.speed_rad_s * torque_nm + loss_w(at, torque_nm);
@@ -110,6 +109,12 @@ class Machine {
   bool limits_lifted_;
   // The map's scaling, as factors: loss_w() runs several times a step.
   double inv_speed_scale_ = 1, inv_torque_scale_ = 1, loss_scale_ = 1;
+  std::vector<double> row_max_loss_slope_;  // per map speed row: max |dL/dT| (map units)
+  double remember_loss(const AtSpeed& at, double torque_nm) const {
+    const double sign = at.speed_rad_s < 0 ? -1.0 : 1.0;
+    last_ = {at.speed_rad_s, torque_nm, p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_) * loss_scale_};
+    return last_.loss_w;
+  }
   struct LastPoint {
     double speed_rad_s, torque_nm, loss_w;
   };

@@ -22,6 +22,7 @@ const char* to_string(BatteryLimit limit) {
 Battery::Battery(BatteryParams params)
     : p_(std::move(params)),
       soc_(0.5 * (p_.soc_min + p_.soc_max)),
+      series_per_string_(static_cast<double>(p_.modules_in_series) / p_.parallel_strings),
       shared_soc_axis_(p_.module_ocv_v.same_axis(p_.module_r_discharge_ohm) &&
                        p_.module_ocv_v.same_axis(p_.module_r_charge_ohm)) {
   update_at_soc();
@@ -46,8 +47,8 @@ void Battery::update_at_soc() {
     r_charge = p_.module_r_charge_ohm(soc_);
   }
   at_soc_.voc_v = p_.modules_in_series * voc;
-  at_soc_.r_discharge_ohm = r_discharge * p_.modules_in_series / p_.parallel_strings;
-  at_soc_.r_charge_ohm = r_charge * p_.modules_in_series / p_.parallel_strings;
+  at_soc_.r_discharge_ohm = r_discharge * series_per_string_;
+  at_soc_.r_charge_ohm = r_charge * series_per_string_;
   at_soc_.discharge = discharge_bound();
   at_soc_.charge = charge_bound();
 }
@@ -62,13 +63,15 @@ Battery::Bound Battery::discharge_bound() const {
   if (soc_ <= p_.soc_min) return {0.0, BatteryLimit::soc_window};
   const double voc = open_circuit_voltage_v();
   const double r = discharge_resistance_ohm();
-  double i_cap = voc / (2.0 * r);
+  // One division: this runs every step the current flows, and a chain of divisions is slow.
+  const double conductance = 1.0 / r;
+  double i_cap = 0.5 * voc * conductance;
   BatteryLimit limit = BatteryLimit::matched_load;
   if (const double i = p_.max_discharge_current_per_string_a * p_.parallel_strings; i < i_cap) {
     i_cap = i;
     limit = BatteryLimit::current;
   }
-  if (const double i = (voc - p_.module_min_voltage_v * p_.modules_in_series) / r; i < i_cap) {
+  if (const double i = (voc - p_.module_min_voltage_v * p_.modules_in_series) * conductance; i < i_cap) {
     i_cap = std::max(0.0, i);
     limit = BatteryLimit::voltage;
   }
@@ -83,7 +86,7 @@ Battery::Bound Battery::charge_bound() const {
   const double r = charge_resistance_ohm();
   double i_cap = p_.max_charge_current_per_string_a * p_.parallel_strings;  // magnitude
   BatteryLimit limit = BatteryLimit::current;
-  if (const double i = (p_.module_max_voltage_v * p_.modules_in_series - voc) / r; i < i_cap) {
+  if (const double i = (p_.module_max_voltage_v * p_.modules_in_series - voc) * (1.0 / r); i < i_cap) {
     i_cap = std::max(0.0, i);
     limit = BatteryLimit::voltage;
   }

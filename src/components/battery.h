@@ -98,6 +98,7 @@ class Battery {
   void update_at_soc();
   BatteryParams p_;
   double soc_;
+  double series_per_string_;  // modules in series / parallel strings: module resistance to pack resistance
   bool shared_soc_axis_;  // the three module tables on one SOC axis
   AtSoc at_soc_;
 };

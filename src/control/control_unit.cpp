@@ -88,11 +88,14 @@ void ControlUnit::reset(bool engine_running, int transmission_mode) {
   electric_allowed_ = !engine_running;
   steady_time_s_ = downshift_time_s_ = 0.0;
   last_mode_ = -1;
+  split_memory_ = {};
   pi_.reset();
 }
 
 ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
   ControlOutputs out;
+  const SplitMemory split_memory = split_memory_;
+  split_memory_.valid = false;  // kept only by a step that runs the hybrid split
   const double r = plant_.wheel_radius_m;
   const double w = in.wheel_rad_s;
   const double v = w * r;
@@ -249,12 +252,14 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       const double det = a6 * w8 - a8 * w6;
       const bool regular =
           std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0});
+      // The passes run one after the other: a multiplication in each rather than two divisions.
+      const double inv_det = regular ? 1.0 / det : 0.0;
       const bool floor_applies = !braking && std::abs(b8) > 1e-9;
-      auto split = [&](double t_eng, double p_mech, bool want_loss = true) {
+      auto split = [&](double t_eng, double p_mech) {
         const double rhs = u - a_engine * t_eng;
         if (regular) {
-          t_g = (rhs * w8 - a8 * p_mech) / det;
-          t_m = (a6 * p_mech - w6 * rhs) / det;
+          t_g = (rhs * w8 - a8 * p_mech) * inv_det;
+          t_m = (a6 * p_mech - w6 * rhs) * inv_det;
         } else {
           t_m = 0.0;
           t_g = std::abs(a6) > 1e-12 ? rhs / a6 : 0.0;
@@ -276,29 +281,38 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
           t_m = std::clamp(t_m + (q_floor - q_wheels) / b8, tm_min, tm_max);
           if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
         }
-        if (!want_loss) return 0.0;
         return maps_.generator_electric_power_w(w6, t_g) - w6 * t_g + maps_.traction_motor_electric_power_w(w8, t_m) -
                w8 * t_m;
       };
       const double regen_floor = regen_possible ? -brake_demand_nm * w : -1e300;  // no more regen than braking asks
       // Neutral split (battery power zero): the wheel torque the pedal asks for.
       const bool adjust = p_set != 0.0 || regen_possible;
-      double loss = split(t_pedal, -aux);
-      loss = split(t_pedal, -aux - loss, adjust);
+      const bool compensate = adjust && !regen_possible && p_set < 0.0;
+      // The machines' losses close the balance by fixed-point passes (the loss depends on the
+      // torques the loss decides). Step after step in the same split, the last step's losses
+      // start them: one pass fewer each, and closer (the losses move little in 10 ms) than
+      // passes from zero. The last pass's loss is evaluated too: it is the next step's start,
+      // and the plant evaluates the same point (kept in the machines' cache).
+      const bool warm = split_memory.valid && split_memory.transmission_mode == tmode &&
+                        split_memory.adjust == adjust && split_memory.compensate == compensate;
+      double loss = warm ? split_memory.neutral_loss_w : split(t_pedal, -aux);
+      loss = split(t_pedal, -aux - loss);
+      const double neutral_loss = loss;
       const double p_mech_neutral = -aux - loss;
       t_engine = t_pedal;
       if (adjust) {
-        const bool compensate = !regen_possible && p_set < 0.0;
-        constexpr int passes = 3;
+        const int passes = warm ? 2 : 3;
+        if (warm) loss = split_memory.loss_w;
         for (int pass = 0; pass < passes; ++pass) {
           const double p_mech = std::max(p_set - aux - loss, regen_floor);
           // Torque compensation while charging (thesis 4.4.5): by virtual power, with the
           // engine speed held, the engine supplies the extra mechanical power the machines
           // take, so the wheel torque stays what the pedal asked for.
           if (compensate) t_engine = std::min(t_pedal - (p_mech - p_mech_neutral) / w_engine, t_full);
-          loss = split(t_engine, p_mech, pass + 1 < passes);
+          loss = split(t_engine, p_mech);
         }
       }
+      split_memory_ = {true, tmode, adjust, compensate, neutral_loss, loss};
       out.compensation_torque_nm = t_engine - t_pedal;
       t_gen = t_g;
       t_tm = t_m;

@@ -129,6 +129,15 @@ class ControlUnit {
   double steady_time_s_ = 0.0;
   double downshift_time_s_ = 0.0;
   int last_mode_ = -1;
+  // The hybrid torque split's last losses (the start of its fixed-point passes) and the
+  // conditions they were found in.
+  struct SplitMemory {
+    bool valid = false;
+    int transmission_mode = 0;
+    bool adjust = false, compensate = false;
+    double neutral_loss_w = 0.0, loss_w = 0.0;
+  };
+  SplitMemory split_memory_;
 };
 
 }  // namespace hevsim::control

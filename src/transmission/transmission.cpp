@@ -159,6 +159,7 @@ Transmission::Transmission(TransmissionDescription description) : desc_(std::mov
     g.c1 = d.linear_nm_per_rad_s;
     g.c2 = d.quadratic_nm_per_rad_s2;
     g.smoothing = d.smoothing_rad_s;
+    g.inv_smoothing = 1.0 / d.smoothing_rad_s;
     if (!d.speed_rad_s.empty())
       g.table = numerics::Table1D(d.speed_rad_s, d.torque_nm, numerics::Extrapolation::linear, d.member + " drag");
     dragged_[dragged_count_++] = m;  // members are at most kMaxMembers, each with one curve
@@ -517,7 +518,7 @@ double Transmission::drag_torque(std::size_t member, double w) const {
   const double a = std::abs(w);
   const double magnitude = g.table.empty() ? g.c0 + g.c1 * a + g.c2 * a * a : std::max(0.0, g.table(a));
   // tanh(x) is exactly +-1 in double beyond |x| = 22 (glibc returns it there): skip the call.
-  const double x = w / g.smoothing;
+  const double x = w * g.inv_smoothing;
   const double s = x > 22.0 ? 1.0 : x < -22.0 ? -1.0 : std::tanh(x);
   return -s * magnitude;
 }

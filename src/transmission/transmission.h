@@ -233,7 +233,7 @@ class Transmission final {
     bool dynamics_ok = true;  // wheels at rest in this variant (held by brake or by the mode)
   };
   struct Drag {
-    double c0 = 0, c1 = 0, c2 = 0, smoothing = 1;
+    double c0 = 0, c1 = 0, c2 = 0, smoothing = 1, inv_smoothing = 1;  // 1 / smoothing: no division a step
     numerics::Table1D table;
     bool active = false;
   };

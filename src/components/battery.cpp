@@ -23,6 +23,7 @@ Battery::Battery(BatteryParams params)
     : p_(std::move(params)),
       soc_(0.5 * (p_.soc_min + p_.soc_max)),
       series_per_string_(static_cast<double>(p_.modules_in_series) / p_.parallel_strings),
+      inv_capacity_c_(1.0 / (p_.module_capacity_ah * p_.parallel_strings * units::ah_to_c)),
       shared_soc_axis_(p_.module_ocv_v.same_axis(p_.module_r_discharge_ohm) &&
                        p_.module_ocv_v.same_axis(p_.module_r_charge_ohm)) {
   update_at_soc();
@@ -136,7 +137,7 @@ BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
 
 void Battery::advance(double dt_s, const BatteryOutput& out) {
   const double i_eff = out.current_a >= 0 ? out.current_a : p_.coulombic_efficiency_charge * out.current_a;
-  const double next = std::clamp(soc_ - i_eff * dt_s / (capacity_ah() * units::ah_to_c), 0.0, 1.0);
+  const double next = std::clamp(soc_ - i_eff * dt_s * inv_capacity_c_, 0.0, 1.0);
   if (next == soc_) return;  // no current (engine off at rest, ...): nothing to recompute
   soc_ = next;
   update_at_soc();

@@ -99,6 +99,7 @@ class Battery {
   BatteryParams p_;
   double soc_;
   double series_per_string_;  // modules in series / parallel strings: module resistance to pack resistance
+  double inv_capacity_c_;     // 1 / capacity in coulombs: a multiplication a step
   bool shared_soc_axis_;  // the three module tables on one SOC axis
   AtSoc at_soc_;
 };

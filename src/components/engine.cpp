@@ -29,7 +29,8 @@ void derive_engine_figures(EngineParams& p) {
 Engine::Engine(EngineParams params)
     : p_(std::move(params)),
       coolant_temp_c_(p_.thermal.ambient_temp_c),
-      curves_share_axis_(p_.max_torque_nm.same_axis(p_.motoring_torque_nm)) {}
+      curves_share_axis_(p_.max_torque_nm.same_axis(p_.motoring_torque_nm)),
+      inv_thermal_mass_(1.0 / p_.thermal.thermal_mass_j_per_k) {}
 
 const Engine::Curves& Engine::curves_at(double speed_rad_s) const {
   if (speed_rad_s == curves_.speed_rad_s) return curves_;
@@ -102,7 +103,7 @@ void Engine::advance(double dt_s, const EngineOutput& out, double speed_rad_s) {
   const EngineThermalParams& th = p_.thermal;
   const double heat_w = th.waste_heat_to_coolant_fraction * (out.fuel_power_w - out.torque_nm * speed_rad_s);
   const double loss_w = th.ambient_conductance_w_per_k * (coolant_temp_c_ - th.ambient_temp_c);
-  const double next = coolant_temp_c_ + dt_s * (heat_w - loss_w) / th.thermal_mass_j_per_k;
+  const double next = coolant_temp_c_ + dt_s * (heat_w - loss_w) * inv_thermal_mass_;
   // The thermostat opens at T_tstat: warming stops there (and never exceeds a higher start value).
   coolant_temp_c_ = std::min(next, std::max(coolant_temp_c_, th.thermostat_temp_c));
 }

@@ -114,6 +114,7 @@ class Engine {
   EngineParams p_;
   double coolant_temp_c_;
   bool curves_share_axis_;
+  double inv_thermal_mass_;  // 1 / J/K: a multiplication a step
   mutable Curves curves_{std::nan(""), 0.0, 0.0};
 };
 

@@ -255,6 +255,7 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       // The passes run one after the other: a multiplication in each rather than two divisions.
       const double inv_det = regular ? 1.0 / det : 0.0;
       const bool floor_applies = !braking && std::abs(b8) > 1e-9;
+      const double inv_a6 = 1.0 / a6, inv_a8 = 1.0 / a8, inv_b8 = 1.0 / b8;  // used only where finite
       auto split = [&](double t_eng, double p_mech) {
         const double rhs = u - a_engine * t_eng;
         if (regular) {
@@ -267,22 +268,21 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
         // Speed control has priority: a saturated machine leaves the other to hold the engine speed.
         if (t_g < gen_min || t_g > gen_max) {
           t_g = std::clamp(t_g, gen_min, gen_max);
-          if (std::abs(a8) > 1e-9) t_m = (rhs - a6 * t_g) / a8;
+          if (std::abs(a8) > 1e-9) t_m = (rhs - a6 * t_g) * inv_a8;
         }
         if (t_m < tm_min || t_m > tm_max) {
           t_m = std::clamp(t_m, tm_min, tm_max);
-          if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
+          if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
         }
         // Near standstill the motor cannot take the power the battery target asks for (its
         // speed is near zero): there it gives at least the electric take-off's wheel torque
         // for this pedal, fading out by the match speed, and never a braking torque.
         const double q_wheels = b_engine * t_eng + b6 * t_g + b8 * t_m;
         if (floor_applies && q_wheels < q_floor) {
-          t_m = std::clamp(t_m + (q_floor - q_wheels) / b8, tm_min, tm_max);
-          if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) / a6, gen_min, gen_max);
+          t_m = std::clamp(t_m + (q_floor - q_wheels) * inv_b8, tm_min, tm_max);
+          if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
         }
-        return maps_.generator_electric_power_w(w6, t_g) - w6 * t_g + maps_.traction_motor_electric_power_w(w8, t_m) -
-               w8 * t_m;
+        return maps_.generator_loss_w(w6, t_g) + maps_.traction_motor_loss_w(w8, t_m);
       };
       const double regen_floor = regen_possible ? -brake_demand_nm * w : -1e300;  // no more regen than braking asks
       // Neutral split (battery power zero): the wheel torque the pedal asks for.
@@ -302,13 +302,14 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       t_engine = t_pedal;
       if (adjust) {
         const int passes = warm ? 2 : 3;
+        const double inv_w_engine = 1.0 / w_engine;  // the passes run in sequence: no division in them
         if (warm) loss = split_memory.loss_w;
         for (int pass = 0; pass < passes; ++pass) {
           const double p_mech = std::max(p_set - aux - loss, regen_floor);
           // Torque compensation while charging (thesis 4.4.5): by virtual power, with the
           // engine speed held, the engine supplies the extra mechanical power the machines
           // take, so the wheel torque stays what the pedal asked for.
-          if (compensate) t_engine = std::min(t_pedal - (p_mech - p_mech_neutral) / w_engine, t_full);
+          if (compensate) t_engine = std::min(t_pedal - (p_mech - p_mech_neutral) * inv_w_engine, t_full);
           loss = split(t_engine, p_mech);
         }
       }

@@ -55,6 +55,9 @@ class MachineMaps {
   virtual double traction_motor_torque_for_power_nm(double speed_rad_s, double electric_power_w) const = 0;
   virtual double generator_electric_power_w(double speed_rad_s, double torque_nm) const = 0;
   virtual double traction_motor_electric_power_w(double speed_rad_s, double torque_nm) const = 0;
+  // Electric power less shaft power.
+  virtual double generator_loss_w(double speed_rad_s, double torque_nm) const = 0;
+  virtual double traction_motor_loss_w(double speed_rad_s, double torque_nm) const = 0;
 };
 
 struct ControlInputs {

@@ -42,6 +42,8 @@ class ComponentMaps final : public control::MachineMaps {
   }
   double generator_electric_power_w(double w, double t) const override { return gen_.electric_power_w(w, t); }
   double traction_motor_electric_power_w(double w, double t) const override { return tm_.electric_power_w(w, t); }
+  double generator_loss_w(double w, double t) const override { return gen_.loss_w(w, t); }
+  double traction_motor_loss_w(double w, double t) const override { return tm_.loss_w(w, t); }
 
  private:
   const components::Machine& gen_;

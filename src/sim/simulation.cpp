@@ -122,13 +122,16 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   applied_(ig_) = gen_.torque_nm;
   applied_(it_) = tm_.torque_nm;
   applied_(iw_) = wheel_load_nm;
-  const transmission::MemberVector old_speeds = state_.speed_rad_s;
+  // The speeds the step starts from (after a shift's engagement), for the mid-step powers.
+  const double w0_engine = state_.speed_rad_s(ie_), w0_gen = state_.speed_rad_s(ig_),
+               w0_tm = state_.speed_rad_s(it_), w0_wheels = state_.speed_rad_s(iw_);
   if (!repeat_rest) {
     rest_mode_ = state_.mode;
     rest_engine_held_ = state_.engine_held;
+    const bool was_still = (state_.speed_rad_s.array() == 0.0).all();
     tx.advance(state_, applied_, h, brake_nm, res_, transmission::StepDetail::powers);
-    at_rest_ = state_.mode == rest_mode_ && state_.engine_held == rest_engine_held_ &&
-               (old_speeds.array() == 0.0).all() && (state_.speed_rad_s.array() == 0.0).all();
+    at_rest_ = was_still && state_.mode == rest_mode_ && state_.engine_held == rest_engine_held_ &&
+               (state_.speed_rad_s.array() == 0.0).all();
     rest_h_ = h;
     rest_brake_nm_ = brake_nm;
   }
@@ -139,17 +142,18 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   // the one at the step's start (the speed moves by a fraction of a per cent in a step, the
   // loss by less: re-reading the maps at the mid-step speed moved the cycles' fuel by at most
   // 1.4e-5 of it, on the FTP-75, and cost two map lookups a step).
-  auto mid = [&](Eigen::Index i) { return 0.5 * (old_speeds(i) + state_.speed_rad_s(i)); };
-  gen_.electric_power_w = gen_.torque_nm * mid(ig_) + gen_.loss_w;
-  tm_.electric_power_w = tm_.torque_nm * mid(it_) + tm_.loss_w;
+  const double wm_engine = 0.5 * (w0_engine + state_.speed_rad_s(ie_)), wm_gen = 0.5 * (w0_gen + state_.speed_rad_s(ig_)),
+               wm_tm = 0.5 * (w0_tm + state_.speed_rad_s(it_)), wm_wheels = 0.5 * (w0_wheels + state_.speed_rad_s(iw_));
+  gen_.electric_power_w = gen_.torque_nm * wm_gen + gen_.loss_w;
+  tm_.electric_power_w = tm_.torque_nm * wm_tm + tm_.loss_w;
   batt_ = v_.battery.evaluate(gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w);
   v_.engine.advance(h, eng_, w_engine);
   v_.battery.advance(h, batt_);
-  const double v_mid = mid(iw_) * r;
+  const double v_mid = wm_wheels * r;
   a.fuel_j += eng_.fuel_power_w * h;
-  a.engine_work_j += eng_.torque_nm * mid(ie_) * h;
-  a.generator_loss_j += (gen_.electric_power_w - gen_.torque_nm * mid(ig_)) * h;
-  a.traction_motor_loss_j += (tm_.electric_power_w - tm_.torque_nm * mid(it_)) * h;
+  a.engine_work_j += eng_.torque_nm * wm_engine * h;
+  a.generator_loss_j += (gen_.electric_power_w - gen_.torque_nm * wm_gen) * h;
+  a.traction_motor_loss_j += (tm_.electric_power_w - tm_.torque_nm * wm_tm) * h;
   a.battery_terminal_j += batt_.terminal_power_w * h;
   a.battery_stored_change_j += batt_.stored_power_w * h;
   a.battery_resistive_loss_j += batt_.resistive_loss_w * h;

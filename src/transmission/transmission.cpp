@@ -517,9 +517,10 @@ double Transmission::drag_torque(std::size_t member, double w) const {
   if (w == 0.0) return 0.0;
   const double a = std::abs(w);
   const double magnitude = g.table.empty() ? g.c0 + g.c1 * a + g.c2 * a * a : std::max(0.0, g.table(a));
-  // tanh(x) is exactly +-1 in double beyond |x| = 22 (glibc returns it there): skip the call.
+  // tanh(x) rounds to +-1 in double beyond |x| = 19.1 (1 - tanh x = 2 exp(-2x) < 2^-54 there):
+  // skip the call.
   const double x = w * g.inv_smoothing;
-  const double s = x > 22.0 ? 1.0 : x < -22.0 ? -1.0 : std::tanh(x);
+  const double s = x > 19.1 ? 1.0 : x < -19.1 ? -1.0 : std::tanh(x);
   return -s * magnitude;
 }
 

@@ -13,6 +13,7 @@
 // search guesses the segment as if the axis were uniform and walks from there: O(1) on
 // the (nearly) uniform axes of maps and 1 Hz cycles, and the very segment a binary search
 // would find (so results are bit for bit those of std::upper_bound).
+#include <cstddef>
 #include <span>
 #include <string>
 #include <vector>
@@ -101,7 +102,9 @@ inline std::size_t segment_index(std::span<const double> axis, double inv_mean_s
   const std::size_t last = axis.size() - 2;  // the last segment's index
   const double g = (v - axis[0]) * inv_mean_step;
   // !(g > 0) also catches NaN (which then interpolates to NaN, as before).
-  std::size_t i = !(g > 0.0) ? 0 : g >= static_cast<double>(last) ? last : static_cast<std::size_t>(g);
+  // (Through a signed integer: 0 <= g < last here, and double to signed is one instruction on
+  // x86-64 where double to unsigned is a branchy sequence.)
+  std::size_t i = !(g > 0.0) ? 0 : g >= static_cast<double>(last) ? last : static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g));
   // Walk to the segment upper_bound would give: axis[i] <= v < axis[i + 1], ends clamped.
   while (i > 0 && axis[i] > v) --i;
   while (i < last && axis[i + 1] <= v) ++i;

@@ -164,20 +164,47 @@ TEST(Simulation, TimeSeriesRecordsEveryModulesState) {
   EXPECT_TRUE(seen[1] && seen[3] && seen[4]);
 }
 
-// The control unit's view of the machine maps keeps the last speed's map segment: whatever
-// the order of speeds and torques asked, the answers are the machines' own, bit for bit.
-TEST(ComponentMaps, CachedSpeedSegmentGivesTheMachinesOwnPowers) {
+// The machines keep the last point's loss and the last speed's map segment (the control unit
+// and the plant ask for the same points): whatever the order of speeds and torques asked, the
+// answers are those of a machine that has just been built (nothing kept), bit for bit.
+TEST(ComponentMaps, KeptLossAndSpeedSegmentGiveTheMapsOwnValues) {
   auto car = sim::HybridVehicle::build(spec());
   const sim::ComponentMaps maps(car->generator, car->traction_motor);
+  auto fresh_gen = [&](double w, double t) { return components::Machine(car->generator.params()).electric_power_w(w, t); };
+  auto fresh_tm = [&](double w, double t) { return components::Machine(car->traction_motor.params()).electric_power_w(w, t); };
   const double speeds[] = {300.0, 300.0, -150.0, 0.0, -0.0, 1200.0, 300.0, 42.5, 42.5, 1e-3};
   for (double w : speeds)
     for (double t = -160.0; t <= 160.0; t += 37.3) {
-      ASSERT_EQ(maps.generator_electric_power_w(w, t), car->generator.electric_power_w(w, t)) << w << " " << t;
-      ASSERT_EQ(maps.traction_motor_electric_power_w(w, t), car->traction_motor.electric_power_w(w, t)) << w;
+      ASSERT_EQ(maps.generator_electric_power_w(w, t), fresh_gen(w, t)) << w << " " << t;
+      ASSERT_EQ(maps.generator_electric_power_w(w, t), fresh_gen(w, t)) << "asked twice " << w << " " << t;
+      ASSERT_EQ(maps.traction_motor_electric_power_w(w, t), fresh_tm(w, t)) << w;
+      ASSERT_EQ(maps.traction_motor_loss_w(w, t), components::Machine(car->traction_motor.params()).loss_w(w, t)) << w;
       // Interleaved with another speed on the other machine and on the same one.
-      ASSERT_EQ(maps.generator_electric_power_w(-w + 7.0, t), car->generator.electric_power_w(-w + 7.0, t));
-      ASSERT_EQ(maps.generator_electric_power_w(w, -t), car->generator.electric_power_w(w, -t));
+      ASSERT_EQ(maps.generator_electric_power_w(-w + 7.0, t), fresh_gen(-w + 7.0, t));
+      ASSERT_EQ(maps.generator_electric_power_w(w, -t), fresh_gen(w, -t));
+      ASSERT_EQ(car->generator.evaluate(w, t).loss_w, components::Machine(car->generator.params()).evaluate(w, t).loss_w);
     }
+}
+
+// A step standing still with the last step's torques is not solved again: standing stays
+// exactly at rest with the SOC draining, and a change of input (the brake released on a
+// gradient, the brake pedal moved) is solved at once: the car rolls back, and the audit closes.
+TEST(Simulation, StandingStepsRepeatUntilAnInputChanges) {
+  auto car = sim::HybridVehicle::build(spec());
+  sim::Simulation s(*car, {0.6, 20.0, 0.0});
+  driver::DriverCommand cmd{0.0, 0.3, 0.0};
+  for (int i = 0; i < 300; ++i) s.step(cmd, 0.05, 0.01);
+  ASSERT_EQ(s.speed_m_s(), 0.0);
+  EXPECT_LT(s.soc(), 0.6);  // the auxiliaries drain the battery while standing
+  cmd.brake = 0.29;  // another brake torque, still holding
+  for (int i = 0; i < 10; ++i) s.step(cmd, 0.05, 0.01);
+  ASSERT_EQ(s.speed_m_s(), 0.0);
+  cmd.brake = 0.0;
+  for (int i = 0; i < 50; ++i) s.step(cmd, 0.05, 0.01);
+  EXPECT_LT(s.speed_m_s(), -0.05);  // 5 % down the hill, backwards, within half a second
+  const auto a = s.audit();
+  EXPECT_LT(std::abs(a.residual_relative()), 1e-6);
+  EXPECT_LT(a.potential_change_j, 0.0);  // rolled down
 }
 
 TEST(Simulation, TheStepAllocatesNothing) {

@@ -512,8 +512,10 @@ double Transmission::kinetic_energy_j(const TransmissionState& s) const {
   return 0.5 * s.speed_rad_s.cwiseProduct(s.speed_rad_s).dot(inertia_);
 }
 
-double Transmission::drag_torque(std::size_t member, double w) const {
-  const auto& g = drag_[member];  // an active curve: advance() asks only for those, with drag on
+double Transmission::drag_torque(std::size_t member, double w) const { return drag_torque(drag_[member], w); }
+
+// Inline: the step asks for four of them.
+inline double Transmission::drag_torque(const Drag& g, double w) {
   if (w == 0.0) return 0.0;
   const double a = std::abs(w);
   const double magnitude = g.table.empty() ? g.c0 + g.c1 * a + g.c2 * a * a : std::max(0.0, g.table(a));
@@ -659,7 +661,7 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
   for (int sub = 0; sub < kMaxSubsteps && remaining > 0.0; ++sub) {
     for (std::size_t k = 0; k < dragged; ++k) {
       const auto m = static_cast<Index>(dragged_[k]);
-      drag[m] = drag_torque(dragged_[k], w[m]);
+      drag[m] = drag_torque(drag_[dragged_[k]], w[m]);  // an active curve: only those are listed
     }
     // Active set of the one-way clutch and the friction brake.
     bool wh = B > 0.0 && w[wI] == 0.0;

@@ -245,6 +245,7 @@ class Transmission final {
   Variant build_variant(std::size_t mode, bool engine_held, bool wheels_held) const;
   void fill_dynamics(Variant& v) const;
   double drag_torque(std::size_t member, double w) const;
+  static double drag_torque(const Drag& curve, double w);
   // advance() with the member count known at compile time (N > 0: its loops unrolled) or not (0).
   template <int N>
   void advance_members(TransmissionState& state, const MemberVector& applied_nm, double dt_s, double wheel_brake_nm,

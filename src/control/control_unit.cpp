@@ -246,7 +246,7 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       const double q_floor =
           fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] * ev_torque_[e_mode](std::min(in.pedal, 1.0))
                      : 0.0;
-      // The split's invariants, out of its five passes.
+      // The split's invariants, out of its passes.
       const double a_engine = k.per_engine[engine];
       const double b_engine = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
       const double det = a6 * w8 - a8 * w6;

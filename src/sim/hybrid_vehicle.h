@@ -3,7 +3,6 @@
 // of one vehicle, assembled from its data. Components own their parameters and state;
 // the step loop (simulation.h) wires them together.
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <optional>
 

@@ -607,8 +607,9 @@ StepResult Transmission::advance(TransmissionState& state, const MemberVector& a
 
 void Transmission::advance(TransmissionState& state, const MemberVector& applied_nm, double dt_s, double brake_nm,
                            StepResult& out, StepDetail detail) const {
-  // The step's loops run over the members: with their count a compile-time constant they are
-  // unrolled (a third fewer instructions a step; the same operations in the same order).
+  // The step's loops run over the members: with their count a compile-time constant the
+  // compiler unrolls them (a tenth fewer instructions in this step, measured on the NEDC; the
+  // same operations in the same order, so the same results).
   static constexpr auto by_count = []<std::size_t... I>(std::index_sequence<I...>) {
     return std::array{&Transmission::advance_members<static_cast<int>(I)>...};
   }(std::make_index_sequence<kMaxMembers + 1>{});

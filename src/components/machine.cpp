@@ -120,12 +120,9 @@ double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric
   int crossings = 0;
   bool unique = true;
   for (std::size_t n = 0; n < ny && unique; ++n) {
-    // Knots in increasing torque: the axis runs with T for w > 0, against it for w < 0.
-    const std::size_t j = sign > 0 ? n : ny - 1 - n;
-    const double t_knot = sign * p_.torque_scale * ys[j];
+    const double t_knot = knot_torque(n);
     if (!(t_knot > lo && t_knot < hi)) continue;
-    const double a = map.value(sx.i, j), b = map.value(sx.i + 1, j);
-    const double g_knot = dir * (speed_rad_s * t_knot + (a + tx * (b - a)) * k - electric_power_w);
+    const double g_knot = knot_g(n, t_knot);
     if (g_knot == 0.0) unique = false;  // a root on a knot: leave the tie-break to the bisection
     if ((g_prev < 0.0) != (g_knot < 0.0)) {
       if (++crossings > 1) unique = false;

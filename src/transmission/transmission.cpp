@@ -512,8 +512,6 @@ double Transmission::kinetic_energy_j(const TransmissionState& s) const {
   return 0.5 * s.speed_rad_s.cwiseProduct(s.speed_rad_s).dot(inertia_);
 }
 
-double Transmission::drag_torque(std::size_t member, double w) const { return drag_torque(drag_[member], w); }
-
 // Inline: the step asks for four of them.
 inline double Transmission::drag_torque(const Drag& g, double w) {
   if (w == 0.0) return 0.0;

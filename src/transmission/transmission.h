@@ -244,7 +244,6 @@ class Transmission final {
   void build_variants();
   Variant build_variant(std::size_t mode, bool engine_held, bool wheels_held) const;
   void fill_dynamics(Variant& v) const;
-  double drag_torque(std::size_t member, double w) const;
   static double drag_torque(const Drag& curve, double w);
   // advance() with the member count known at compile time (N > 0: its loops unrolled) or not (0).
   template <int N>

@@ -38,7 +38,7 @@ void Battery::update_at_soc() {
   double voc, r_discharge, r_charge;
   if (shared_soc_axis_) {
     // One search on the common SOC axis (this runs every step the current flows).
-    const auto at = p_.module_ocv_v.position(soc_);
+    const auto at = p_.module_ocv_v.position(soc_, soc_hint_);
     voc = p_.module_ocv_v.at(at);
     r_discharge = p_.module_r_discharge_ohm.at(at);
     r_charge = p_.module_r_charge_ohm.at(at);

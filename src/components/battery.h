@@ -102,6 +102,7 @@ class Battery {
   double inv_capacity_c_;     // 1 / capacity in coulombs: a multiplication a step
   bool shared_soc_axis_;  // the three module tables on one SOC axis
   AtSoc at_soc_;
+  numerics::SegmentHint soc_hint_;  // the SOC tables' segment found last
 };
 
 }  // namespace hevsim::components

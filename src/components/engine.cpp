@@ -36,7 +36,7 @@ const Engine::Curves& Engine::curves_at(double speed_rad_s) const {
   if (speed_rad_s == curves_.speed_rad_s) return curves_;
   curves_.speed_rad_s = speed_rad_s;
   if (curves_share_axis_ && speed_rad_s >= 0.0) {
-    const auto at = p_.max_torque_nm.position(speed_rad_s);
+    const auto at = p_.max_torque_nm.position(speed_rad_s, curves_hint_);
     curves_.max_torque_nm = std::max(0.0, p_.max_torque_nm.at(at));
     curves_.motoring_torque_nm = std::min(0.0, p_.motoring_torque_nm.at(at));
   } else {
@@ -58,7 +58,7 @@ double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm) const {
 
 double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm) const {
   const double t = std::clamp(torque_nm, 0.0, max_torque_nm);
-  return std::max(0.0, p_.fuel_rate_hot_g_s(speed_rad_s, t));
+  return std::max(0.0, p_.fuel_rate_hot_g_s(speed_rad_s, t, fuel_map_hint_));
 }
 
 double Engine::cold_factor(double speed_rad_s, double torque_nm) const {

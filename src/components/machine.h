@@ -84,7 +84,7 @@ class Machine {
     numerics::Table2D::Row map_row;
   };
   AtSpeed at_speed(double speed_rad_s) const {
-    return {speed_rad_s, p_.map_loss_w.row(std::abs(speed_rad_s) * inv_speed_scale_)};
+    return {speed_rad_s, p_.map_loss_w.row(std::abs(speed_rad_s) * inv_speed_scale_, speed_hint_)};
   }
   double loss_w(const AtSpeed& at, double torque_nm) const {
     if (torque_nm == last_.torque_nm && at.speed_rad_s == last_.speed_rad_s) return last_.loss_w;
@@ -112,7 +112,7 @@ class Machine {
   std::vector<double> row_max_loss_slope_;  // per map speed row: max |dL/dT| (map units)
   double remember_loss(const AtSpeed& at, double torque_nm) const {
     const double sign = at.speed_rad_s < 0 ? -1.0 : 1.0;
-    last_ = {at.speed_rad_s, torque_nm, p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_) * loss_scale_};
+    last_ = {at.speed_rad_s, torque_nm, p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_, torque_hint_) * loss_scale_};
     return last_.loss_w;
   }
   struct LastPoint {
@@ -120,6 +120,7 @@ class Machine {
   };
   mutable LastPoint last_{std::nan(""), std::nan(""), 0.0};
   mutable AtSpeed row_{std::nan(""), {0, 0.0}};
+  mutable numerics::SegmentHint speed_hint_, torque_hint_;  // the map's segments found last
 };
 
 }  // namespace hevsim::components

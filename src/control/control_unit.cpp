@@ -118,7 +118,7 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
   // 2. Electric propulsion and 3. engine start/stop.
   if (standstill || (in.pedal <= 0.0 && v < cal_.electric.reentry_speed_m_s)) electric_allowed_ = true;
   const bool soc_ok = in.soc > cal_.electric.soc_min;
-  const bool wants_engine = in.pedal >= 0.999 || !soc_ok || v > cal_.electric.max_speed_m_s(in.pedal);
+  const bool wants_engine = in.pedal >= 0.999 || !soc_ok || v > cal_.electric.max_speed_m_s(in.pedal, hints_.electric_max_speed);
   switch (engine_state_) {
     case EngineState::off:
       if (standstill && (in.pedal > 0.0 || !soc_ok))
@@ -163,14 +163,14 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
   const bool regen_possible = braking && v > cal_.regen_speed_min_m_s;
   // Only braking reads it (a lookup a step saved otherwise).
   const double regen_line_w =
-      regen_possible ? std::max(cal_.socogram.regen_power_w(in.soc), in.battery_max_charge_w) : 0.0;  // both <= 0
+      regen_possible ? std::max(cal_.socogram.regen_power_w(in.soc, hints_.regen_line), in.battery_max_charge_w) : 0.0;  // both <= 0
 
   double t_engine = 0.0, t_gen = 0.0, t_tm = 0.0, regen_wheel = 0.0;
   int wanted = tmode;
 
   if (engine_state_ == EngineState::running) {
     // 4. Variogram and mode control with hysteresis.
-    const double raw = variogram_.engine_speed_rad_s(pedal, w);
+    const double raw = variogram_.engine_speed_rad_s(pedal, w, hints_.variogram);
     const double i12 = plant_.itot_shift_1_2, i23 = plant_.itot_lockup;
     const double z12 = cal_.variogram.shift_zone_1_2, z23 = cal_.variogram.shift_zone_2_3;
     const double itot_raw = w / raw;
@@ -224,10 +224,13 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
     out.holding_line = hold;
 
     // 5. Charge control, 7. brakes, 6. engine-speed PI.
-    const double t_full = plant_.engine_full_load_nm(in.engine_rad_s);
+    const double t_full = plant_.engine_full_load_nm(in.engine_rad_s, hints_.full_load);
     const double t_pedal =
-        braking ? 0.0 : std::min(cal_.pedal_peak_torque_fraction(std::min(pedal, 1.0)) * plant_.engine_peak_torque_nm, t_full);
-    double p_set = regen_possible ? regen_line_w : cal_.socogram.power_w[tmode](braking ? 0.0 : pedal, in.soc);
+        braking ? 0.0
+                : std::min(cal_.pedal_peak_torque_fraction(std::min(pedal, 1.0), hints_.pedal_torque) * plant_.engine_peak_torque_nm,
+                           t_full);
+    double p_set = regen_possible ? regen_line_w
+                                   : cal_.socogram.power_w[tmode](braking ? 0.0 : pedal, in.soc, hints_.socogram[tmode]);
     p_set = std::clamp(p_set, in.battery_max_charge_w, in.battery_max_discharge_w);
     out.battery_power_set_w = p_set;
     const double aux = in.auxiliary_power_w;
@@ -244,7 +247,8 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       const int e_mode = std::min(tmode, 1);
       const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
       const double q_floor =
-          fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] * ev_torque_[e_mode](std::min(in.pedal, 1.0))
+          fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
+                             ev_torque_[e_mode](std::min(in.pedal, 1.0), hints_.ev_torque[e_mode])
                      : 0.0;
       // The split's invariants, out of its passes.
       const double a_engine = k.per_engine[engine];
@@ -343,7 +347,7 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
     // synchronous at rest); only then does the generator crank the engine.
     const bool engaging = standstill && in.engine_held && tmode != electric_mode_;
     wanted = (engine_state_ == EngineState::off || engaging) ? electric_mode_ : e;
-    t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0));
+    t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0), hints_.ev_torque[e]);
     if (engaging) {
       t_tm = 0.0;
     } else if (engine_state_ == EngineState::cranking ||

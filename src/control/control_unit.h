@@ -141,6 +141,14 @@ class ControlUnit {
     double neutral_loss_w = 0.0, loss_w = 0.0;
   };
   SplitMemory split_memory_;
+  // The calibration tables' segments found last (looked up step after step).
+  struct TableHints {
+    numerics::Hint2D variogram;
+    std::array<numerics::Hint2D, 3> socogram;
+    numerics::SegmentHint regen_line, pedal_torque, electric_max_speed, full_load;
+    std::array<numerics::SegmentHint, 2> ev_torque;
+  };
+  TableHints hints_;
 };
 
 }  // namespace hevsim::control

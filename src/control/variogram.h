@@ -35,6 +35,10 @@ class Variogram {
 
   // Set point in rad/s for pedal in [0, 1.1] and wheel speed in rad/s.
   double engine_speed_rad_s(double pedal, double wheel_rad_s) const { return lines_(pedal, wheel_rad_s); }
+  // The same, trying the caller's last segments first (the control unit, step after step).
+  double engine_speed_rad_s(double pedal, double wheel_rad_s, numerics::Hint2D& hint) const {
+    return lines_(pedal, wheel_rad_s, hint);
+  }
   double shift_line_1_2_rad_s(double wheel_rad_s) const { return wheel_rad_s / itot_shift_1_2_; }
   double lockup_line_rad_s(double wheel_rad_s) const { return wheel_rad_s / itot_lockup_; }
   double itot_shift_1_2() const { return itot_shift_1_2_; }

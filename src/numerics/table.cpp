@@ -41,9 +41,6 @@ void require_finite(std::span<const double> v, const std::string& what) {
     }
   }
 }
-double apply_policy(double t, Extrapolation p) {
-  return p == Extrapolation::clamp ? std::clamp(t, 0.0, 1.0) : t;
-}
 }  // namespace
 
 Table1D::Table1D(std::vector<double> x, std::vector<double> y, Extrapolation policy, std::string name)
@@ -56,11 +53,6 @@ Table1D::Table1D(std::vector<double> x, std::vector<double> y, Extrapolation pol
   require_finite(y_, name_);
   x_inv_step_ = inv_mean_step(x_);
   x_inv_width_ = inv_widths(x_);
-}
-
-Table1D::Position Table1D::position(double x) const {
-  const std::size_t i = segment_index(x_, x_inv_step_, x);
-  return {i, apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
 }
 
 double Table1D::y_max() const { return *std::max_element(y_.begin(), y_.end()); }
@@ -80,24 +72,6 @@ Table2D::Table2D(std::vector<double> x, std::vector<double> y, std::vector<doubl
   y_inv_step_ = inv_mean_step(y_);
   x_inv_width_ = inv_widths(x_);
   y_inv_width_ = inv_widths(y_);
-}
-
-Table2D::Row Table2D::row(double x) const {
-  const std::size_t i = segment_index(x_, x_inv_step_, x);
-  return {i, apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
-}
-
-double Table2D::at(Row r, double y) const {
-  const std::size_t j = segment_index(y_, y_inv_step_, y);
-  const double tx = r.t;
-  const double ty = apply_policy((y - y_[j]) * y_inv_width_[j], policy_);
-  const std::size_t ny = y_.size();
-  const double* row0 = v_.data() + r.i * ny + j;
-  const double* row1 = row0 + ny;
-  const double v00 = row0[0], v01 = row0[1], v10 = row1[0], v11 = row1[1];
-  const double a = v00 + ty * (v01 - v00);
-  const double b = v10 + ty * (v11 - v10);
-  return a + tx * (b - a);
 }
 
 }  // namespace hevsim::numerics

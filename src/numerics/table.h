@@ -12,7 +12,11 @@
 // division (the tables keep each segment's inverse width). The
 // search guesses the segment as if the axis were uniform and walks from there: O(1) on
 // the (nearly) uniform axes of maps and 1 Hz cycles, and the very segment a binary search
-// would find (so results are bit for bit those of std::upper_bound).
+// would find (so results are bit for bit those of std::upper_bound). A caller that looks up
+// one table step after step passes a SegmentHint it keeps: the last segment found is tried
+// first (the quantities a simulation looks up move by a fraction of a segment per step), with
+// the same segment, so the same result, as the search.
+#include <algorithm>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -22,6 +26,21 @@ namespace hevsim::numerics {
 
 enum class Extrapolation { clamp, linear };
 
+// The segment a lookup found last, kept by the caller (tables are read-only and may be shared:
+// the memory belongs to whoever looks up). One hint per table axis; a fresh hint is segment 0.
+struct SegmentHint {
+  std::size_t i = 0;
+};
+struct Hint2D {
+  SegmentHint row, column;
+};
+
+namespace detail {
+inline double apply_policy(double t, Extrapolation p) {
+  return p == Extrapolation::clamp ? std::clamp(t, 0.0, 1.0) : t;
+}
+}  // namespace detail
+
 class Table1D {
  public:
   Table1D() = default;
@@ -29,12 +48,14 @@ class Table1D {
           std::string name = "table");
 
   double operator()(double x) const { return at(position(x)); }
+  double operator()(double x, SegmentHint& hint) const { return at(position(x, hint)); }
   // The lookup in two halves, for tables on one axis: find the position once, read several.
   struct Position {
     std::size_t i;  // segment
     double t;       // fraction along it, after the extrapolation policy
   };
   Position position(double x) const;
+  Position position(double x, SegmentHint& hint) const;
   double at(Position p) const { return y_[p.i] + p.t * (y_[p.i + 1] - y_[p.i]); }
   bool same_axis(const Table1D& other) const { return x_ == other.x_ && policy_ == other.policy_; }
   const std::vector<double>& x() const { return x_; }
@@ -62,6 +83,7 @@ class Table2D {
           Extrapolation policy = Extrapolation::clamp, std::string name = "table");
 
   double operator()(double x, double y) const { return at(row(x), y); }
+  double operator()(double x, double y, Hint2D& hint) const { return at(row(x, hint.row), y, hint.column); }
   // The lookup in two halves, for several lookups at one x (a slice of the map): the row
   // segment and fraction once, then the column lookups.
   struct Row {
@@ -69,7 +91,9 @@ class Table2D {
     double t;       // fraction along it, after the extrapolation policy
   };
   Row row(double x) const;
+  Row row(double x, SegmentHint& hint) const;
   double at(Row r, double y) const;
+  double at(Row r, double y, SegmentHint& column_hint) const;
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
   const std::vector<double>& values() const { return v_; }
@@ -84,6 +108,7 @@ class Table2D {
   double x_inv_step_ = 0, y_inv_step_ = 0;         // for segment_index
   Extrapolation policy_ = Extrapolation::clamp;
   std::string name_;
+  double interpolate(Row r, std::size_t j, double y) const;
 };
 
 // Throws std::invalid_argument unless axis has >= 2 finite, strictly increasing values.
@@ -116,9 +141,52 @@ inline double inv_mean_step(std::span<const double> axis) {
   return static_cast<double>(axis.size() - 1) / (axis.back() - axis.front());
 }
 
+// segment_index() trying the hint's segment first; the hint keeps the segment found.
+inline std::size_t segment_index(std::span<const double> axis, double inv_mean_step, double v, SegmentHint& hint) {
+  const std::size_t h = hint.i;
+  // Inside [axis[h], axis[h + 1]) the segment is h for the search too (ends included: a value
+  // beyond either end fails the test and takes the search, which clamps).
+  if (axis[h] <= v && v < axis[h + 1]) return h;
+  return hint.i = segment_index(axis, inv_mean_step, v);
+}
+
 inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v) {
   const std::size_t i = segment_index(axis, inv_mean_step, v);
   return {i, (v - axis[i]) / (axis[i + 1] - axis[i])};
+}
+
+// --- inline lookups (the step loop's) ------------------------------------------------------
+
+inline Table1D::Position Table1D::position(double x) const {
+  const std::size_t i = segment_index(x_, x_inv_step_, x);
+  return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
+}
+inline Table1D::Position Table1D::position(double x, SegmentHint& hint) const {
+  const std::size_t i = segment_index(x_, x_inv_step_, x, hint);
+  return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
+}
+inline Table2D::Row Table2D::row(double x) const {
+  const std::size_t i = segment_index(x_, x_inv_step_, x);
+  return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
+}
+inline Table2D::Row Table2D::row(double x, SegmentHint& hint) const {
+  const std::size_t i = segment_index(x_, x_inv_step_, x, hint);
+  return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
+}
+inline double Table2D::interpolate(Row r, std::size_t j, double y) const {
+  const double tx = r.t;
+  const double ty = detail::apply_policy((y - y_[j]) * y_inv_width_[j], policy_);
+  const std::size_t ny = y_.size();
+  const double* row0 = v_.data() + r.i * ny + j;
+  const double* row1 = row0 + ny;
+  const double v00 = row0[0], v01 = row0[1], v10 = row1[0], v11 = row1[1];
+  const double a = v00 + ty * (v01 - v00);
+  const double b = v10 + ty * (v11 - v10);
+  return a + tx * (b - a);
+}
+inline double Table2D::at(Row r, double y) const { return interpolate(r, segment_index(y_, y_inv_step_, y), y); }
+inline double Table2D::at(Row r, double y, SegmentHint& column_hint) const {
+  return interpolate(r, segment_index(y_, y_inv_step_, y, column_hint), y);
 }
 
 }  // namespace hevsim::numerics

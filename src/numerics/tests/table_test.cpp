@@ -77,3 +77,42 @@ TEST(Locate, SameSegmentAsUpperBound) {
   }
   EXPECT_TRUE(std::isnan(hevsim::numerics::locate(axes[1], std::numeric_limits<double>::quiet_NaN()).t));
 }
+
+// A lookup through a hint (the last segment tried first) must give the search's segment and
+// value wherever the hint stands: walked along the axis, jumped back and forth, beyond both
+// ends, on the knots and at NaN.
+TEST(SegmentHint, SameSegmentAndValueAsTheSearch) {
+  using hevsim::numerics::Hint2D;
+  using hevsim::numerics::SegmentHint;
+  const std::vector<double> a = {-176.4, -19.6, 0, 19.6, 39.2, 78.4, 235.2, 274.4};
+  const Table1D t(a, {5, -1, 0, 2, 3, 8, 20, 21}, Extrapolation::linear);
+  std::vector<double> map_values;
+  for (int i = 0; i < 4; ++i)
+    for (std::size_t j = 0; j < a.size(); ++j) map_values.push_back(7.0 * i + static_cast<double>(j * j) - 0.5 * a[j]);
+  const Table2D m({0, 500, 1000, 3000}, a, map_values, Extrapolation::linear);
+  std::vector<double> values;
+  for (double v = -300; v <= 300; v += 0.37) values.push_back(v);
+  for (double k : a) values.push_back(k);  // exactly on the knots, after a walk ...
+  for (std::size_t i = 0; i < a.size(); ++i) values.push_back(a[(i * 5) % a.size()]);  // ... and jumping
+  values.push_back(std::numeric_limits<double>::quiet_NaN());
+  values.push_back(1e300);
+  values.push_back(-1e300);
+  values.push_back(0.0);
+  SegmentHint hint;
+  Hint2D hint2;
+  for (double x : values) {
+    const auto searched = t.position(x);
+    const auto hinted = t.position(x, hint);
+    ASSERT_EQ(hinted.i, searched.i) << x;
+    ASSERT_EQ(hint.i, searched.i) << x;
+    if (std::isnan(x)) {
+      EXPECT_TRUE(std::isnan(t(x, hint)));
+      continue;
+    }
+    ASSERT_EQ(hinted.t, searched.t) << x;
+    ASSERT_EQ(t(x, hint), t(x)) << x;
+    const double w = std::abs(x) * 10.0;
+    ASSERT_EQ(m(w, x, hint2), m(w, x)) << x;
+    ASSERT_EQ(m.at(m.row(w, hint2.row), x, hint2.column), m.at(m.row(w), x)) << x;
+  }
+}

@@ -23,20 +23,6 @@ Machine::Machine(MachineParams params)
           std::max(row_max_loss_slope_[i], std::abs(map.value(i, j + 1) - map.value(i, j)) / (ys[j + 1] - ys[j]));
 }
 
-namespace {
-double limit_curve(double torque_nm, double power_w, double speed_rad_s) {
-  const double w = std::abs(speed_rad_s);
-  return w * torque_nm > power_w ? power_w / w : torque_nm;
-}
-}  // namespace
-
-double Machine::max_torque_nm(double speed_rad_s) const {
-  if (limits_lifted_) return std::numeric_limits<double>::infinity();
-  return limit_curve(p_.peak_torque_nm, p_.peak_power_w, speed_rad_s);
-}
-
-double Machine::min_torque_nm(double speed_rad_s) const { return -max_torque_nm(speed_rad_s); }
-
 double Machine::max_continuous_torque_nm(double speed_rad_s) const {
   if (limits_lifted_) return std::numeric_limits<double>::infinity();
   const double share = p_.continuous_power_w / p_.peak_power_w;

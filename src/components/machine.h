@@ -23,6 +23,7 @@
 //
 // evaluate() and the inverse neither allocate nor do I/O.
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,8 +60,12 @@ class Machine {
   bool limits_lifted() const { return limits_lifted_; }
   void set_limits_lifted(bool lifted) { limits_lifted_ = lifted; }
 
-  double max_torque_nm(double speed_rad_s) const;  // > 0 (infinite when limits are lifted)
-  double min_torque_nm(double speed_rad_s) const;  // < 0
+  // > 0 (infinite when limits are lifted)
+  double max_torque_nm(double speed_rad_s) const {
+    if (limits_lifted_) return std::numeric_limits<double>::infinity();
+    return limit_curve(p_.peak_torque_nm, p_.peak_power_w, speed_rad_s);
+  }
+  double min_torque_nm(double speed_rad_s) const { return -max_torque_nm(speed_rad_s); }  // < 0
   double max_continuous_torque_nm(double speed_rad_s) const;
   double min_continuous_torque_nm(double speed_rad_s) const;
 
@@ -105,6 +110,11 @@ class Machine {
   double torque_for_electric_power_nm(double speed_rad_s, double electric_power_w) const;
 
  private:
+  // Constant torque, then constant power.
+  static double limit_curve(double torque_nm, double power_w, double speed_rad_s) {
+    const double w = std::abs(speed_rad_s);
+    return w * torque_nm > power_w ? power_w / w : torque_nm;
+  }
   MachineParams p_;
   bool limits_lifted_;
   // The map's scaling, as factors: loss_w() runs several times a step.

@@ -155,10 +155,9 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
   }
   out.engine_state = engine_state_;
 
-  const double gen_min = maps_.generator_min_torque_nm(in.generator_rad_s);
-  const double gen_max = maps_.generator_max_torque_nm(in.generator_rad_s);
-  const double tm_min = maps_.traction_motor_min_torque_nm(in.traction_motor_rad_s);
-  const double tm_max = maps_.traction_motor_max_torque_nm(in.traction_motor_rad_s);
+  const auto limits = maps_.torque_limits(in.generator_rad_s, in.traction_motor_rad_s);
+  const double gen_min = limits.generator_min_nm, gen_max = limits.generator_max_nm;
+  const double tm_min = limits.traction_motor_min_nm, tm_max = limits.traction_motor_max_nm;
   const double brake_demand_nm = std::clamp(in.brake, 0.0, 1.0) * in.brake_max_torque_nm;
   const bool regen_possible = braking && v > cal_.regen_speed_min_m_s;
   // Only braking reads it (a lookup a step saved otherwise).

@@ -22,11 +22,16 @@ double DriveCycle::distance_m() const {
 double DriveCycle::max_speed_m_s() const { return *std::max_element(speed_m_s.begin(), speed_m_s.end()); }
 
 namespace {
-double interpolate(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at) {
+double interpolate(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at,
+                   numerics::SegmentHint& hint) {
   if (at <= t.front()) return y.front();
   if (at >= t.back()) return y.back();
-  const auto s = numerics::locate_scaled(t, inv_step, at);
+  const auto s = numerics::locate_scaled(t, inv_step, at, hint);
   return y[s.i] + s.t * (y[s.i + 1] - y[s.i]);
+}
+double interpolate(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at) {
+  numerics::SegmentHint fresh;
+  return interpolate(t, y, inv_step, at, fresh);
 }
 double slope(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at) {
   if (at < t.front() || at >= t.back()) return 0.0;
@@ -47,10 +52,12 @@ double DriveCycle::accel_at(double t_s) const { return slope(time_s, speed_m_s, 
 
 TraceLookup::TraceLookup(const DriveCycle& cycle) : c_(cycle), inv_step_(numerics::inv_mean_step(cycle.time_s)) {}
 
-double TraceLookup::speed_at(double t_s) const { return interpolate(c_.time_s, c_.speed_m_s, inv_step_, t_s); }
+double TraceLookup::speed_at(double t_s) const {
+  return interpolate(c_.time_s, c_.speed_m_s, inv_step_, t_s, speed_hint_);
+}
 
 double TraceLookup::grade_at(double t_s) const {
-  return c_.grade.empty() ? 0.0 : interpolate(c_.time_s, c_.grade, inv_step_, t_s);
+  return c_.grade.empty() ? 0.0 : interpolate(c_.time_s, c_.grade, inv_step_, t_s, grade_hint_);
 }
 
 double TraceLookup::accel_at(double t_s) const { return slope(c_.time_s, c_.speed_m_s, inv_step_, t_s); }
@@ -64,7 +71,7 @@ TraceLookup::Point TraceLookup::point_at(double t_s) const {
     const bool before = t_s <= t.front();
     return {before ? v.front() : v.back(), 0.0, g.empty() ? 0.0 : before ? g.front() : g.back()};
   }
-  const auto s = numerics::locate_scaled(t, inv_step_, t_s);
+  const auto s = numerics::locate_scaled(t, inv_step_, t_s, point_hint_);
   const std::size_t i = s.i;
   Point p{t_s <= t.front() ? v.front() : v[i] + s.t * (v[i + 1] - v[i]), (v[i + 1] - v[i]) / (t[i + 1] - t[i]), 0.0};
   if (!g.empty()) p.grade = t_s <= t.front() ? g.front() : g[i] + s.t * (g[i + 1] - g[i]);

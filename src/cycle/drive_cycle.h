@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "numerics/table.h"
+
 namespace hevsim::cycle {
 
 struct DriveCycle {
@@ -48,6 +50,9 @@ class TraceLookup {
  private:
   const DriveCycle& c_;
   double inv_step_;
+  // The segments found last by each kind of lookup (a run asks for times that advance by a step):
+  // a lookup belongs to one run.
+  mutable numerics::SegmentHint speed_hint_, grade_hint_, point_hint_;
 };
 
 DriveCycle load_cycle(const std::filesystem::path& file);

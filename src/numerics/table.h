@@ -154,6 +154,10 @@ inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step,
   const std::size_t i = segment_index(axis, inv_mean_step, v);
   return {i, (v - axis[i]) / (axis[i + 1] - axis[i])};
 }
+inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v, SegmentHint& hint) {
+  const std::size_t i = segment_index(axis, inv_mean_step, v, hint);
+  return {i, (v - axis[i]) / (axis[i + 1] - axis[i])};
+}
 
 // --- inline lookups (the step loop's) ------------------------------------------------------
 

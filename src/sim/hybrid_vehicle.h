@@ -31,10 +31,10 @@ class ComponentMaps final : public control::MachineMaps {
  public:
   ComponentMaps(const components::Machine& generator, const components::Machine& traction_motor)
       : gen_(generator), tm_(traction_motor) {}
-  double generator_min_torque_nm(double w) const override { return gen_.min_torque_nm(w); }
-  double generator_max_torque_nm(double w) const override { return gen_.max_torque_nm(w); }
-  double traction_motor_min_torque_nm(double w) const override { return tm_.min_torque_nm(w); }
-  double traction_motor_max_torque_nm(double w) const override { return tm_.max_torque_nm(w); }
+  TorqueLimits torque_limits(double w_gen, double w_tm) const override {
+    const double gen_max = gen_.max_torque_nm(w_gen), tm_max = tm_.max_torque_nm(w_tm);
+    return {-gen_max, gen_max, -tm_max, tm_max};
+  }
   double generator_torque_for_power_nm(double w, double p) const override { return gen_.torque_for_electric_power_nm(w, p); }
   double traction_motor_torque_for_power_nm(double w, double p) const override {
     return tm_.torque_for_electric_power_nm(w, p);

@@ -9,6 +9,8 @@
 //             moving; at standstill the caller holds the car with the brakes)
 //   F_grade = m g_n sin(atan g)
 // Pure functions: no allocation, no I/O.
+#include <cmath>
+
 namespace hevsim::components {
 
 struct BodyParams {
@@ -25,9 +27,23 @@ struct BodyParams {
   double friction_brake_max_torque_nm = 0;  // all wheels together
 };
 
-double aerodynamic_force_n(const BodyParams& b, double speed_m_s);
-double rolling_force_n(const BodyParams& b, double speed_m_s, double grade, double mass_kg);
-double grade_force_n(const BodyParams& b, double grade, double mass_kg);
+// (Inline: the step loop asks for them every step.)
+inline double aerodynamic_force_n(const BodyParams& b, double speed_m_s) {
+  return 0.5 * b.air_density_kg_m3 * b.drag_coefficient * b.frontal_area_m2 * speed_m_s * std::abs(speed_m_s);
+}
+
+inline double rolling_force_n(const BodyParams& b, double speed_m_s, double grade, double mass_kg) {
+  if (speed_m_s == 0.0) return 0.0;
+  const double sign = speed_m_s > 0 ? 1.0 : -1.0;
+  // (Most cycles are flat: skip the trigonometry there; cos(atan(0)) is exactly 1.)
+  const double cos_slope = grade == 0.0 ? 1.0 : std::cos(std::atan(grade));
+  return sign * b.rolling_resistance_coefficient * mass_kg * b.gravity_m_s2 * cos_slope;
+}
+
+inline double grade_force_n(const BodyParams& b, double grade, double mass_kg) {
+  const double sin_slope = grade == 0.0 ? grade : std::sin(std::atan(grade));
+  return mass_kg * b.gravity_m_s2 * sin_slope;
+}
 double road_load_force_n(const BodyParams& b, double speed_m_s, double grade, double mass_kg);
 double road_load_power_w(const BodyParams& b, double speed_m_s, double grade, double mass_kg);
 

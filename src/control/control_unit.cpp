@@ -298,8 +298,13 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       // and the plant evaluates the same point (kept in the machines' cache).
       const bool warm = split_memory.valid && split_memory.transmission_mode == tmode &&
                         split_memory.adjust == adjust && split_memory.compensate == compensate;
-      double loss = warm ? split_memory.neutral_loss_w : split(t_pedal, -aux);
-      loss = split(t_pedal, -aux - loss);
+      // The neutral split gives the torques (no adjustment), the compensation's reference, or
+      // the first passes' start; warm, adjusting and not compensating, none of them is used.
+      double loss = split_memory.neutral_loss_w;
+      if (!(warm && adjust && !compensate)) {
+        if (!warm) loss = split(t_pedal, -aux);
+        loss = split(t_pedal, -aux - loss);
+      }
       const double neutral_loss = loss;
       const double p_mech_neutral = -aux - loss;
       t_engine = t_pedal;

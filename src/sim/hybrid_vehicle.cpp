@@ -108,6 +108,8 @@ HybridVehicle::HybridVehicle(vehicle::VehicleSpec spec, const BuildOptions& opti
   m_wheels = transmission.role_index(Role::wheels);
   const char* names[3] = {"mode_1", "mode_2", "mode_3"};
   for (int m = 0; m < 3; ++m) mode_index[m] = transmission.mode_index(names[m]);
+  control_mode_.assign(transmission.mode_count(), 0);
+  for (int m = 2; m >= 0; --m) control_mode_[mode_index[m]] = m;  // the first of modes 1-3 naming it, as before
 
   // Component inertias on their members; the vehicle's mass reflected at the wheels.
   transmission.add_external_inertia(m_engine, engine.params().inertia_kg_m2);
@@ -138,12 +140,6 @@ driver::DriverVehicleFeel HybridVehicle::driver_feel() const {
   return driver::feel_for(mass_kg_, b.wheel_radius_m, b.wheel_inertia_kg_m2, b.rolling_resistance_coefficient,
                           b.gravity_m_s2, b.air_density_kg_m3, b.drag_coefficient * b.frontal_area_m2,
                           b.friction_brake_max_torque_nm);
-}
-
-int HybridVehicle::control_mode_of(std::size_t tm) const {
-  for (int m = 0; m < 3; ++m)
-    if (mode_index[m] == tm) return m;
-  return 0;
 }
 
 }  // namespace hevsim::sim

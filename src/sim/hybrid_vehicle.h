@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "components/battery.h"
 #include "components/body.h"
@@ -76,13 +77,16 @@ class HybridVehicle {
 
   control::ControlUnit& control_unit() { return *control_unit_; }
   driver::DriverVehicleFeel driver_feel() const;
-  // Transmission mode index (0, 1, 2 for modes 1, 2, 3) of a transmission mode.
-  int control_mode_of(std::size_t transmission_mode) const;
+  // Transmission mode index (0, 1, 2 for modes 1, 2, 3) of a transmission mode (0 for others).
+  int control_mode_of(std::size_t transmission_mode) const {
+    return transmission_mode < control_mode_.size() ? control_mode_[transmission_mode] : 0;
+  }
 
  private:
   HybridVehicle(vehicle::VehicleSpec spec, const BuildOptions& options);
   vehicle::VehicleSpec spec_;
   double mass_kg_ = 0.0;
+  std::vector<int> control_mode_;  // per transmission mode (the step asks every step)
   std::unique_ptr<ComponentMaps> maps_;
   std::unique_ptr<control::ControlUnit> control_unit_;
 };

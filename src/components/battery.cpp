@@ -25,7 +25,10 @@ Battery::Battery(BatteryParams params)
       series_per_string_(static_cast<double>(p_.modules_in_series) / p_.parallel_strings),
       inv_capacity_c_(1.0 / (p_.module_capacity_ah * p_.parallel_strings * units::ah_to_c)),
       shared_soc_axis_(p_.module_ocv_v.same_axis(p_.module_r_discharge_ohm) &&
-                       p_.module_ocv_v.same_axis(p_.module_r_charge_ohm)) {
+                       p_.module_ocv_v.same_axis(p_.module_r_charge_ohm)),
+      pack_{static_cast<double>(p_.modules_in_series), p_.max_discharge_current_per_string_a * p_.parallel_strings,
+            p_.max_charge_current_per_string_a * p_.parallel_strings, p_.module_min_voltage_v * p_.modules_in_series,
+            p_.module_max_voltage_v * p_.modules_in_series} {
   update_at_soc();
 }
 
@@ -47,7 +50,7 @@ void Battery::update_at_soc() {
     r_discharge = p_.module_r_discharge_ohm(soc_);
     r_charge = p_.module_r_charge_ohm(soc_);
   }
-  at_soc_.voc_v = p_.modules_in_series * voc;
+  at_soc_.voc_v = pack_.modules_in_series * voc;
   at_soc_.r_discharge_ohm = r_discharge * series_per_string_;
   at_soc_.r_charge_ohm = r_charge * series_per_string_;
   at_soc_.discharge = discharge_bound();
@@ -68,11 +71,11 @@ Battery::Bound Battery::discharge_bound() const {
   const double conductance = 1.0 / r;
   double i_cap = 0.5 * voc * conductance;
   BatteryLimit limit = BatteryLimit::matched_load;
-  if (const double i = p_.max_discharge_current_per_string_a * p_.parallel_strings; i < i_cap) {
+  if (const double i = pack_.max_discharge_current_a; i < i_cap) {
     i_cap = i;
     limit = BatteryLimit::current;
   }
-  if (const double i = (voc - p_.module_min_voltage_v * p_.modules_in_series) * conductance; i < i_cap) {
+  if (const double i = (voc - pack_.min_voltage_v) * conductance; i < i_cap) {
     i_cap = std::max(0.0, i);
     limit = BatteryLimit::voltage;
   }
@@ -85,9 +88,9 @@ Battery::Bound Battery::charge_bound() const {
   if (soc_ >= p_.soc_max) return {0.0, BatteryLimit::soc_window};
   const double voc = open_circuit_voltage_v();
   const double r = charge_resistance_ohm();
-  double i_cap = p_.max_charge_current_per_string_a * p_.parallel_strings;  // magnitude
+  double i_cap = pack_.max_charge_current_a;  // magnitude
   BatteryLimit limit = BatteryLimit::current;
-  if (const double i = (p_.module_max_voltage_v * p_.modules_in_series - voc) * (1.0 / r); i < i_cap) {
+  if (const double i = (pack_.max_voltage_v - voc) * (1.0 / r); i < i_cap) {
     i_cap = std::max(0.0, i);
     limit = BatteryLimit::voltage;
   }

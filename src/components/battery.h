@@ -101,6 +101,11 @@ class Battery {
   double series_per_string_;  // modules in series / parallel strings: module resistance to pack resistance
   double inv_capacity_c_;     // 1 / capacity in coulombs: a multiplication a step
   bool shared_soc_axis_;  // the three module tables on one SOC axis
+  // The pack's figures from the module's (the bounds run every step).
+  struct Pack {
+    double modules_in_series, max_discharge_current_a, max_charge_current_a, min_voltage_v, max_voltage_v;
+  };
+  Pack pack_;
   AtSoc at_soc_;
   numerics::SegmentHint soc_hint_;  // the SOC tables' segment found last
 };

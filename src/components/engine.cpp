@@ -40,8 +40,9 @@ const Engine::Curves& Engine::curves_at(double speed_rad_s) const {
     curves_.max_torque_nm = std::max(0.0, p_.max_torque_nm.at(at));
     curves_.motoring_torque_nm = std::min(0.0, p_.motoring_torque_nm.at(at));
   } else {
-    curves_.max_torque_nm = max_torque_nm(speed_rad_s);
-    curves_.motoring_torque_nm = motoring_torque_nm(speed_rad_s);
+    // (The same as max_torque_nm() and motoring_torque_nm(), each through its hint.)
+    curves_.max_torque_nm = std::max(0.0, p_.max_torque_nm(speed_rad_s, curves_hint_));
+    curves_.motoring_torque_nm = std::min(0.0, p_.motoring_torque_nm(std::max(0.0, speed_rad_s), motoring_hint_));
   }
   return curves_;
 }

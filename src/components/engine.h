@@ -116,7 +116,7 @@ class Engine {
   bool curves_share_axis_;
   double inv_thermal_mass_;  // 1 / J/K: a multiplication a step
   mutable Curves curves_{std::nan(""), 0.0, 0.0};
-  mutable numerics::SegmentHint curves_hint_;  // the full-load curve's speed segment found last
+  mutable numerics::SegmentHint curves_hint_, motoring_hint_;  // the curves' speed segments found last
   mutable numerics::Hint2D fuel_map_hint_;     // and the fuel map's
 };
 

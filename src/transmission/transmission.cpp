@@ -164,6 +164,7 @@ Transmission::Transmission(TransmissionDescription description) : desc_(std::mov
       g.table = numerics::Table1D(d.speed_rad_s, d.torque_nm, numerics::Extrapolation::linear, d.member + " drag");
     dragged_[dragged_count_++] = m;  // members are at most kMaxMembers, each with one curve
   }
+  std::sort(dragged_.begin(), dragged_.begin() + static_cast<std::ptrdiff_t>(dragged_count_));  // member order (the step sums over them)
 
   if (desc_.modes.empty()) fail(file_where, "a transmission needs at least one [[mode]]");
   std::set<std::string, std::less<>> mode_names;
@@ -654,7 +655,7 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
   double remaining = dt_s;
   constexpr int kMaxSubsteps = 8;
 
-  double tau[kMaxMembers], w1[kMaxMembers], wmid[kMaxMembers], qdot[kMaxDof], q[kMaxDof], lambda[kMaxRows];
+  double tau[kMaxMembers], w1[kMaxMembers], projected[kMaxMembers], qdot[kMaxDof], q[kMaxDof], lambda[kMaxRows];
   for (Index i = 0; i < n; ++i) drag[i] = 0.0;  // members without drag stay at 0
   const std::size_t dragged = drag_enabled_ ? dragged_count_ : 0;
   for (int sub = 0; sub < kMaxSubsteps && remaining > 0.0; ++sub) {
@@ -715,14 +716,15 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
     if (dof > 0) times_t(v->T, q, n, w1);
     else for (Index i = 0; i < n; ++i) w1[i] = 0.0;
     double p_in = 0.0, p_drag = 0.0;
-    for (Index i = 0; i < n; ++i) {
-      wmid[i] = 0.5 * (w[i] + w1[i]);
-      p_in += applied[i] * wmid[i];
-      p_drag += drag[i] * wmid[i];
+    for (Index i = 0; i < n; ++i) p_in += applied[i] * (0.5 * (w[i] + w1[i]));
+    // Over the dragged members only, in member order: the others' zero terms leave the sum as it is.
+    for (std::size_t k = 0; k < dragged; ++k) {
+      const auto m = static_cast<Index>(dragged_[k]);
+      p_drag += drag[m] * (0.5 * (w[m] + w1[m]));
     }
     e_in += h * p_in;
     e_drag -= h * p_drag;
-    if (B > 0.0 && !wh) e_brake -= h * brake_dir * B * wmid[wI];
+    if (B > 0.0 && !wh) e_brake -= h * brake_dir * B * (0.5 * (w[wI] + w1[wI]));
 
     if (reactions) {
       out.reaction_nm.setZero();
@@ -752,8 +754,8 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
       // The hold catches the member at (numerically) zero speed: project with the
       // inertia metric (a plastic engagement impulse) so the held speed is exactly 0.
       const double before = kinetic_energy(w1, inertia, n);
-      multiply_small(variant(state.mode, eh, wh).P, w1, wmid);
-      for (Index i = 0; i < n; ++i) w1[i] = wmid[i];
+      multiply_small(variant(state.mode, eh, wh).P, w1, projected);
+      for (Index i = 0; i < n; ++i) w1[i] = projected[i];
       impact += before - kinetic_energy(w1, inertia, n);
     }
     for (Index i = 0; i < n; ++i) w[i] = w1[i];

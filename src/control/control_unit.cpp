@@ -293,9 +293,11 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       const bool compensate = adjust && !regen_possible && p_set < 0.0;
       // The machines' losses close the balance by fixed-point passes (the loss depends on the
       // torques the loss decides). Step after step in the same split, the last step's losses
-      // start them: one pass fewer each, and closer (the losses move little in 10 ms) than
-      // passes from zero. The last pass's loss is evaluated too: it is the next step's start,
-      // and the plant evaluates the same point (kept in the machines' cache).
+      // start them and one pass a step carries the fixed point on (the losses move little in
+      // 10 ms; as a control unit iterates once a cycle): the cycles' fuel is within 1e-4 of thirty
+      // passes a step (two passes: 2e-4; bench/README.md). From cold, three passes. The
+      // last pass's loss is evaluated too: it is the next step's start, and the plant evaluates
+      // the same point (kept in the machines' cache).
       const bool warm = split_memory.valid && split_memory.transmission_mode == tmode &&
                         split_memory.adjust == adjust && split_memory.compensate == compensate;
       // The neutral split gives the torques (no adjustment), the compensation's reference, or
@@ -309,7 +311,7 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       const double p_mech_neutral = -aux - loss;
       t_engine = t_pedal;
       if (adjust) {
-        const int passes = warm ? 2 : 3;
+        const int passes = warm ? 1 : 3;
         const double inv_w_engine = 1.0 / w_engine;  // the passes run in sequence: no division in them
         if (warm) loss = split_memory.loss_w;
         for (int pass = 0; pass < passes; ++pass) {

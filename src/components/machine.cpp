@@ -31,17 +31,6 @@ double Machine::max_continuous_torque_nm(double speed_rad_s) const {
 
 double Machine::min_continuous_torque_nm(double speed_rad_s) const { return -max_continuous_torque_nm(speed_rad_s); }
 
-MachineOutput Machine::evaluate(double speed_rad_s, double torque_request_nm) const {
-  MachineOutput out;
-  const double t_max = max_torque_nm(speed_rad_s);
-  out.torque_nm = std::clamp(torque_request_nm, -t_max, t_max);
-  out.limited = out.torque_nm != torque_request_nm;
-  out.mechanical_power_w = speed_rad_s * out.torque_nm;
-  out.loss_w = loss_w(speed_rad_s, out.torque_nm);
-  out.electric_power_w = out.mechanical_power_w + out.loss_w;
-  return out;
-}
-
 double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric_power_w) const {
   if (speed_rad_s == 0.0) return 0.0;
   // Bracket: the limits, or (lifted) four times the torque the power asks for at this speed.

@@ -22,6 +22,7 @@
 // With limits_lifted the torque is not limited (dimensioning runs; the losses extrapolate).
 //
 // evaluate() and the inverse neither allocate nor do I/O.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -98,7 +99,16 @@ class Machine {
   double electric_power_w(const AtSpeed& at, double torque_nm) const {
     return at.speed_rad_s * torque_nm + loss_w(at, torque_nm);
   }
-  MachineOutput evaluate(double speed_rad_s, double torque_request_nm) const;
+  MachineOutput evaluate(double speed_rad_s, double torque_request_nm) const {  // (inline: twice a step)
+    MachineOutput out;
+    const double t_max = max_torque_nm(speed_rad_s);
+    out.torque_nm = std::clamp(torque_request_nm, -t_max, t_max);
+    out.limited = out.torque_nm != torque_request_nm;
+    out.mechanical_power_w = speed_rad_s * out.torque_nm;
+    out.loss_w = loss_w(speed_rad_s, out.torque_nm);
+    out.electric_power_w = out.mechanical_power_w + out.loss_w;
+    return out;
+  }
 
   // Torque (within the limits) whose DC power equals electric_power_w. P_e(T) rises with T for
   // w > 0 (falls for w < 0) wherever |w| exceeds the slope of the loss in torque, i.e. above a

@@ -102,42 +102,6 @@ Battery::Bound Battery::charge_bound() const {
 double Battery::max_discharge_power_w() const { return at_soc_.discharge.power_w; }
 double Battery::max_charge_power_w() const { return at_soc_.charge.power_w; }
 
-Battery::Bound Battery::limited(double p) const {
-  if (p > 0) {
-    const Bound& b = at_soc_.discharge;
-    if (p > b.power_w) return {b.power_w, b.limit};
-  } else if (p < 0) {
-    const Bound& b = at_soc_.charge;
-    if (-p > b.power_w) return {-b.power_w, b.limit};
-  }
-  return {p, BatteryLimit::none};
-}
-
-BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
-  BatteryOutput out;
-  const Bound allowed = limited(terminal_power_request_w);
-  const double p = allowed.power_w;
-  out.limit = allowed.limit;
-  const double voc = open_circuit_voltage_v();
-  const double r = p >= 0 ? discharge_resistance_ohm() : charge_resistance_ohm();
-  // At the matched load the discriminant is zero up to rounding: never negative.
-  const double disc = std::max(0.0, voc * voc - 4.0 * r * p);
-  const double i = 2.0 * p / (voc + std::sqrt(disc));
-  out.terminal_power_w = p;
-  out.current_a = i;
-  out.open_circuit_voltage_v = voc;
-  out.terminal_voltage_v = voc - i * r;
-  out.resistive_loss_w = i * i * r;
-  if (i >= 0) {
-    out.stored_power_w = -voc * i;
-    out.coulombic_loss_w = 0;
-  } else {
-    out.stored_power_w = -p_.coulombic_efficiency_charge * voc * i;
-    out.coulombic_loss_w = -(1.0 - p_.coulombic_efficiency_charge) * voc * i;
-  }
-  return out;
-}
-
 void Battery::advance(double dt_s, const BatteryOutput& out) {
   const double i_eff = out.current_a >= 0 ? out.current_a : p_.coulombic_efficiency_charge * out.current_a;
   const double next = std::clamp(soc_ - i_eff * dt_s * inv_capacity_c_, 0.0, 1.0);

@@ -19,6 +19,8 @@
 // SOC: dSOC/dt = -I_eff / Q, I_eff = I (discharge), eta I (charge); explicit Euler.
 // evaluate() and advance() neither allocate nor do I/O. The SOC-dependent figures (V_oc, R and
 // the bounds) are computed once per SOC change, not per call: evaluate() runs several times a step.
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "numerics/table.h"
@@ -109,5 +111,42 @@ class Battery {
   AtSoc at_soc_;
   numerics::SegmentHint soc_hint_;  // the SOC tables' segment found last
 };
+
+// (Inline: the step loop evaluates the battery every step.)
+inline Battery::Bound Battery::limited(double p) const {
+  if (p > 0) {
+    const Bound& b = at_soc_.discharge;
+    if (p > b.power_w) return {b.power_w, b.limit};
+  } else if (p < 0) {
+    const Bound& b = at_soc_.charge;
+    if (-p > b.power_w) return {-b.power_w, b.limit};
+  }
+  return {p, BatteryLimit::none};
+}
+
+inline BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
+  BatteryOutput out;
+  const Bound allowed = limited(terminal_power_request_w);
+  const double p = allowed.power_w;
+  out.limit = allowed.limit;
+  const double voc = open_circuit_voltage_v();
+  const double r = p >= 0 ? discharge_resistance_ohm() : charge_resistance_ohm();
+  // At the matched load the discriminant is zero up to rounding: never negative.
+  const double disc = std::max(0.0, voc * voc - 4.0 * r * p);
+  const double i = 2.0 * p / (voc + std::sqrt(disc));
+  out.terminal_power_w = p;
+  out.current_a = i;
+  out.open_circuit_voltage_v = voc;
+  out.terminal_voltage_v = voc - i * r;
+  out.resistive_loss_w = i * i * r;
+  if (i >= 0) {
+    out.stored_power_w = -voc * i;
+    out.coulombic_loss_w = 0;
+  } else {
+    out.stored_power_w = -p_.coulombic_efficiency_charge * voc * i;
+    out.coulombic_loss_w = -(1.0 - p_.coulombic_efficiency_charge) * voc * i;
+  }
+  return out;
+}
 
 }  // namespace hevsim::components

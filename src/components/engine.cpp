@@ -100,13 +100,4 @@ EngineOutput Engine::evaluate(double speed_rad_s, double torque_request_nm, bool
   return out;
 }
 
-void Engine::advance(double dt_s, const EngineOutput& out, double speed_rad_s) {
-  const EngineThermalParams& th = p_.thermal;
-  const double heat_w = th.waste_heat_to_coolant_fraction * (out.fuel_power_w - out.torque_nm * speed_rad_s);
-  const double loss_w = th.ambient_conductance_w_per_k * (coolant_temp_c_ - th.ambient_temp_c);
-  const double next = coolant_temp_c_ + dt_s * (heat_w - loss_w) * inv_thermal_mass_;
-  // The thermostat opens at T_tstat: warming stops there (and never exceeds a higher start value).
-  coolant_temp_c_ = std::min(next, std::max(coolant_temp_c_, th.thermostat_temp_c));
-}
-
 }  // namespace hevsim::components

@@ -57,11 +57,6 @@ double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm) const {
   return fuel_rate_hot_g_s(speed_rad_s, torque_nm, max_torque_nm(speed_rad_s));
 }
 
-double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm) const {
-  const double t = std::clamp(torque_nm, 0.0, max_torque_nm);
-  return std::max(0.0, p_.fuel_rate_hot_g_s(speed_rad_s, t, fuel_map_hint_));
-}
-
 double Engine::cold_factor(double speed_rad_s, double torque_nm) const {
   const ColdStartParams& c = p_.cold_start;
   const double t_stat = p_.thermal.thermostat_temp_c;
@@ -80,24 +75,6 @@ double Engine::cold_factor(double speed_rad_s, double torque_nm) const {
     }
   }
   return 1.0;
-}
-
-EngineOutput Engine::evaluate(double speed_rad_s, double torque_request_nm, bool fuel_on) const {
-  EngineOutput out;
-  const Curves& c = curves_at(speed_rad_s);
-  const double t_mot = c.motoring_torque_nm;
-  if (!fuel_on || speed_rad_s < p_.firing_speed_rad_s || torque_request_nm <= t_mot) {
-    out.torque_nm = t_mot;
-    out.fuel_cut = true;
-    return out;
-  }
-  const double t_max = c.max_torque_nm;
-  out.torque_limited = torque_request_nm > t_max;
-  out.torque_nm = std::min(torque_request_nm, t_max);
-  out.cold_factor = cold_factor(speed_rad_s, out.torque_nm);
-  out.fuel_rate_g_s = fuel_rate_hot_g_s(speed_rad_s, out.torque_nm, t_max) * out.cold_factor;
-  out.fuel_power_w = out.fuel_rate_g_s * p_.fuel_lhv_j_per_g;
-  return out;
 }
 
 }  // namespace hevsim::components

@@ -122,6 +122,29 @@ class Engine {
 };
 
 // (Inline: every step.)
+inline double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm) const {
+  const double t = std::clamp(torque_nm, 0.0, max_torque_nm);
+  return std::max(0.0, p_.fuel_rate_hot_g_s(speed_rad_s, t, fuel_map_hint_));
+}
+
+inline EngineOutput Engine::evaluate(double speed_rad_s, double torque_request_nm, bool fuel_on) const {
+  EngineOutput out;
+  const Curves& c = curves_at(speed_rad_s);
+  const double t_mot = c.motoring_torque_nm;
+  if (!fuel_on || speed_rad_s < p_.firing_speed_rad_s || torque_request_nm <= t_mot) {
+    out.torque_nm = t_mot;
+    out.fuel_cut = true;
+    return out;
+  }
+  const double t_max = c.max_torque_nm;
+  out.torque_limited = torque_request_nm > t_max;
+  out.torque_nm = std::min(torque_request_nm, t_max);
+  out.cold_factor = cold_factor(speed_rad_s, out.torque_nm);
+  out.fuel_rate_g_s = fuel_rate_hot_g_s(speed_rad_s, out.torque_nm, t_max) * out.cold_factor;
+  out.fuel_power_w = out.fuel_rate_g_s * p_.fuel_lhv_j_per_g;
+  return out;
+}
+
 inline void Engine::advance(double dt_s, const EngineOutput& out, double speed_rad_s) {
   const EngineThermalParams& th = p_.thermal;
   const double heat_w = th.waste_heat_to_coolant_fraction * (out.fuel_power_w - out.torque_nm * speed_rad_s);

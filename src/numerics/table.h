@@ -108,7 +108,6 @@ class Table2D {
   double x_inv_step_ = 0, y_inv_step_ = 0;         // for segment_index
   Extrapolation policy_ = Extrapolation::clamp;
   std::string name_;
-  double interpolate(Row r, std::size_t j, double y) const;
 };
 
 // Throws std::invalid_argument unless axis has >= 2 finite, strictly increasing values.
@@ -150,34 +149,37 @@ inline std::size_t segment_index(std::span<const double> axis, double inv_mean_s
   return hint.i = segment_index(axis, inv_mean_step, v);
 }
 
-inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v) {
-  const std::size_t i = segment_index(axis, inv_mean_step, v);
-  return {i, (v - axis[i]) / (axis[i + 1] - axis[i])};
-}
 inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v, SegmentHint& hint) {
   const std::size_t i = segment_index(axis, inv_mean_step, v, hint);
   return {i, (v - axis[i]) / (axis[i + 1] - axis[i])};
 }
+// Without a hint: a fresh one (segment 0 tried first, then the search).
+inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step, double v) {
+  SegmentHint fresh;
+  return locate_scaled(axis, inv_mean_step, v, fresh);
+}
 
 // --- inline lookups (the step loop's) ------------------------------------------------------
 
-inline Table1D::Position Table1D::position(double x) const {
-  const std::size_t i = segment_index(x_, x_inv_step_, x);
-  return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
-}
+// The lookups without a hint take a fresh one (segment 0 tried first, then the search).
 inline Table1D::Position Table1D::position(double x, SegmentHint& hint) const {
   const std::size_t i = segment_index(x_, x_inv_step_, x, hint);
   return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
 }
-inline Table2D::Row Table2D::row(double x) const {
-  const std::size_t i = segment_index(x_, x_inv_step_, x);
-  return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
+inline Table1D::Position Table1D::position(double x) const {
+  SegmentHint fresh;
+  return position(x, fresh);
 }
 inline Table2D::Row Table2D::row(double x, SegmentHint& hint) const {
   const std::size_t i = segment_index(x_, x_inv_step_, x, hint);
   return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
 }
-inline double Table2D::interpolate(Row r, std::size_t j, double y) const {
+inline Table2D::Row Table2D::row(double x) const {
+  SegmentHint fresh;
+  return row(x, fresh);
+}
+inline double Table2D::at(Row r, double y, SegmentHint& column_hint) const {
+  const std::size_t j = segment_index(y_, y_inv_step_, y, column_hint);
   const double tx = r.t;
   const double ty = detail::apply_policy((y - y_[j]) * y_inv_width_[j], policy_);
   const std::size_t ny = y_.size();
@@ -188,9 +190,9 @@ inline double Table2D::interpolate(Row r, std::size_t j, double y) const {
   const double b = v10 + ty * (v11 - v10);
   return a + tx * (b - a);
 }
-inline double Table2D::at(Row r, double y) const { return interpolate(r, segment_index(y_, y_inv_step_, y), y); }
-inline double Table2D::at(Row r, double y, SegmentHint& column_hint) const {
-  return interpolate(r, segment_index(y_, y_inv_step_, y, column_hint), y);
+inline double Table2D::at(Row r, double y) const {
+  SegmentHint fresh;
+  return at(r, y, fresh);
 }
 
 }  // namespace hevsim::numerics

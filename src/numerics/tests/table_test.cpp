@@ -103,6 +103,11 @@ TEST(SegmentHint, SameSegmentAndValueAsTheSearch) {
   for (double x : values) {
     const auto searched = t.position(x);
     const auto hinted = t.position(x, hint);
+    if (!std::isnan(x)) {  // the segment std::upper_bound gives, ends clamped
+      auto it = std::upper_bound(a.begin(), a.end(), x);
+      const std::size_t i = std::min(it == a.begin() ? 0 : static_cast<std::size_t>(it - a.begin()) - 1, a.size() - 2);
+      ASSERT_EQ(hinted.i, i) << x;
+    }
     ASSERT_EQ(hinted.i, searched.i) << x;
     ASSERT_EQ(hint.i, searched.i) << x;
     if (std::isnan(x)) {

@@ -161,23 +161,26 @@ inline Segment locate_scaled(std::span<const double> axis, double inv_mean_step,
 
 // --- inline lookups (the step loop's) ------------------------------------------------------
 
+namespace detail {
+// The segment of x on an axis and the fraction along it, after the extrapolation policy.
+inline Segment on_axis(const std::vector<double>& axis, double inv_mean_step, const std::vector<double>& inv_width,
+                       Extrapolation policy, double x, SegmentHint& hint) {
+  const std::size_t i = segment_index(axis, inv_mean_step, x, hint);
+  return {i, apply_policy((x - axis[i]) * inv_width[i], policy)};
+}
+}  // namespace detail
+
 // The lookups without a hint take a fresh one (segment 0 tried first, then the search).
 inline Table1D::Position Table1D::position(double x, SegmentHint& hint) const {
-  const std::size_t i = segment_index(x_, x_inv_step_, x, hint);
-  return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
+  const auto s = detail::on_axis(x_, x_inv_step_, x_inv_width_, policy_, x, hint);
+  return {s.i, s.t};
 }
-inline Table1D::Position Table1D::position(double x) const {
-  SegmentHint fresh;
-  return position(x, fresh);
-}
+inline Table1D::Position Table1D::position(double x) const { SegmentHint fresh; return position(x, fresh); }
 inline Table2D::Row Table2D::row(double x, SegmentHint& hint) const {
-  const std::size_t i = segment_index(x_, x_inv_step_, x, hint);
-  return {i, detail::apply_policy((x - x_[i]) * x_inv_width_[i], policy_)};
+  const auto s = detail::on_axis(x_, x_inv_step_, x_inv_width_, policy_, x, hint);
+  return {s.i, s.t};
 }
-inline Table2D::Row Table2D::row(double x) const {
-  SegmentHint fresh;
-  return row(x, fresh);
-}
+inline Table2D::Row Table2D::row(double x) const { SegmentHint fresh; return row(x, fresh); }
 inline double Table2D::at(Row r, double y, SegmentHint& column_hint) const {
   const std::size_t j = segment_index(y_, y_inv_step_, y, column_hint);
   const double tx = r.t;

@@ -194,10 +194,18 @@ TEST(Performance, RoadLoadCurvesAreTheBodysRoadLoad) {
   const auto r = run_traction(spec, def, conditions(spec.body.gross_vehicle_mass_kg, 0.7));
   ASSERT_EQ(r.road_load.size(), def.traction.road_grades_percent.size());
   EXPECT_DOUBLE_EQ(r.mass_kg, spec.body.gross_vehicle_mass_kg);
+  // By hand from the shipped body (vehicle.toml): GVW 2000 kg, c_r 0.0095, c_d A = 0.29 * 2.2 m2,
+  // rho 1.2 kg/m3, g 9.81 m/s2, on the steepest grade of the definition (30 %).
   const auto& steep = r.road_load.back();
-  for (const auto& [v, f] : steep.points)
-    EXPECT_DOUBLE_EQ(f, components::road_load_force_n(spec.body, v * kmh_to_m_s, steep.grade_percent / 100.0,
-                                                      spec.body.gross_vehicle_mass_kg));
+  ASSERT_DOUBLE_EQ(steep.grade_percent, 30.0);
+  ASSERT_FALSE(steep.points.empty());
+  const double slope = std::atan(0.30);
+  for (const auto& [v, f] : steep.points) {
+    const double w = v / 3.6;
+    const double by_hand = 2000.0 * 9.81 * (std::sin(slope) + (w > 0 ? 0.0095 * std::cos(slope) : 0.0)) +
+                           0.5 * 1.2 * 0.29 * 2.2 * w * w;
+    EXPECT_NEAR(f, by_hand, 1e-9 * by_hand) << v << " km/h";
+  }
   const auto j = r.to_json();
   EXPECT_TRUE(j.at("pedal_curves").at(0).at("points").at(0).contains("traction_force_n"));
 }

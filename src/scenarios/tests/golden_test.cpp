@@ -1,0 +1,67 @@
+// Golden results: the reference hybrid on four cycles at the default step, start SOC 0.6, 20 C.
+// These hold the figures while the code around the model is restructured. A restructuring must
+// leave them bit for bit (the build is ISO C++ without FP contraction, so Release and the
+// sanitizer build agree to the last digit); the tolerances admit only last-digit noise
+// (1e-10 relative on fuel, 1e-10 on SOC) and one step of a mode change. The smallest physics
+// change seen so far (one fixed-point pass less in the torque split) moved the NEDC fuel by
+// 4e-6 of it, so any change of the model fails here and must be explained where the values are
+// updated.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <ostream>
+#include <string>
+
+#include "cycle/drive_cycle.h"
+#include "io/data_paths.h"
+#include "scenarios/scenario.h"
+#include "sim/simulation.h"
+#include "vehicle/vehicle.h"
+
+namespace hevsim::scenarios {
+namespace {
+
+struct Golden {
+  const char* cycle;
+  double fuel_g, soc_end;
+  std::array<double, 5> mode_time_s;  // electric 1, electric 2, hybrid 1, hybrid 2, lock-up
+  int engine_starts;
+  double missed_s;
+};
+
+void PrintTo(const Golden& g, std::ostream* os) { *os << g.cycle; }
+
+class GoldenCycle : public ::testing::TestWithParam<Golden> {};
+
+TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
+  const Golden& g = GetParam();
+  static const auto spec = vehicle::load_vehicle(io::resolve_vehicle("reference-hev"));
+  auto car = build_hybrid(spec);
+  sim::RunOptions o;
+  o.record = false;
+  o.soc_start = 0.6;
+  o.engine_temp_c = 20.0;
+  const auto r = sim::run_cycle(*car, cycle::load_cycle(io::resolve_cycle(g.cycle)), o);
+  const auto& s = r.summary;
+  EXPECT_NEAR(s.fuel_g, g.fuel_g, 1e-10 * g.fuel_g);
+  EXPECT_NEAR(s.soc_end, g.soc_end, 1e-10);
+  for (std::size_t m = 0; m < g.mode_time_s.size(); ++m)
+    EXPECT_NEAR(s.mode_time_s[m], g.mode_time_s[m], 0.011) << "mode " << m;  // one 0.01 s step
+  EXPECT_EQ(s.engine_starts, g.engine_starts);
+  EXPECT_NEAR(s.missed_s, g.missed_s, 0.011);
+  EXPECT_LT(std::abs(s.audit.residual_relative()), 1e-6);
+}
+
+// Recorded at 812eb4b with `hevsim cycle reference-hev CYCLE --json`.
+INSTANTIATE_TEST_SUITE_P(
+    ReferenceHybrid, GoldenCycle,
+    ::testing::Values(
+        Golden{"nedc", 387.9013570619186, 0.5710268390318392, {0.00, 693.82, 0.00, 361.21, 124.97}, 5, 0.00},
+        Golden{"ftp75", 647.4777300080863, 0.5148712422467001, {32.26, 892.07, 126.50, 767.86, 55.31}, 22, 0.00},
+        Golden{"us06", 628.3343903113202, 0.6360054312527106, {2.62, 98.23, 24.89, 460.15, 14.11}, 10, 11.66},
+        Golden{"wltc3b", 914.3602181556253, 0.589629220655385, {0.00, 808.74, 22.87, 856.69, 111.70}, 18, 0.00}),
+    [](const auto& param_info) { return std::string(param_info.param.cycle); });
+
+}  // namespace
+}  // namespace hevsim::scenarios

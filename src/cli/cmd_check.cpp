@@ -1,10 +1,13 @@
-// hevsim check VEHICLE [--json]: loads a vehicle strictly and prints its key figures.
+// hevsim check VEHICLE [--json]: loads a vehicle strictly (every file a run reads), assembles it as
+// a run would (derived figures, the variogram) and prints its key figures.
 #include <fmt/format.h>
 
 #include <iostream>
 
 #include "cli/command.h"
 #include "io/data_paths.h"
+#include "sim/conventional_vehicle.h"
+#include "sim/hybrid_vehicle.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::cli {
@@ -51,6 +54,7 @@ void print_table(const nlohmann::json& k) {
   std::cout << "files\n";
   row("transmission", k["transmission_file"].get<std::string>());
   row("control", k["control_file"].get<std::string>());
+  row("driver", k["driver_file"].get<std::string>());
 }
 
 const CommandRegistration reg(10, [](CLI::App& app) {
@@ -61,6 +65,11 @@ const CommandRegistration reg(10, [](CLI::App& app) {
   cmd->add_flag("--json", *json, "Print as JSON");
   cmd->callback([vehicle, json] {
     const auto spec = vehicle::load_vehicle(io::resolve_vehicle(*vehicle));
+    // What only the assembled vehicle can check (synchronous points, the variogram, gear ratios).
+    if (spec.architecture == vehicle::Architecture::power_split)
+      sim::HybridVehicle::build(spec);
+    else
+      sim::ConventionalVehicle::build(spec);
     const auto figures = vehicle::key_figures(spec);
     if (*json)
       print_json(figures);

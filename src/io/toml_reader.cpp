@@ -95,7 +95,7 @@ TomlReader TomlReader::parse(std::string_view text, const std::filesystem::path&
 }
 
 namespace {
-thread_local const std::vector<TomlOverride>* active_overrides = nullptr;
+thread_local ScopedTomlOverrides* active_scope = nullptr;
 
 std::filesystem::path canonical_or_same(const std::filesystem::path& p) {
   std::error_code ec;
@@ -103,15 +103,22 @@ std::filesystem::path canonical_or_same(const std::filesystem::path& p) {
   return ec ? p : c;
 }
 
-// The node at a dotted path (each part a plain key), or null.
+// The node at a dotted path, or null: each part a plain key of a table, or a 0-based index
+// into an array (arrays of tables such as [[drag]]: "drag.0.constant_nm").
 toml::node* node_at(toml::table& root, const std::string& key) {
   toml::node* n = &root;
   std::size_t from = 0;
   while (true) {
-    auto* t = n->as_table();
-    if (!t) return nullptr;
     const auto dot = key.find('.', from);
-    n = t->get(key.substr(from, dot == std::string::npos ? std::string::npos : dot - from));
+    const std::string part = key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+    if (auto* t = n->as_table()) {
+      n = t->get(part);
+    } else if (auto* a = n->as_array()) {
+      const bool index = !part.empty() && part.size() < 10 && part.find_first_not_of("0123456789") == std::string::npos;
+      n = index ? a->get(std::stoul(part)) : nullptr;
+    } else {
+      return nullptr;
+    }
     if (!n || dot == std::string::npos) return n;
     from = dot + 1;
   }
@@ -134,8 +141,10 @@ void apply_override(toml::table& root, const TomlOverride& o) {
   } else {
     // An integer key given a fraction: it becomes a float, and the loader reports the type.
     const auto dot = o.key.rfind('.');
-    toml::table* parent = dot == std::string::npos ? &root : node_at(root, o.key.substr(0, dot))->as_table();
-    parent->insert_or_assign(o.key.substr(dot == std::string::npos ? 0 : dot + 1), o.value);
+    toml::node* parent = dot == std::string::npos ? &root : node_at(root, o.key.substr(0, dot));
+    const std::string last = o.key.substr(dot == std::string::npos ? 0 : dot + 1);
+    if (auto* t = parent->as_table()) t->insert_or_assign(last, o.value);
+    else if (auto* a = parent->as_array()) a->replace(a->cbegin() + static_cast<std::ptrdiff_t>(std::stoul(last)), o.value);
   }
 }
 }  // namespace
@@ -167,10 +176,18 @@ double number_at(const std::filesystem::path& file, const std::string& key) {
   return n->is_integer() ? static_cast<double>(*n->value<int64_t>()) : *n->value<double>();
 }
 
-ScopedTomlOverrides::ScopedTomlOverrides(const std::vector<TomlOverride>& overrides) : previous_(active_overrides) {
-  active_overrides = &overrides;
+ScopedTomlOverrides::ScopedTomlOverrides(const std::vector<TomlOverride>& overrides)
+    : overrides_(overrides), applied_(overrides.size(), false), previous_(active_scope) {
+  active_scope = this;
 }
-ScopedTomlOverrides::~ScopedTomlOverrides() { active_overrides = previous_; }
+ScopedTomlOverrides::~ScopedTomlOverrides() { active_scope = previous_; }
+
+void ScopedTomlOverrides::require_all_applied() const {
+  for (std::size_t i = 0; i < overrides_.size(); ++i)
+    if (!applied_[i])
+      io::fail(overrides_[i].file, 0, overrides_[i].key,
+               "override of a file that the vehicle does not read (expected one of the files it names)");
+}
 
 TomlReader TomlReader::open(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -178,10 +195,13 @@ TomlReader TomlReader::open(const std::filesystem::path& file) {
   std::ostringstream ss;
   ss << in.rdbuf();
   TomlReader r = parse(ss.str(), file);
-  if (active_overrides && !active_overrides->empty()) {
+  if (active_scope) {
     const auto me = canonical_or_same(file);
-    for (const auto& o : *active_overrides)
-      if (canonical_or_same(o.file) == me) apply_override(*r.impl_->root, o);
+    for (std::size_t i = 0; i < active_scope->overrides_.size(); ++i)
+      if (canonical_or_same(active_scope->overrides_[i].file) == me) {
+        apply_override(*r.impl_->root, active_scope->overrides_[i]);
+        active_scope->applied_[i] = true;
+      }
   }
   return r;
 }

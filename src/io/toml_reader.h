@@ -82,7 +82,8 @@ class TomlReader {
 // keys of named data files (numbers, or true/false for a boolean key). While a
 // ScopedTomlOverrides lives, TomlReader::open() on this thread applies the overrides of the
 // file it opens (thread-local, so each worker loads its own variant; the loaders stay strict:
-// their range checks see the overridden value).
+// their range checks see the overridden value). vehicle::load_vehicle() is the one user: it
+// reads every file of a vehicle inside one scope and then requires every override applied.
 struct TomlOverride {
   std::filesystem::path file;   // the data file (compared after weakly_canonical)
   std::string key;              // dotted path inside it, e.g. "electric_propulsion.soc_min"
@@ -105,8 +106,14 @@ class ScopedTomlOverrides {
   ScopedTomlOverrides(const ScopedTomlOverrides&) = delete;
   ScopedTomlOverrides& operator=(const ScopedTomlOverrides&) = delete;
 
+  // A DataError naming the first override whose file was never opened in this scope.
+  void require_all_applied() const;
+
  private:
-  const std::vector<TomlOverride>* previous_;
+  friend class TomlReader;  // open() applies the overrides and marks them applied
+  const std::vector<TomlOverride>& overrides_;
+  std::vector<bool> applied_;
+  ScopedTomlOverrides* previous_;
 };
 
 }  // namespace hevsim::io

@@ -89,8 +89,7 @@ vehicle::VehicleSpec load_lifted_vehicle(const DimensioningDefinition& d, const 
     overrides.push_back({target, key, value, o.boolean});
   }
   try {
-    const io::ScopedTomlOverrides scope(overrides);
-    return vehicle::load_vehicle(vehicle_toml);
+    return vehicle::load_vehicle(vehicle_toml, overrides);
   } catch (const io::DataError& e) {
     throw io::DataError(fmt::format("{}: the vehicle's data refuse the lifted values: {}", d.file.string(), e.what()));
   }

@@ -7,7 +7,7 @@
 // Lifting is data: the definition file's [scale] multiplies numbers of the vehicle's own files
 // by factors ("traction_motor.peak_torque_nm" = 4, "battery.max_discharge_power_kw" = 4, ...),
 // its optional [overrides] set keys to values; both go through the loaders' override layer
-// (io::ScopedTomlOverrides, as a sweep does), so the lifted vehicle is loaded, checked and
+// (vehicle::load_vehicle's overrides, as a sweep does), so the lifted vehicle is loaded, checked and
 // built like any other; nothing about the limits is written in the code. (Finite factors,
 // not the machines' limits_lifted switch: with no torque limit at all the speed control's
 // torques run away within a second and the run ends in NaN.)

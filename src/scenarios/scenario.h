@@ -14,11 +14,7 @@ namespace hevsim::scenarios {
 // that runs are independent and deterministic).
 std::unique_ptr<sim::HybridVehicle> build_hybrid(const vehicle::VehicleSpec& spec, std::optional<double> mass_kg = {});
 
-// The data file a ROLE of a data path "ROLE.KEY" names (sweep specs, dimensioning overrides):
-// "vehicle" is vehicle.toml itself, engine, generator, traction_motor, battery, transmission
-// and control the files vehicle.toml names for them. Empty when the role is unknown or the
-// vehicle has no such file.
-std::filesystem::path role_file(const std::filesystem::path& vehicle_toml, const std::string& role);
-inline constexpr const char* role_list = "vehicle, engine, generator, traction_motor, battery, transmission, control";
+using vehicle::role_file;
+using vehicle::role_list;
 
 }  // namespace hevsim::scenarios

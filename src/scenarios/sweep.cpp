@@ -101,12 +101,7 @@ SweepRow run_one(const SweepSpec& s, std::size_t variant, const cycle::DriveCycl
   row.cycle = c.name;
   row.values = s.variant_values[variant];
   try {
-    vehicle::VehicleSpec spec;
-    {
-      const io::ScopedTomlOverrides scope(s.variants[variant]);
-      spec = vehicle::load_vehicle(s.vehicle_toml);
-    }
-    auto car = build_hybrid(spec);
+    auto car = build_hybrid(vehicle::load_vehicle(s.vehicle_toml, s.variants[variant]));
     sim::RunOptions o;
     o.record = false;  // summaries only: memory does not grow with the number of runs
     o.soc_start = s.soc_start;

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "io/data_paths.h"
 #include "io/error.h"
 
 namespace hevsim::sim {
@@ -21,6 +20,10 @@ const components::MachineParams& need(const std::optional<components::MachinePar
 }
 const components::BatteryParams& need(const std::optional<components::BatteryParams>& p, const vehicle::VehicleSpec& s) {
   if (!p) throw io::DataError(s.file.string() + ": battery: a power-split hybrid needs a battery");
+  return *p;
+}
+const control::ControlCalibration& need(const std::optional<control::ControlCalibration>& p, const vehicle::VehicleSpec& s) {
+  if (!p) throw io::DataError(s.control_file.string() + ": a power-split hybrid needs its control calibration");
   return *p;
 }
 
@@ -91,10 +94,9 @@ HybridVehicle::HybridVehicle(vehicle::VehicleSpec spec, const BuildOptions& opti
       generator(need(spec.generator, spec, "generator")),
       traction_motor(need(spec.traction_motor, spec, "traction_motor")),
       battery(need(spec.battery, spec)),
-      transmission(transmission::Transmission::load(spec.transmission_file)),
-      calibration(control::load_control_calibration(spec.control_file)),
-      driver_params(driver::load_driver(options.driver_file.empty() ? io::data_dir() / "drivers" / "default.toml"
-                                                                    : options.driver_file)),
+      transmission(spec.transmission),
+      calibration(need(spec.hybrid_control, spec)),
+      driver_params(spec.driver),
       spec_(std::move(spec)) {
   using transmission::Role;
   mass_kg_ = options.mass_kg.value_or(spec_.body.test_mass_kg);

@@ -24,7 +24,6 @@ namespace hevsim::sim {
 struct BuildOptions {
   std::optional<double> mass_kg;            // overrides the vehicle's test mass
   bool lift_machine_limits = false;         // dimensioning runs: no machine torque limits
-  std::filesystem::path driver_file;        // default: data/drivers/default.toml
 };
 
 // The ECU's access to the machine maps, through the component models.

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "components/load.h"
+#include "io/data_paths.h"
+#include "io/error.h"
 #include "io/toml_reader.h"
 #include "numerics/units.h"
 
@@ -16,7 +18,13 @@ const char* to_string(Architecture a) {
   return "?";
 }
 
-VehicleSpec load_vehicle(const std::filesystem::path& vehicle_toml) {
+namespace {
+
+std::filesystem::path driver_file(io::TomlReader& t) {
+  return t.has("driver") ? t.file_path("driver") : io::data_dir() / "drivers" / "default.toml";
+}
+
+VehicleSpec read_vehicle(const std::filesystem::path& vehicle_toml) {
   auto t = io::TomlReader::open(vehicle_toml);
   VehicleSpec v;
   v.file = vehicle_toml;
@@ -39,8 +47,37 @@ VehicleSpec load_vehicle(const std::filesystem::path& vehicle_toml) {
   }
   v.transmission_file = t.file_path("transmission");
   v.control_file = t.file_path("control");
+  v.driver_file = driver_file(t);
   t.finish();
+
+  v.transmission = transmission::load_description(v.transmission_file);
+  if (v.architecture == Architecture::power_split) {
+    v.hybrid_control = control::load_control_calibration(v.control_file);
+  } else {
+    const int gears = control::gear_count(v.transmission);
+    if (gears == 0) io::fail(v.transmission_file, 0, "modes", "expected modes gear_1, gear_1_open, ... for a conventional car");
+    v.conventional_control = control::load_conventional_calibration(v.control_file, gears);
+  }
+  v.driver = driver::load_driver(v.driver_file);
   return v;
+}
+
+}  // namespace
+
+VehicleSpec load_vehicle(const std::filesystem::path& vehicle_toml, const std::vector<io::TomlOverride>& overrides) {
+  const io::ScopedTomlOverrides scope(overrides);
+  VehicleSpec v = read_vehicle(vehicle_toml);
+  scope.require_all_applied();
+  return v;
+}
+
+std::filesystem::path role_file(const std::filesystem::path& vehicle_toml, const std::string& role) {
+  if (role == "vehicle") return vehicle_toml;
+  auto t = io::TomlReader::open(vehicle_toml);
+  if (role == "driver") return driver_file(t);
+  for (const char* k : {"engine", "generator", "traction_motor", "battery", "transmission", "control"})
+    if (role == k) return t.has(k) ? vehicle_toml.parent_path() / t.string(k) : std::filesystem::path{};
+  return {};
 }
 
 namespace {
@@ -103,6 +140,7 @@ nlohmann::json key_figures(const VehicleSpec& v) {
   j["road_load_level_test_mass"] = road;
   j["transmission_file"] = v.transmission_file.string();
   j["control_file"] = v.control_file.string();
+  j["driver_file"] = v.driver_file.string();
   return j;
 }
 

@@ -1,10 +1,12 @@
 #pragma once
-// A vehicle: the parameters of its components, read from a vehicle.toml and the files it names.
+// A vehicle as data: everything its files say, read once into one plain description, from
+// which the simulated vehicle is built without touching a file.
 //
 // vehicle.toml keys: name, description, architecture ("power-split" or "conventional"), the
 // component files engine, generator, traction_motor, battery (only for power-split), transmission
-// and control (both architectures; only checked to exist here, read by their own libraries), and
-// the [body] table. File names are relative to the vehicle file's folder.
+// and control (both architectures), optionally driver (default data/drivers/default.toml), and
+// the [body] table. File names are relative to the vehicle file's folder. The control file is
+// read by the architecture's calibration loader, the SOCograms and maps it names with it.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -14,6 +16,11 @@
 #include "components/body.h"
 #include "components/engine.h"
 #include "components/machine.h"
+#include "control/calibration.h"
+#include "control/conventional_calibration.h"
+#include "driver/driver.h"
+#include "io/toml_reader.h"
+#include "transmission/description.h"
 
 namespace hevsim::vehicle {
 
@@ -30,11 +37,23 @@ struct VehicleSpec {
   std::optional<components::MachineParams> generator;       // PG
   std::optional<components::MachineParams> traction_motor;  // TM
   std::optional<components::BatteryParams> battery;
-  std::filesystem::path transmission_file;
-  std::filesystem::path control_file;
+  transmission::TransmissionDescription transmission;
+  std::optional<control::ControlCalibration> hybrid_control;             // power-split
+  std::optional<control::ConventionalCalibration> conventional_control;  // conventional
+  driver::DriverParams driver;
+  std::filesystem::path transmission_file, control_file, driver_file;
 };
 
-VehicleSpec load_vehicle(const std::filesystem::path& vehicle_toml);
+// Reads vehicle.toml and every file it names. `overrides` (sweeps, dimensioning) replace keys of
+// any of those files; each must reach a file the vehicle reads, else a DataError names it.
+VehicleSpec load_vehicle(const std::filesystem::path& vehicle_toml, const std::vector<io::TomlOverride>& overrides = {});
+
+// The data file of a ROLE of a data path "ROLE.KEY" (sweep specs, dimensioning overrides):
+// "vehicle" is vehicle.toml itself; engine, generator, traction_motor, battery, transmission,
+// control and driver the files vehicle.toml names for them. Empty when the role is unknown or
+// the vehicle has no such file.
+std::filesystem::path role_file(const std::filesystem::path& vehicle_toml, const std::string& role);
+inline constexpr const char* role_list = "vehicle, engine, generator, traction_motor, battery, transmission, control, driver";
 
 // Masses, engine, machine and battery ratings, road load at 50/90/120 km/h on level road.
 nlohmann::json key_figures(const VehicleSpec& v);

@@ -15,13 +15,6 @@ inline std::filesystem::path data_path(const std::string& relative) {
   return std::filesystem::path(HEVSIM_TEST_DATA_DIR) / relative;
 }
 
-inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The shipped component file `name` (engine.toml, ...) with its CSV paths made absolute and each
 // (from, to) replacement applied once (the test fails loudly if `from` is absent), written to the
 // test's temp folder.

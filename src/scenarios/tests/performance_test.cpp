@@ -224,7 +224,7 @@ TEST(Performance, TopSpeedIsWhereTheEnginesFullLoadPowerMeetsTheRoadLoad) {
 
   // Not from the battery; the engine at full load.
   EXPECT_LE(std::abs(r.state.battery_mean_w), definition().sustained.battery_neutral_w);
-  auto car = sim::HybridVehicle::build(spec, {c.mass_kg, false, {}});
+  auto car = sim::HybridVehicle::build(spec, {c.mass_kg, false});
   const double w_e = s.engine_speed_rpm * rpm_to_rad_s;
   const double t_full = car->engine.max_torque_nm(w_e);
   EXPECT_GT(s.engine_torque_nm, 0.98 * t_full);

@@ -210,14 +210,14 @@ upshift_margin = 1.1
 cycle = "x"
 parts = ["g.csv"]
 )");
-  const auto msg = hevsim::testing::error_of([&] { sim::load_conventional_calibration(dir / "control.toml", 5); });
+  const auto msg = hevsim::testing::error_of([&] { control::load_conventional_calibration(dir / "control.toml", 5); });
   EXPECT_NE(msg.find("g.csv:3"), std::string::npos) << msg;
   EXPECT_NE(msg.find("from_s"), std::string::npos) << msg;
   hevsim::testing::write("g.csv", "from_s,to_s,gear\n0,10,6\n");
-  const auto msg2 = hevsim::testing::error_of([&] { sim::load_conventional_calibration(dir / "control.toml", 5); });
+  const auto msg2 = hevsim::testing::error_of([&] { control::load_conventional_calibration(dir / "control.toml", 5); });
   EXPECT_NE(msg2.find("gear"), std::string::npos) << msg2;
   hevsim::testing::write("g.csv", "from_s,to_s,gear\n0,10,1\n");
-  EXPECT_EQ(hevsim::testing::error_of([&] { sim::load_conventional_calibration(dir / "control.toml", 5); }), "");
+  EXPECT_EQ(hevsim::testing::error_of([&] { control::load_conventional_calibration(dir / "control.toml", 5); }), "");
 }
 
 }  // namespace

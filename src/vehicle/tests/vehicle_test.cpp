@@ -88,7 +88,15 @@ TEST(Vehicle, ConventionalCarHasNoHybridParts) {
             file.string() + ":" + std::to_string(line_of(file, "generator =")) +
                 ": generator: expected no such component in a conventional vehicle (architecture = \"conventional\"), found one");
   for (const char* key : {"generator = ", "traction_motor = ", "battery = "}) edit(file, key, std::string("# ") + key);
+  // The hybrid's transmission is no gearbox: refused at its file, before its calibration is read.
+  EXPECT_EQ(error_of([&] { vehicle::load_vehicle(file); }),
+            file.parent_path().string() + "/pergear.toml: modes: expected modes gear_1, gear_1_open, ... for a conventional car");
+  const fs::path conventional = fs::path(HEVSIM_TEST_DATA_DIR) / "vehicles" / "conventional-120kw";
+  edit(file, "\"pergear.toml\"", "\"" + (conventional / "gearbox.toml").string() + "\"");
+  edit(file, "\"control.toml\"", "\"" + (conventional / "control.toml").string() + "\"");
   const auto v = vehicle::load_vehicle(file);
+  EXPECT_TRUE(v.conventional_control && !v.hybrid_control);
+  EXPECT_EQ(control::gear_count(v.transmission), 5);
   EXPECT_EQ(v.architecture, vehicle::Architecture::conventional);
   EXPECT_TRUE(v.engine.has_value());
   EXPECT_FALSE(v.generator || v.traction_motor || v.battery);

@@ -5,7 +5,9 @@
 // of range are errors "file:line: key: expected ..., found ..."), reads the tables it names
 // through io::read_csv / io::read_grid_csv, converts to SI and derives what the physics needs.
 // The file formats are described in data/vehicles/reference-hev/*.toml.
+#include <cstddef>
 #include <filesystem>
+#include <vector>
 
 #include "components/battery.h"
 #include "components/body.h"
@@ -17,6 +19,9 @@ namespace hevsim::components {
 
 EngineParams load_engine(const std::filesystem::path& file);
 EngineParams load_engine(io::TomlReader& toml);
+// The fuel rate at 0 N m of the least-squares line (Willans line) through the first n points of
+// one fuel-map row (torques torque_nm[0..n), fuel rates fuel_g_s[0..n)).
+double willans_line_at_zero_g_s(const std::vector<double>& torque_nm, const double* fuel_g_s, std::size_t n);
 
 MachineParams load_machine(const std::filesystem::path& file);
 MachineParams load_machine(io::TomlReader& toml);

@@ -1,14 +1,18 @@
 // Engine data: the hot fuel map and torque curves, extended to idle and maximum speed.
 //
 // Extension rules (documented in data/components/README.md, "Extensions made by hevsim"):
-//  1. Full-load torque: points below full_load_valid_from_rpm are map artefacts and dropped; the
-//     first valid segment is extended linearly down to idle. Above the last map speed the torque
-//     falls linearly to zero at max_speed_rpm (governor).
+//  1. Full-load torque: from full_load_curve (the engine's own curve, as written), or else the
+//     torque_curves column, whose points below full_load_valid_from_rpm are map artefacts and
+//     dropped and whose first valid segment is extended linearly down to idle. Above the last
+//     point the torque falls linearly to zero at max_speed_rpm (governor).
 //  2. Fuel map below its first speed: constant fuel per revolution at the same torque,
-//     m_dot(w, T) = m_dot(w_1, T) w / w_1, written as one added row at idle.
+//     m_dot(w, T) = m_dot(w_1, T) w / w_1, written as one added row at idle; above its last
+//     speed likewise, one added row at max_speed_rpm.
 //  3. Motoring torque below its first speed: proportional to speed (zero at standstill, the
 //     dominant linear term of ADVISOR's correlation); above the last speed: linear extrapolation.
-//  4. Torque below the map's first column: the fuel rate of the first column (clamp).
+//  4. Torque below the map's first column: the Willans line of each speed (least squares through
+//     the lowest fuel_map_willans_rows columns), written as one added column at 0 N m; above the
+//     last column up to the full-load peak: the line through the last two columns.
 //
 // Scaling (optional keys, ADVISOR's fc_trq_scale practice; absent = the measured engine):
 //  torque_scale = s multiplies the full-load and motoring torques and the fuel map's torque
@@ -60,6 +64,22 @@ ColdStartParams read_cold_start(io::TomlReader& c, double thermostat_c) {
 
 }  // namespace
 
+double willans_line_at_zero_g_s(const std::vector<double>& torque_nm, const double* fuel_g_s, std::size_t n) {
+  double mt = 0, mf = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    mt += torque_nm[j];
+    mf += fuel_g_s[j];
+  }
+  mt /= static_cast<double>(n);
+  mf /= static_cast<double>(n);
+  double stf = 0, stt = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    stf += (torque_nm[j] - mt) * (fuel_g_s[j] - mf);
+    stt += (torque_nm[j] - mt) * (torque_nm[j] - mt);
+  }
+  return mf - stf / stt * mt;
+}
+
 EngineParams load_engine(const std::filesystem::path& file) {
   auto toml = io::TomlReader::open(file);
   return load_engine(toml);
@@ -79,11 +99,10 @@ EngineParams load_engine(io::TomlReader& t) {
   // Torque curves.
   const auto curves_file = t.file_path("torque_curves");
   const double speed_scale = t.number_or("speed_scale", 1.0, io::positive);
-  const double valid_from_rpm = t.number("full_load_valid_from_rpm", io::non_negative) * speed_scale;
+  const double scale = t.number_or("torque_scale", 1.0, io::positive);
   const io::CsvTable curves = io::read_csv(curves_file);
   auto speed = curves.column("speed_rpm");
   for (double& w : speed) w *= speed_scale;
-  const auto full = curves.column("max_torque_Nm");
   const auto motoring = curves.column("closed_throttle_torque_Nm");
   for (std::size_t i = 1; i < speed.size(); ++i)
     if (!(speed[i] > speed[i - 1]))
@@ -91,30 +110,52 @@ EngineParams load_engine(io::TomlReader& t) {
                                                              std::to_string(speed[i]) + " after " +
                                                              std::to_string(speed[i - 1]));
   std::vector<double> fx, fy;
-  for (std::size_t i = 0; i < speed.size(); ++i) {
-    if (speed[i] < valid_from_rpm) continue;
-    if (fx.empty() && idle_rpm < speed[i]) {
-      if (i + 1 >= speed.size()) break;
-      const double slope = (full[i + 1] - full[i]) / (speed[i + 1] - speed[i]);
-      const double at_idle = full[i] + slope * (idle_rpm - speed[i]);
-      if (!(at_idle > 0))
-        t.fail("full_load_valid_from_rpm", "expected a full-load curve that extends to a positive torque at idle, found " +
-                                               std::to_string(at_idle) + " N m");
-      fx.push_back(idle_rpm);
-      fy.push_back(at_idle);
+  if (t.has("full_load_curve")) {
+    // The engine's own full-load curve, taken as written (no scaling, no extension to idle).
+    const auto file = t.file_path("full_load_curve");
+    const io::CsvTable c = io::read_csv(file);
+    const auto cs = c.column("speed_rpm"), ct = c.column("max_torque_Nm");
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      if (i > 0 && !(cs[i] > cs[i - 1]))
+        io::fail(file, c.lines[i], "speed_rpm", "expected strictly increasing values, found " + std::to_string(cs[i]) +
+                                                    " after " + std::to_string(cs[i - 1]));
+      if (!(ct[i] >= 0.0))
+        io::fail(file, c.lines[i], "max_torque_Nm", "expected a torque >= 0, found " + std::to_string(ct[i]));
+      if (cs[i] > max_rpm) break;
+      fx.push_back(cs[i]);
+      fy.push_back(ct[i]);
     }
-    if (speed[i] > max_rpm) break;
-    fx.push_back(speed[i]);
-    fy.push_back(full[i]);
+    if (cs.empty() || cs.front() > idle_rpm)
+      io::fail(file, c.lines.empty() ? 0 : c.lines.front(), "speed_rpm",
+               "expected the curve to start at or below idle_speed_rpm (" + std::to_string(idle_rpm) + ")");
+    if (fx.size() < 2) t.fail("full_load_curve", "expected at least 2 points up to max_speed_rpm in " + file.string());
+  } else {
+    const double valid_from_rpm = t.number("full_load_valid_from_rpm", io::non_negative) * speed_scale;
+    const auto full = curves.column("max_torque_Nm");
+    for (std::size_t i = 0; i < speed.size(); ++i) {
+      if (speed[i] < valid_from_rpm) continue;
+      if (fx.empty() && idle_rpm < speed[i]) {
+        if (i + 1 >= speed.size()) break;
+        const double slope = (full[i + 1] - full[i]) / (speed[i + 1] - speed[i]);
+        const double at_idle = full[i] + slope * (idle_rpm - speed[i]);
+        if (!(at_idle > 0))
+          t.fail("full_load_valid_from_rpm", "expected a full-load curve that extends to a positive torque at idle, found " +
+                                                 std::to_string(at_idle) + " N m");
+        fx.push_back(idle_rpm);
+        fy.push_back(at_idle);
+      }
+      if (speed[i] > max_rpm) break;
+      fx.push_back(speed[i]);
+      fy.push_back(full[i]);
+    }
+    if (fx.size() < 2)
+      t.fail("full_load_valid_from_rpm", "expected at least 2 full-load points at or above it in " + curves_file.string());
+    for (double& y : fy) y *= scale;
   }
-  if (fx.size() < 2)
-    t.fail("full_load_valid_from_rpm", "expected at least 2 full-load points at or above it in " + curves_file.string());
   if (max_rpm > fx.back()) {
     fx.push_back(max_rpm);
     fy.push_back(0.0);
   }
-  const double scale = t.number_or("torque_scale", 1.0, io::positive);
-  for (double& y : fy) y *= scale;
   if (t.has("max_power_kw")) {
     const double cap_w = t.number("max_power_kw", io::positive) * 1e3;
     std::vector<double> cx, cy;
@@ -129,6 +170,7 @@ EngineParams load_engine(io::TomlReader& t) {
     fx = std::move(cx);
     fy = std::move(cy);
   }
+  const double peak_full_load_nm = *std::max_element(fy.begin(), fy.end());
   p.max_torque_nm = numerics::Table1D(to_rad_s(fx), fy, numerics::Extrapolation::clamp, "full-load torque");
   std::vector<double> mx = speed, my = motoring;
   for (double& y : my) y *= scale;
@@ -150,15 +192,58 @@ EngineParams load_engine(io::TomlReader& t) {
       io::fail(fuel_file, 0, "", "expected fuel rates >= 0 g/s, found " + std::to_string(g.values[k]));
   for (double& w : g.row_axis) w *= speed_scale;
   for (double& v : g.values) v *= speed_scale;
-  if (idle_rpm < g.row_axis.front()) {
-    const double ratio = idle_rpm / g.row_axis.front();
-    std::vector<double> row(g.values.begin(), g.values.begin() + static_cast<std::ptrdiff_t>(g.column_axis.size()));
-    for (double& v : row) v *= ratio;
-    g.values.insert(g.values.begin(), row.begin(), row.end());
-    g.row_axis.insert(g.row_axis.begin(), idle_rpm);
-  }
   for (double& c : g.column_axis) c *= scale;
   for (double& v : g.values) v *= scale;
+  const std::size_t nc = g.column_axis.size();
+  // A row added at `at` (0 or the end) at speed rpm: the row `from` at constant fuel per revolution.
+  auto add_row = [&g, nc](std::size_t at, double rpm, std::size_t from) {
+    const std::size_t nr = g.row_axis.size();
+    std::vector<double> axis(nr + 1), values((nr + 1) * nc);
+    for (std::size_t i = 0, k = 0; i <= nr; ++i) {
+      const bool added = i == at;
+      const std::size_t src = added ? from : k++;
+      axis[i] = added ? rpm : g.row_axis[src];
+      const double ratio = added ? rpm / g.row_axis[from] : 1.0;
+      for (std::size_t j = 0; j < nc; ++j) values[i * nc + j] = g.values[src * nc + j] * ratio;
+    }
+    g.row_axis = std::move(axis);
+    g.values = std::move(values);
+  };
+  if (idle_rpm < g.row_axis.front()) add_row(0, idle_rpm, 0);
+  // Above the last map speed up to max speed: constant fuel per revolution at the same torque.
+  if (max_rpm > g.row_axis.back()) add_row(g.row_axis.size(), max_rpm, g.row_axis.size() - 1);
+  // Above the last torque row up to the full-load peak, and below the first down to 0 N m:
+  // fuel rate linear in torque at each speed (Willans line), added as a column at each end.
+  const long long willans_n = t.integer("fuel_map_willans_rows", 2, static_cast<long long>(nc));
+  auto add_column = [&g](std::size_t at, double torque, auto&& value_of_row) {
+    const std::size_t n = g.column_axis.size(), nr = g.row_axis.size();
+    std::vector<double> axis(n + 1), values(nr * (n + 1));
+    for (std::size_t j = 0; j <= n; ++j) axis[j] = j < at ? g.column_axis[j] : j == at ? torque : g.column_axis[j - 1];
+    for (std::size_t i = 0; i < nr; ++i) {
+      const double* row = g.values.data() + i * n;
+      for (std::size_t j = 0; j <= n; ++j)
+        values[i * (n + 1) + j] = j < at ? row[j] : j == at ? value_of_row(i, row) : row[j - 1];
+    }
+    g.column_axis = std::move(axis);
+    g.values = std::move(values);
+  };
+  if (peak_full_load_nm > g.column_axis.back()) {
+    const double t1 = g.column_axis[nc - 2], t2 = g.column_axis[nc - 1];
+    add_column(nc, peak_full_load_nm, [&](std::size_t, const double* row) {
+      return row[nc - 1] + (row[nc - 1] - row[nc - 2]) * (peak_full_load_nm - t2) / (t2 - t1);
+    });
+  }
+  if (g.column_axis.front() > 0.0) {
+    const auto n = static_cast<std::size_t>(willans_n);
+    add_column(0, 0.0, [&](std::size_t i, const double* row) {
+      const double a = willans_line_at_zero_g_s(g.column_axis, row, n);
+      if (!(a > 0.0))
+        t.fail("fuel_map_willans_rows", "expected a Willans line with a positive fuel rate at 0 N m; the line through "
+                                        "the lowest " + std::to_string(n) + " torque rows at " +
+                                            std::to_string(g.row_axis[i]) + " rpm gives " + std::to_string(a) + " g/s");
+      return a;
+    });
+  }
   p.fuel_rate_hot_g_s = numerics::Table2D(to_rad_s(g.row_axis), g.column_axis, g.values,
                                           numerics::Extrapolation::clamp, fuel_file.filename().string());
 

@@ -8,8 +8,9 @@
 // the battery-corrected value from the regression to delta SOC = 0 (scenarios/fuel.h).
 //
 // Performance, at the vehicle's test mass:
-//  - conventional car (here): 0-100 km/h with full pedal from rest (slipping-clutch launch,
-//    upshifts at the power peak), 80-120 km/h after levelling at 80 km/h in the schedule's
+//  - conventional car (here): 0-100 km/h with full pedal from rest (a driver's launch: the
+//    engine held at the launch speed while the clutch slips with the engine's full-load torque
+//    there, sim/conventional_control.h; upshifts at the power peak), 80-120 km/h after levelling at 80 km/h in the schedule's
 //    gear (kickdown to the most powerful gear), both simulated; top speed and the gradient
 //    held at 90 km/h as the highest speed / grade at which the full-load wheel force, through
 //    the gearbox solver with its drag, still does not decelerate the car in the best gear

@@ -130,15 +130,27 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
       break;
     case ClutchPhase::engaging: {
       const bool light = in.pedal <= c_.engage_pedal;
-      const double w_launch = c_.launch_speed_rad_s + in.pedal * (c_.launch_full_pedal_speed_rad_s - c_.launch_speed_rad_s);
-      // A launch (engaging begun below idle) holds the engine up until the clutch locks; a
-      // re-engagement while rolling matches the engine to the input shaft so it closes at once.
-      o.engine_target_rad_s = light || !launch_ ? w_in : std::max(w_in, w_launch);
+      const double j_engine = v_.transmission.inertia_kgm2()(static_cast<Eigen::Index>(v_.m_engine));
+      if (launch_ && !light) {
+        // A start from rest: the throttle as locked (but never less than what brings the
+        // engine to its launch speed); the clutch passes what the engine gives beyond the
+        // alternator and the torque that brings and holds it at that speed.
+        const double w_launch =
+            c_.launch_speed_rad_s + in.pedal * (c_.launch_full_pedal_speed_rad_s - c_.launch_speed_rad_s);
+        o.engine_target_rad_s = std::max(w_in, w_launch);
+        const double hold = in.alternator_torque_nm + j_engine * c_.speed_gain_per_s * (o.engine_target_rad_s - w_e);
+        const double t_max = e_.max_torque_nm(w_e), t_mot = e_.motoring_torque_nm(w_e);
+        o.engine_torque_nm = std::max(t_mot + in.pedal * (t_max - t_mot), hold);
+        o.clutch_torque_nm = std::clamp(std::min(o.engine_torque_nm, t_max) - hold, 0.0, c_.clutch_capacity_nm);
+        break;
+      }
+      // A re-engagement while rolling (after a shift, or at light pedal): the engine follows
+      // the input shaft so that the clutch closes at once.
+      o.engine_target_rad_s = w_in;
       o.clutch_torque_nm =
-          light ? 0.0 : std::min(c_.clutch_capacity_nm, c_.launch_torque_fraction * in.pedal * e_.max_torque_nm(w_e));
+          light ? 0.0 : std::min(c_.clutch_capacity_nm, c_.reengage_torque_fraction * in.pedal * e_.max_torque_nm(w_e));
       const double slip = w_e - w_in;
       const double signed_clutch = slip > 0 ? o.clutch_torque_nm : slip < 0 ? -o.clutch_torque_nm : 0.0;
-      const double j_engine = v_.transmission.inertia_kgm2()(static_cast<Eigen::Index>(v_.m_engine));
       o.engine_torque_nm = signed_clutch + in.alternator_torque_nm +
                            j_engine * c_.speed_gain_per_s * (o.engine_target_rad_s - w_e);
       break;

@@ -15,11 +15,17 @@
 //   shifting  a gear change while moving: clutch open and throttle closed for
 //             shift_open_time_s (the lever moves and the synchroniser matches the input shaft
 //             at its start), then engaging;
-//   engaging  the clutch slips with T_c = min(capacity, torque_fraction x pedal x T_max(w_e))
-//             and the engine follows w_target = max(w_input, w_launch(pedal)) in a launch
-//             (engaging begun with the input shaft below idle), else (and at light pedal)
-//             w_target = w_input with T_e = +-T_c + T_alt + J_e k (w_target - w_e): a launch, or the
-//             re-engagement after a shift; the simulation locks it when the slip crosses zero;
+//   engaging  the clutch slips; the simulation locks it when the slip crosses zero.
+//             A launch (engaging begun with the input shaft below idle, pedal above engage_pedal),
+//             as a driver starts: the engine is held near w_target = max(w_input, w_launch(pedal))
+//             and the clutch passes what the engine gives there beyond holding that speed:
+//               T_hold = T_alt + J_e k (w_target - w_e),
+//               T_e = max(T_mot + pedal (T_max - T_mot), T_hold)   (the throttle, at least T_hold),
+//               T_c = clip(min(T_e, T_max(w_e)) - T_hold, 0, capacity);
+//             at full pedal the clutch takes the full-load torque at the launch speed, less the
+//             alternator. Otherwise (a re-engagement after a shift, or at light pedal) the engine
+//             follows w_target = w_input: T_c = min(capacity, reengage_torque_fraction x pedal x
+//             T_max(w_e)) (0 at light pedal), T_e = +-T_c + T_alt + J_e k (w_target - w_e);
 //   locked    throttle T_e = T_mot(w) + pedal (T_max(w) - T_mot(w)) (pedal 0: fuel cut-off
 //             on overrun), the idle governor below idle unless braking.
 // Gear choice: a regulated gear table by time when the cycle has one (R83 Annex 4a: gear 0

@@ -41,13 +41,13 @@ ConventionalCalibration load_conventional_calibration(const std::filesystem::pat
   c.clutch_capacity_nm = cl.number("capacity_nm", io::positive);
   c.shift_open_time_s = cl.number("shift_open_time_s", io::between(0.0, 5.0));
   c.declutch_below_rad_s = units::rpm(cl.number("declutch_below_rpm", io::positive));
+  c.reengage_torque_fraction = cl.number("reengage_torque_fraction", io::Range{0.0, 1.0, true, false});
   cl.finish();
 
   auto la = t.table("launch");
   c.launch_speed_rad_s = units::rpm(la.number("engine_speed_rpm", io::positive));
   c.launch_full_pedal_speed_rad_s =
       units::rpm(la.number("full_pedal_engine_speed_rpm", io::Range{c.launch_speed_rad_s * units::rad_s_to_rpm, 1e5}));
-  c.launch_torque_fraction = la.number("torque_fraction", io::Range{0.0, 1.0, true, false});
   c.speed_gain_per_s = la.number("speed_gain_per_s", io::positive);
   c.engage_pedal = la.number("engage_pedal", io::Range{0.0, 1.0, false, true});
   la.finish();

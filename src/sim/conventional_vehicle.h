@@ -40,9 +40,9 @@ struct ConventionalCalibration {
   double clutch_capacity_nm = 0;
   double shift_open_time_s = 0;
   double declutch_below_rad_s = 0;
+  double reengage_torque_fraction = 0;
   // [launch]
   double launch_speed_rad_s = 0, launch_full_pedal_speed_rad_s = 0;
-  double launch_torque_fraction = 0;
   double speed_gain_per_s = 0;
   double engage_pedal = 0;
   // [idle]

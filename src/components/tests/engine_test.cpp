@@ -4,6 +4,7 @@
 
 #include "components/engine.h"
 #include "components/load.h"
+#include "io/csv.h"
 #include "numerics/units.h"
 #include "shipped.h"
 
@@ -60,9 +61,10 @@ TEST(Engine, TorqueIsClippedToTheFullLoadCurve) {
   const auto out = e.evaluate(1999.62 * rpm, 400.0, true);
   EXPECT_NEAR(out.torque_nm, 307.875, 1e-9);
   EXPECT_TRUE(out.torque_limited);
-  // The fuel map beyond its last column (300 Nm) holds the edge value.
+  // Between the map's last column (300 Nm) and the full-load peak (307.875 Nm): the line
+  // through the last two columns (3.623 g/s at 290 Nm, 3.765 g/s at 300 Nm), not the edge value.
   e.set_coolant_temp_c(95.0);
-  EXPECT_NEAR(e.evaluate(1999.62 * rpm, 400.0, true).fuel_rate_g_s, 3.765, 1e-12);
+  EXPECT_NEAR(e.evaluate(1999.62 * rpm, 400.0, true).fuel_rate_g_s, 3.765 + (3.765 - 3.623) * 7.875 / 10.0, 1e-12);
   // A torque above full load is clipped before the map is read.
   EXPECT_NEAR(e.fuel_rate_hot_g_s(1250 * rpm, 300.0), e.fuel_rate_hot_g_s(1250 * rpm, e.max_torque_nm(1250 * rpm)), 1e-12);
 }
@@ -91,12 +93,57 @@ TEST(Engine, MapsAreExtendedToIdleAndMaxSpeedByTheDocumentedRules) {
   // Fuel below 1250 rpm: constant fuel per revolution at the same torque.
   EXPECT_NEAR(e.fuel_rate_hot_g_s(800 * rpm, 50.0), 0.5468 * 800 / 1250, 1e-12);
   EXPECT_NEAR(e.fuel_rate_hot_g_s(1025 * rpm, 50.0), 0.5468 * 1025 / 1250, 1e-12);
-  // Torque below the first column: the 10 Nm value.
-  EXPECT_NEAR(e.fuel_rate_hot_g_s(1250 * rpm, 0.0), 0.2782, 1e-12);
+  // Above 4250.39 rpm: constant fuel per revolution, one row at max speed (4500 rpm); read
+  // midway, where the governor still allows 107.75 Nm.
+  EXPECT_NEAR(e.fuel_rate_hot_g_s(4375.195 * rpm, 100.0), 0.5 * (3.74 + 3.74 * 4500 / 4250.39), 1e-12);
   // Motoring: from the table, proportional to speed below 1250 rpm.
   EXPECT_NEAR(e.motoring_torque_nm(1250 * rpm), -37.1241, 1e-9);
   EXPECT_NEAR(e.motoring_torque_nm(625 * rpm), -37.1241 / 2, 1e-9);
   EXPECT_EQ(e.motoring_torque_nm(0.0), 0.0);
+}
+
+// Below the map's first column (10 Nm) the fuel rate follows the Willans line of each speed:
+// the least-squares line through the lowest fuel_map_willans_rows (6) columns, computed here
+// from the CSV. Its value at 0 N m is what the engine burns with no brake torque.
+TEST(Engine, FuelBelowTheFirstTorqueRowFollowsTheWillansLine) {
+  Engine e = reference_engine();
+  const auto grid = hevsim::io::read_grid_csv(hevsim::testing::data_path("components/FC_CI92_emis_fuel_gps.csv"));
+  const std::size_t nc = grid.column_axis.size();
+  auto line = [&](std::size_t row) {  // intercept and slope, least squares over the first 6 columns
+    double st = 0, sf = 0, stt = 0, stf = 0;
+    for (std::size_t j = 0; j < 6; ++j) {
+      const double t = grid.column_axis[j], f = grid.values[row * nc + j];
+      st += t, sf += f, stt += t * t, stf += t * f;
+    }
+    const double slope = (6 * stf - st * sf) / (6 * stt - st * st);
+    return std::pair{(sf - slope * st) / 6, slope};
+  };
+  for (std::size_t row : {0u, 3u, 7u, 12u}) {
+    const double w = grid.row_axis[row] * rpm;
+    const auto [at_zero, slope] = line(row);
+    SCOPED_TRACE(grid.row_axis[row]);
+    EXPECT_GT(slope, 0.0);
+    EXPECT_NEAR(e.fuel_rate_hot_g_s(w, 0.0), at_zero, 1e-12);
+    // Not a clamp: below the first column the rate runs to the line's value at 0 N m.
+    EXPECT_GT(std::abs(e.fuel_rate_hot_g_s(w, 0.0) - grid.values[row * nc]), 0.005);
+    EXPECT_NEAR(e.fuel_rate_hot_g_s(w, 5.0), 0.5 * (at_zero + grid.values[row * nc]), 1e-12);
+  }
+  // At idle (800 rpm): the 1250 rpm line at constant fuel per revolution.
+  EXPECT_NEAR(e.fuel_rate_hot_g_s(800 * rpm, 0.0), line(0).first * 800 / 1250, 1e-12);
+  EXPECT_NEAR(e.evaluate(800 * rpm, 0.001, true).fuel_rate_g_s,
+              e.cold_factor(800 * rpm, 0.001) * e.fuel_rate_hot_g_s(800 * rpm, 0.001), 1e-15);
+}
+
+TEST(Engine, AWillansLineBelowZeroFuelIsRefused) {
+  // Through the 10 and 20 Nm columns alone the 1750.39 rpm line reaches 0 g/s above 0 N m.
+  const auto f = edited_component("engine.toml", {{"fuel_map_willans_rows = 6", "fuel_map_willans_rows = 2"}});
+  const auto msg = hevsim::testing::error_of([&] { hevsim::components::load_engine(f); });
+  EXPECT_NE(msg.find("fuel_map_willans_rows"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("1750.39"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(":" + std::to_string(hevsim::testing::line_of(f, "fuel_map_willans_rows"))), std::string::npos) << msg;
+  const auto f1 = edited_component("engine.toml", {{"fuel_map_willans_rows = 6", "fuel_map_willans_rows = 1"}});
+  EXPECT_NE(hevsim::testing::error_of([&] { hevsim::components::load_engine(f1); }).find("fuel_map_willans_rows"),
+            std::string::npos);
 }
 
 TEST(Engine, DerivedFiguresComeFromTheFullLoadCurve) {

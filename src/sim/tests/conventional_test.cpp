@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "components/body.h"
 #include "cycle/drive_cycle.h"
 #include "io/data_paths.h"
 #include "numerics/units.h"
@@ -52,15 +53,126 @@ TEST(ConventionalCar, GearboxRatiosAndTopGearSpeedPer1000Rpm) {
   EXPECT_NEAR(v->kmh_per_1000_rpm(5), 47.1, 0.1);  // reference-vehicle.md: about 47 km/h
 }
 
-TEST(ConventionalCar, ScaledEngineHas340NmAndTheHybridEngine308Nm) {
+// The 120 kW car's engine through its loader: the published ratings of the 2.4 L five-cylinder
+// (120 kW at 4000 rpm, 340 Nm from 1750 to 3000 rpm, redline about 5000 rpm), and the hybrid's
+// own engine unchanged.
+TEST(ConventionalCar, EngineHasThePublishedFullLoadPoints) {
   auto big = sim::ConventionalVehicle::build(spec_of("conventional-120kw"));
   auto small = sim::ConventionalVehicle::build(spec_of("conventional-96kw"));
-  EXPECT_NEAR(big->engine.params().peak_torque_nm, 340.0, 0.5);
+  const auto& e = big->engine;
+  for (double rpm : {1750.0, 2000.0, 2500.0, 3000.0}) EXPECT_NEAR(e.max_torque_nm(units::rpm(rpm)), 340.0, 1e-9) << rpm;
+  EXPECT_LT(e.max_torque_nm(units::rpm(1700.0)), 340.0);
+  EXPECT_LT(e.max_torque_nm(units::rpm(3050.0)), 340.0);
+  EXPECT_NEAR(e.max_torque_nm(units::rpm(4000.0)) * units::rpm(4000.0), 120e3, 0.001 * 120e3);
+  EXPECT_NEAR(e.params().max_power_w, 120e3, 0.001 * 120e3);
+  EXPECT_NEAR(e.params().max_power_speed_rad_s, units::rpm(4000.0), units::rpm(1.0));
+  EXPECT_NEAR(e.params().peak_torque_nm, 340.0, 1e-9);
+  EXPECT_NEAR(e.params().max_speed_rad_s, units::rpm(5000.0), 1e-9);
+  EXPECT_EQ(e.max_torque_nm(units::rpm(5000.0)), 0.0);
   EXPECT_NEAR(small->engine.params().peak_torque_nm, 307.9, 0.1);
-  // Scaled in torque (340/308) and speed (1.13) and capped: the rated 120 kW, at the
-  // OM611's peak-power speed times the speed scale.
-  EXPECT_NEAR(big->engine.params().max_power_w, 120e3, 0.005 * 120e3);
-  EXPECT_NEAR(big->engine.params().max_power_speed_rad_s / small->engine.params().max_power_speed_rad_s, 1.13, 0.01);
+  EXPECT_NEAR(small->engine.params().max_power_speed_rad_s, units::rpm(4250.39), units::rpm(1.0));
+}
+
+// The fuel map is the OM611's scaled in torque by 2401/2151 cm3 and in speed by the ratio of
+// the rated speeds: the best-BSFC point moves by those factors and keeps its BSFC.
+TEST(ConventionalCar, FuelMapIsTheOm611ScaledToDisplacementAndRatedSpeed) {
+  auto big = sim::ConventionalVehicle::build(spec_of("conventional-120kw"));
+  auto small = sim::ConventionalVehicle::build(spec_of("conventional-96kw"));
+  struct Best {
+    double bsfc_g_per_kwh = 1e9, rpm = 0, nm = 0;
+  };
+  auto best = [](const components::Engine& e, double speed_scale, double torque_scale) {
+    Best b;  // over the OM611 map's nodes, mapped to this engine
+    for (double rpm = 1250.0; rpm <= 4250.0; rpm += 250.0)
+      for (double nm = 50.0; nm <= 300.0; nm += 10.0) {
+        const double w = units::rpm(rpm * speed_scale), t = nm * torque_scale;
+        if (t > e.max_torque_nm(w)) continue;
+        const double bsfc = e.fuel_rate_hot_g_s(w, t) * 3.6e6 / (t * w);
+        if (bsfc < b.bsfc_g_per_kwh) b = {bsfc, rpm * speed_scale, t};
+      }
+    return b;
+  };
+  const double k = 4000.0 / 4250.39, s = 2401.0 / 2151.0;
+  const Best a = best(small->engine, 1.0, 1.0), b = best(big->engine, k, s);
+  EXPECT_NEAR(a.rpm, 2000.0, 1.0);  // the OM611's island: 211 g/kWh at 2000 rpm, 250 Nm
+  EXPECT_NEAR(a.bsfc_g_per_kwh, 211.0, 0.5);
+  EXPECT_NEAR(b.rpm / a.rpm, k, 1e-4);  // the file's scales are these ratios to 5 digits
+  EXPECT_NEAR(b.nm / a.nm, s, 1e-4);
+  EXPECT_NEAR(b.bsfc_g_per_kwh, a.bsfc_g_per_kwh, 1e-3 * a.bsfc_g_per_kwh);
+  // The motoring torque scales with the displacement (ADVISOR's correlation).
+  EXPECT_NEAR(big->engine.motoring_torque_nm(units::rpm(2000.0 * k)) / small->engine.motoring_torque_nm(units::rpm(2000.0)),
+              s, 1e-4);
+}
+
+// A full-pedal start from rest in first gear against a hand estimate from the full-load curve,
+// the gear ratio and the inertias. The estimate's assumptions:
+//  - the engine is held at the launch speed w_L while the clutch slips, so the clutch passes
+//    T_c = T_max(w_L) - T_alt(w_L); reaching w_L from idle costs the car the angular momentum
+//    J_e (w_L - w_idle) that the engine takes instead, a delay of J_e (w_L - w_idle) / T_c;
+//  - slipping, the car and the driveline behind the clutch (their inertia at the wheels
+//    J_1 - J_e i_1^2, J_1 that of the whole car in gear 1) accelerate under T_c i_1 against
+//    the road load; locked (above w_L / i_1), the whole car under (T_max(w) - T_alt(w)) i_1;
+//  - gearbox drag is left out: 1 N m (+ 0.002 N m s/rad) at the input and 1.5 N m at the output
+//    (gearbox.toml), 17 N m at the wheels against 3 700-3 900 N m, 0.5 %.
+// Both make the simulation slower than the estimate, never quicker: the drag by 0.5 %, and the
+// rev-up from idle to 1750 rpm (about 0.09 s), in which the engine gives 156-340 N m, some
+// 250 N m on average, instead of T_max(w_L) = 340 N m: about 8 N m s less clutch impulse, 0.025 s
+// of the 1.6 s. Tolerance: the estimate up to 3 % above it.
+TEST(ConventionalCar, FullPedalLaunchMatchesTheHandEstimate) {
+  auto v = sim::ConventionalVehicle::build(spec_of("conventional-120kw"));
+  const auto& e = v->engine;
+  const auto& body = v->body();
+  const auto& tx = v->transmission;
+  const double r = body.wheel_radius_m, m = v->mass_kg(), i1 = v->overall_ratio[1];
+  const double w_idle = e.params().idle_speed_rad_s, w_l = v->calibration.launch_full_pedal_speed_rad_s;
+  const double j_e = tx.inertia_kgm2()(static_cast<Eigen::Index>(v->m_engine));
+  const auto& T = tx.kinematic_map(v->closed_mode[1]);
+  const double t_w = T(static_cast<Eigen::Index>(v->m_wheels), 0);
+  double j1 = 0;  // the whole car in gear 1, at the wheels
+  for (Eigen::Index i = 0; i < T.rows(); ++i) j1 += tx.inertia_kgm2()(i) * (T(i, 0) / t_w) * (T(i, 0) / t_w);
+  const double j_driven = j1 - j_e * i1 * i1;
+  auto t_alt = [&](double w) { return body.auxiliary_load_w / (v->calibration.alternator_efficiency * w); };
+  const double t_c = e.max_torque_nm(w_l) - t_alt(w_l);
+  const double v_lock = w_l / i1 * r;
+  const double v_end = 0.9 * e.params().max_power_speed_rad_s / i1 * r;  // short of the upshift
+  ASSERT_GT(v_end, 1.5 * v_lock);
+  // Integrate dt = dv / a by the midpoint rule in speed.
+  auto time_to = [&](double v0, double v1, auto&& accel) {
+    const int n = 2000;
+    double t = 0;
+    for (int k = 0; k < n; ++k) {
+      const double vm = v0 + (k + 0.5) * (v1 - v0) / n;
+      t += (v1 - v0) / n / accel(vm);
+    }
+    return t;
+  };
+  const double t_slip = time_to(0.0, v_lock, [&](double u) {
+    return (t_c * i1 / r - components::road_load_force_n(body, u, 0.0, m)) / (j_driven / (r * r));
+  });
+  const double t_locked = time_to(v_lock, v_end, [&](double u) {
+    const double w = u / r * i1;
+    return ((e.max_torque_nm(w) - t_alt(w)) * i1 / r - components::road_load_force_n(body, u, 0.0, m)) / (j1 / (r * r));
+  });
+  const double estimate_s = j_e * (w_l - w_idle) / t_c + t_slip + t_locked;
+
+  sim::ConventionalSimulation sim(*v, {0.6, 90.0, 0.0});
+  driver::DriverCommand full;
+  full.pedal = 1.0;
+  const double dt = 0.01;
+  double t = 0, u0 = 0, simulated_s = -1, max_slip_rpm_error = 0;
+  while (t < 10.0 && simulated_s < 0) {
+    sim.step(full, 0.0, dt);
+    t += dt;
+    const double u1 = sim.speed_m_s();
+    if (!sim.clutch_engaged() && t > 0.3)  // slipping, after the rev-up: held at w_L
+      max_slip_rpm_error = std::max(max_slip_rpm_error, std::abs(sim.engine_speed_rad_s() - w_l) * units::rad_s_to_rpm);
+    if (u1 >= v_end) simulated_s = t - dt * (u1 - v_end) / (u1 - u0);
+    u0 = u1;
+  }
+  EXPECT_EQ(sim.gear(), 1);
+  EXPECT_LT(max_slip_rpm_error, 50.0);
+  EXPECT_GE(simulated_s, estimate_s);
+  EXPECT_LE(simulated_s, 1.03 * estimate_s) << "estimate " << estimate_s << " s";
 }
 
 TEST(ConventionalCar, CyclesCloseTheEnergyAuditAndFollowTheTrace) {
@@ -189,10 +301,10 @@ TEST(ConventionalCar, GearTableErrorsNameFileLineAndKey) {
 capacity_nm = 500.0
 shift_open_time_s = 0.4
 declutch_below_rpm = 550.0
+reengage_torque_fraction = 0.9
 [launch]
 engine_speed_rpm = 1100.0
 full_pedal_engine_speed_rpm = 2200.0
-torque_fraction = 0.9
 speed_gain_per_s = 20.0
 engage_pedal = 0.02
 [idle]

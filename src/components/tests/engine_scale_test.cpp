@@ -62,4 +62,33 @@ TEST(EngineScale, MaxPowerCapsTheFullLoadCurve) {
   EXPECT_NE(hevsim::testing::error_of([] { scaled("torque_scale = 0.0"); }).find("torque_scale"), std::string::npos);
 }
 
+// full_load_curve: the engine's own curve, taken as written (no torque_scale, no extension).
+TEST(EngineScale, FullLoadCurveIsTakenAsWrittenAndChecked) {
+  using hevsim::testing::error_of;
+  using hevsim::testing::write;
+  const auto curve = write("full_load.csv", "speed_rpm,max_torque_Nm\n800,150\n2000,320\n4000,250\n");
+  auto with = [&](const std::string& file) {
+    return components::load_engine(edited_component(
+        "engine.toml", {{"full_load_valid_from_rpm = 1500.0", "full_load_curve = \"" + file + "\"\ntorque_scale = 1.125"}}));
+  };
+  const auto e = with(curve.string());
+  EXPECT_NEAR(e.max_torque_nm(units::rpm(2000.0)), 320.0, 1e-12);  // not scaled
+  EXPECT_NEAR(e.max_torque_nm(units::rpm(1400.0)), 235.0, 1e-12);  // linear between the points
+  EXPECT_NEAR(e.max_torque_nm(units::rpm(4250.0)), 125.0, 1e-12);  // governor: to 0 at 4500 rpm
+  EXPECT_NEAR(e.peak_torque_nm, 320.0, 1e-12);
+  const auto late = write("late.csv", "speed_rpm,max_torque_Nm\n1000,150\n2000,320\n");
+  const auto msg = error_of([&] { with(late.string()); });
+  EXPECT_NE(msg.find("late.csv:2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("idle_speed_rpm"), std::string::npos) << msg;
+  const auto falling = write("falling.csv", "speed_rpm,max_torque_Nm\n800,150\n700,320\n");
+  EXPECT_NE(error_of([&] { with(falling.string()); }).find("falling.csv:3"), std::string::npos);
+  // The torque_curves' validity key belongs to that curve: beside full_load_curve it is an error.
+  const auto both = error_of([&] {
+    components::load_engine(edited_component(
+        "engine.toml", {{"full_load_valid_from_rpm = 1500.0",
+                         "full_load_valid_from_rpm = 1500.0\nfull_load_curve = \"" + curve.string() + "\""}}));
+  });
+  EXPECT_NE(both.find("full_load_valid_from_rpm"), std::string::npos) << both;
+}
+
 }  // namespace

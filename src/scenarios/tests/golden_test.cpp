@@ -53,14 +53,19 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
   EXPECT_LT(std::abs(s.audit.residual_relative()), 1e-6);
 }
 
-// Recorded at 812eb4b with `hevsim cycle reference-hev CYCLE --json`.
+// Recorded with `hevsim cycle reference-hev CYCLE --json`. History of the values:
+// - 812eb4b: NEDC 387.9013570619186 g, FTP-75 647.4777300080863, US06 628.3343903113202,
+//   WLTC 3b 914.3602181556253.
+// - The fuel map below its first torque row follows the map's Willans line instead of the first
+//   row's clamped value (issue 21; the engine at low load and idle): fuel -1.20 %, -2.38 %,
+//   -0.66 %, -1.67 %; SOC, mode times and starts unchanged (the fuel map feeds no control decision).
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
-        Golden{"nedc", 387.9013570619186, 0.5710268390318392, {0.00, 693.82, 0.00, 361.21, 124.97}, 5, 0.00},
-        Golden{"ftp75", 647.4777300080863, 0.5148712422467001, {32.26, 892.07, 126.50, 767.86, 55.31}, 22, 0.00},
-        Golden{"us06", 628.3343903113202, 0.6360054312527106, {2.62, 98.23, 24.89, 460.15, 14.11}, 10, 11.66},
-        Golden{"wltc3b", 914.3602181556253, 0.589629220655385, {0.00, 808.74, 22.87, 856.69, 111.70}, 18, 0.00}),
+        Golden{"nedc", 383.2647400713419, 0.5710268390318392, {0.00, 693.82, 0.00, 361.21, 124.97}, 5, 0.00},
+        Golden{"ftp75", 632.0393478632283, 0.5148712422467001, {32.26, 892.07, 126.50, 767.86, 55.31}, 22, 0.00},
+        Golden{"us06", 624.1644669782276, 0.6360054312527106, {2.62, 98.23, 24.89, 460.15, 14.11}, 10, 11.66},
+        Golden{"wltc3b", 899.1083283476892, 0.589629220655385, {0.00, 808.74, 22.87, 856.69, 111.70}, 18, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });
 
 }  // namespace

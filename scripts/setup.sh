@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build pkg-config
           libfmt-dev nlohmann-json3-dev libeigen3-dev libtomlplusplus-dev libcli11-dev
-          libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev bc time
+          libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev zlib1g-dev bc time
           chromium)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,7 @@
 // hevsim study VEHICLE --out DIR: the reference study in one go (an NEDC run with its time
 // series, the fuel test matrix with regression and multicycle, the performance summary at
-// both masses, the traction diagrams, the dimensioning runs with the limits lifted) written
+// both masses, the traction diagrams, the dimensioning runs with the limits lifted, the
+// comparison with the shipped conventional cars) written
 // as DIR/report.html with JSON, CSV and .mat exports beside it. The work is the scenario functions'; this only runs and writes them.
 #include <fmt/format.h>
 
@@ -15,6 +16,7 @@
 #include "report/figures.h"
 #include "report/mat.h"
 #include "report/progress.h"
+#include "scenarios/compare.h"
 #include "scenarios/dimensioning.h"
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
@@ -28,7 +30,8 @@ namespace sc = scenarios;
 
 struct StudyArgs {
   std::string vehicle, out_dir, cycle = "nedc", dimensioning;
-  bool no_traction = false;
+  std::vector<std::string> compare{"conventional-120kw", "conventional-96kw"};
+  bool no_traction = false, no_compare = false;
 };
 
 void print_table(const report::Table& t) {
@@ -64,7 +67,12 @@ void run_study(const StudyArgs& a) {
                                                                      : std::filesystem::path(a.dimensioning));
   const auto lifted = sc::load_lifted_vehicle(dim_def, vehicle_toml);  // bad overrides: an error before the work
 
-  report::Progress progress("study", static_cast<int>(matrix.entries.size()) + (a.no_traction ? 4 : 5));
+  std::vector<vehicle::VehicleSpec> others;  // loaded before the work: a bad name is an error first
+  if (!a.no_compare)
+    for (const auto& v : a.compare) others.push_back(vehicle::load_vehicle(io::resolve_vehicle(v)));
+
+  report::Progress progress("study", static_cast<int>(matrix.entries.size()) + (a.no_traction ? 4 : 5) +
+                                         (others.empty() ? 0 : 1));
 
   // 1. The cycle run with its time series.
   progress.step(trace.name);
@@ -131,7 +139,17 @@ void run_study(const StudyArgs& a) {
   io::write_file_atomic(dir / "dimensioning.json", dims.to_json().dump(2) + "\n");
   io::write_file_atomic(dir / "dimensioning.csv", report::table_csv(dim_table));
 
-  // 5. The report and the summary exports.
+  // 5. The comparison with other cars (by default the shipped conventional cars).
+  std::vector<sc::VehicleComparison> comparison;
+  if (!others.empty()) {
+    progress.step("comparison");
+    const sc::CompareSettings cs;
+    comparison.push_back(sc::compare_vehicle(spec, cs));
+    for (const auto& o : others) comparison.push_back(sc::compare_vehicle(o, cs));
+    io::write_file_atomic(dir / "compare.json", sc::comparison_json(comparison).dump(2) + "\n");
+  }
+
+  // 6. The report and the summary exports.
   progress.step("report");
   const auto key = report::run_key_figures(run.summary);
   io::write_file_atomic(dir / "key_figures.csv", report::table_csv(key));
@@ -155,6 +173,7 @@ void run_study(const StudyArgs& a) {
                       trace.name + "/summary.json", trace.name + ".mat"},
                      {}};
   if (traction) rep.files.insert(rep.files.end(), {"traction.json", "traction_curves.csv", "road_load.csv"});
+  if (!comparison.empty()) rep.files.push_back("compare.json");
   rep.sections.push_back(report::Section{"Key figures", "", {fuel_table, perf_table, key}, {}});
   report::add_run(rep, run.summary, run.series, view, "cycle");
   rep.sections.back().tables.erase(rep.sections.back().tables.begin());  // the key figures are at the top already
@@ -162,6 +181,7 @@ void run_study(const StudyArgs& a) {
   rep.sections.back().tables.clear();
   report::add_performance(rep, rows, traction ? &*traction : nullptr);
   rep.sections.back().tables.clear();
+  report::add_comparison(rep, comparison);
   report::add_dimensioning(rep, dims, real_limits);
   report::write_report(dir / "report.html", rep);
   progress.done();
@@ -170,6 +190,7 @@ void run_study(const StudyArgs& a) {
   print_table(perf_table);
   print_table(dim_table);
   print_table(key);
+  if (!comparison.empty()) std::cout << scenarios::format_comparison(comparison) << "\n";
   std::cout << fmt::format("report: {}\nexports beside it: {}\n", (dir / "report.html").string(), fmt::join(rep.files, ", "));
 }
 
@@ -180,6 +201,9 @@ const CommandRegistration reg(60, [](CLI::App& app) {
   cmd->add_option("--out", a->out_dir, "Folder for report.html and the exports")->required();
   cmd->add_option("--cycle", a->cycle, "The cycle of the time-series run (default nedc)");
   cmd->add_flag("--no-traction", a->no_traction, "Leave out the traction-force diagrams");
+  cmd->add_option("--compare", a->compare,
+                  "Vehicles to compare the study's vehicle with (default: conventional-120kw conventional-96kw)");
+  cmd->add_flag("--no-compare", a->no_compare, "Leave out the comparison with other cars");
   cmd->add_option("--dimensioning", a->dimensioning,
                   "The dimensioning runs' definition (default data/tests/dimensioning.toml: the limits lifted, the runs)")
       ->check(CLI::ExistingFile);

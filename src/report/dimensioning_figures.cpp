@@ -64,10 +64,12 @@ void add_dimensioning(Report& r, const scenarios::DimensioningResult& d, const s
 
     json speed = json::array();
     if (run.trace)
-      speed.push_back(line(col(a, &S::time_s), col(a, &S::target_speed_kmh), "cycle", {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
-    speed.push_back(line(col(a, &S::time_s), col(a, &S::speed_kmh), "real limits"));
-    speed.push_back(line(col(b, &S::time_s), col(b, &S::speed_kmh), "limits lifted"));
-    sec.figures.push_back(figure(p + "-speed", "Vehicle speed, real limits and lifted", speed, "time, s", "speed, km/h"));
+      speed.push_back(series(col(a, &S::time_s), col(a, &S::target_speed_kmh), "cycle", {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
+    speed.push_back(series(col(a, &S::time_s), col(a, &S::speed_kmh), "real limits"));
+    speed.push_back(series(col(b, &S::time_s), col(b, &S::speed_kmh), "limits lifted"));
+    const char* thesis = run.id == "accel-0-100" ? " (thesis fig. 5.4)" : run.id == "accel-80-120" ? " (thesis fig. 5.6)" : "";
+    sec.figures.push_back(figure(p + "-speed", std::string("Vehicle speed, real limits and lifted") + thesis, speed, "time, s",
+                                 "speed, km/h"));
 
     auto envelope = [&](const char* id, const char* title, const components::MachineParams& m, double S::*w, double S::*t) {
       sec.figures.push_back(machine_envelope(p + id, title, m,
@@ -81,8 +83,8 @@ void add_dimensioning(Report& r, const scenarios::DimensioningResult& d, const s
 
     const double dis = limits.battery.max_discharge_power_w * 1e-3, chg = limits.battery.max_charge_power_w * 1e-3;
     auto bp = figure(p + "-battery-power", "Battery power, real limits and lifted (dashed: the real power limits)",
-                     json::array({line(col(a, &S::time_s), col(a, &S::battery_power_w, 1e-3), "real limits"),
-                                  line(col(b, &S::time_s), col(b, &S::battery_power_w, 1e-3), "limits lifted")}),
+                     json::array({series(col(a, &S::time_s), col(a, &S::battery_power_w, 1e-3), "real limits"),
+                                  series(col(b, &S::time_s), col(b, &S::battery_power_w, 1e-3), "limits lifted")}),
                      "time, s", "power, kW (> 0 discharge)");
     bp.layout["shapes"] = json::array({hline(dis, "red"), hline(-chg, "red")});
     sec.figures.push_back(std::move(bp));

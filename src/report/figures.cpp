@@ -99,6 +99,13 @@ namespace {
 
 using namespace plot;
 
+// The thesis' figure of the same plot for the EC city and EC highway entries of the matrix.
+std::string thesis_figure(const std::string& entry, const char* city, const char* highway) {
+  if (entry == "ec-city") return fmt::format(" (thesis fig. {})", city);
+  if (entry == "ec-highway") return fmt::format(" (thesis fig. {})", highway);
+  return "";
+}
+
 Figure engine_map(const std::string& id, const components::Engine& e, const sim::TimeSeries& ts) {
   const auto& p = e.params();
   constexpr int n = 60;
@@ -156,7 +163,7 @@ Figure variogram(const std::string& id, const sim::HybridVehicle& v, double r, c
   for (const auto& s : ts.samples)
     if (s.engine_state == 2.0) sp.push_back(s.speed_kmh), en.push_back(s.engine_speed_rpm);
   data.push_back(points(sp, en, "run (engine running)", {{"marker", {{"size", 3}, {"color", "red"}, {"opacity", 0.3}}}}));
-  return figure(id, "Variogram: engine speed set point per pedal against vehicle speed, with the run", data,
+  return figure(id, "Variogram: engine speed set point per pedal against vehicle speed, with the run (thesis fig. 4.3)", data,
                 "vehicle speed, km/h (wheel speed x dynamic radius)", "engine speed, rpm");
 }
 
@@ -204,17 +211,15 @@ void add_socogram(Section& sec, const std::string& p, const sim::HybridVehicle& 
     for (const auto& s : ts.samples)
       if (s.operating_mode == mode_value) s_run.push_back(s.soc), p_run.push_back(s.battery_power_set_w * 1e-3);
     data.push_back(points(s_run, p_run, "run's set point in this mode", {{"marker", {{"size", 4}, {"color", "red"}}}}));
-    sec.figures.push_back(figure(fmt::format("{}-socogram-{}", p, m + 1), fmt::format("SOCogram, {}: battery power set point", names[m]),
+    sec.figures.push_back(figure(fmt::format("{}-socogram-{}", p, m + 1),
+                                 fmt::format("SOCogram, {}: battery power set point ({})", names[m],
+                                             m == 0 ? "thesis fig. 4.10" : "thesis fig. 4.10 shows hybrid mode 1's"),
                                  data, "SOC, -", "battery power set point, kW (> 0 discharge)"));
   }
 }
 
 void add_audit(Section& sec, const std::string& p, const sim::EnergyAudit& a) {
-  Table t{"Energy audit, kJ", {"flow", "kJ"}, {}};
-  const auto j = a.to_json();
-  for (const auto& [k, val] : j.items())
-    t.rows.push_back({k, k == "residual_relative" ? fmt::format("{:.2e}", val.get<double>()) : num(val.get<double>(), 1)});
-  sec.tables.push_back(std::move(t));
+  sec.tables.push_back(audit_table("Energy audit: where the energy went (the flows of the Sankey below)", {{"", &a}}));
 
   // Sankey: sources -> powertrain -> sinks (the audit balances up to its residual).
   std::vector<std::string> labels;
@@ -226,31 +231,12 @@ void add_audit(Section& sec, const std::string& p, const sim::EnergyAudit& a) {
     labels.push_back(n);
     return static_cast<int>(labels.size() - 1);
   };
-  auto link = [&](const std::string& from, const std::string& to, double j_) {
-    if (j_ <= 0) return;
-    src.push_back(node(from));
-    dst.push_back(node(to));
-    val.push_back(j_ / 1000.0);
-  };
-  const std::string hub = "powertrain";
-  link("fuel", "engine losses", a.engine_loss_j());
-  link("fuel", hub, a.engine_work_j);
-  link("battery (stored energy drawn)", hub, -a.battery_stored_change_j);
-  link("kinetic energy given back", hub, -a.kinetic_change_j);
-  link("potential energy given back", hub, -a.potential_change_j);
-  link(hub, "battery (stored)", a.battery_stored_change_j);
-  link(hub, "kinetic energy gained", a.kinetic_change_j);
-  link(hub, "potential energy gained", a.potential_change_j);
-  link(hub, "generator losses", a.generator_loss_j);
-  link(hub, "traction-motor losses", a.traction_motor_loss_j);
-  link(hub, "battery resistive", a.battery_resistive_loss_j);
-  link(hub, "battery coulombic", a.battery_coulombic_loss_j);
-  link(hub, "auxiliaries", a.auxiliary_j);
-  link(hub, "transmission drag", a.transmission_drag_j);
-  link(hub, "friction brakes", a.friction_brake_j);
-  link(hub, "aerodynamic drag", a.aerodynamic_j);
-  link(hub, "rolling resistance", a.rolling_j);
-  link(hub, "clutch engagement", a.engagement_loss_j);
+  for (const auto& f : energy_flows(a)) {
+    if (f.j <= 0) continue;
+    src.push_back(node(f.from));
+    dst.push_back(node(f.to));
+    val.push_back(f.j / 1000.0);
+  }
   json sankey = {{"type", "sankey"},
                  {"valueformat", ".0f"},
                  {"valuesuffix", " kJ"},
@@ -261,6 +247,67 @@ void add_audit(Section& sec, const std::string& p, const sim::EnergyAudit& a) {
 }
 
 }  // namespace
+
+std::vector<EnergyFlow> energy_flows(const sim::EnergyAudit& a) {
+  const std::string hub = "powertrain";
+  auto gain = [](double change) { return std::max(0.0, change); };
+  auto given_back = [](double change) { return std::max(0.0, -change); };
+  return {{"fuel", "engine losses", "engine losses", a.engine_loss_j()},
+          {"fuel", hub, "engine work (crankshaft)", a.engine_work_j},
+          {"battery (stored energy drawn)", hub, "battery (stored energy drawn)", given_back(a.battery_stored_change_j)},
+          {"kinetic energy given back", hub, "kinetic energy given back", given_back(a.kinetic_change_j)},
+          {"potential energy given back", hub, "potential energy given back", given_back(a.potential_change_j)},
+          {hub, "battery (stored)", "battery (stored)", gain(a.battery_stored_change_j)},
+          {hub, "kinetic energy gained", "kinetic energy gained", gain(a.kinetic_change_j)},
+          {hub, "potential energy gained", "potential energy gained", gain(a.potential_change_j)},
+          {hub, "generator losses", "generator losses", a.generator_loss_j},
+          {hub, "traction-motor losses", "traction-motor losses", a.traction_motor_loss_j},
+          {hub, "battery resistive", "battery resistive", a.battery_resistive_loss_j},
+          {hub, "battery coulombic", "battery coulombic", a.battery_coulombic_loss_j},
+          {hub, "auxiliaries", "auxiliaries", a.auxiliary_j},
+          {hub, "transmission drag", "transmission drag", a.transmission_drag_j},
+          {hub, "friction brakes", "friction brakes", a.friction_brake_j},
+          {hub, "aerodynamic drag", "aerodynamic drag", a.aerodynamic_j},
+          {hub, "rolling resistance", "rolling resistance", a.rolling_j},
+          {hub, "clutch engagement", "clutch engagement", a.engagement_loss_j}};
+}
+
+Table audit_table(const std::string& title, const std::vector<std::pair<std::string, const sim::EnergyAudit*>>& runs) {
+  Table t{title, {"flow", "from -> to"}, {}};
+  for (const auto& [label, a] : runs) {
+    const std::string at = label.empty() ? "" : label + ": ";
+    t.header.push_back(at + "kJ");
+    t.header.push_back(at + "% of the fuel energy");
+  }
+  if (runs.empty()) return t;
+  auto share = [](double j, const sim::EnergyAudit& a) { return a.fuel_j > 0 ? num(100.0 * j / a.fuel_j, 1) : std::string("-"); };
+  const auto first = energy_flows(*runs.front().second);
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    std::vector<std::string> row{first[k].name, first[k].from + " -> " + first[k].to};
+    for (const auto& [label, a] : runs) {
+      const double j = energy_flows(*a)[k].j;
+      row.push_back(j == 0.0 ? "-" : num(j / 1000.0, 1));
+      row.push_back(j == 0.0 ? "-" : share(j, *a));
+    }
+    t.rows.push_back(std::move(row));
+  }
+  auto total = [&](const std::string& name, const std::string& what, auto value) {
+    std::vector<std::string> row{name, what};
+    for (const auto& [label, a] : runs) {
+      const double j = value(*a);
+      row.push_back(num(j / 1000.0, 1));
+      row.push_back(share(j, *a));
+    }
+    t.rows.push_back(std::move(row));
+  };
+  total("battery at its terminals (net, > 0 delivered)", "", [](const sim::EnergyAudit& a) { return a.battery_terminal_j; });
+  total("sources", "fuel, battery drawn, motion given back", [](const sim::EnergyAudit& a) { return a.sources_j(); });
+  total("sinks", "losses, stored, motion gained", [](const sim::EnergyAudit& a) { return a.sinks_j(); });
+  std::vector<std::string> res{"residual (sources - sinks) / turnover", ""};
+  for (const auto& [label, a] : runs) res.push_back(fmt::format("{:.2e}", a->residual_relative())), res.push_back("");
+  t.rows.push_back(std::move(res));
+  return t;
+}
 
 void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string& p, const SeriesPlots& o) {
   using S = sim::Sample;
@@ -273,9 +320,9 @@ void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string&
   };
   json speed = json::array();
   if (o.trace)
-    speed.push_back(line(t, col(ts, &S::target_speed_kmh), o.trace_name, {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
-  speed.push_back(line(t, col(ts, &S::speed_kmh), o.others.empty() ? "vehicle" : "vehicle (this run)"));
-  for (const auto& [name, other] : o.others) speed.push_back(line(col(*other, &S::time_s), col(*other, &S::speed_kmh), name));
+    speed.push_back(series(t, col(ts, &S::target_speed_kmh), o.trace_name, {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
+  speed.push_back(series(t, col(ts, &S::speed_kmh), o.others.empty() ? "vehicle" : "vehicle (this run)"));
+  for (const auto& [name, other] : o.others) speed.push_back(series(col(*other, &S::time_s), col(*other, &S::speed_kmh), name));
   const auto k = add("speed", o.speed_title, "speed, km/h", speed);
   if (!o.speed_lines_kmh.empty()) {
     json shapes = json::array();
@@ -283,26 +330,26 @@ void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string&
     sec.figures[k].layout["shapes"] = shapes;
   }
   add("pedal", "Pedals: accelerator, brake, and the effective pedal the control unit uses", "pedal, -",
-      {line(t, col(ts, &S::pedal), "accelerator"), line(t, col(ts, &S::brake), "brake"),
-       line(t, col(ts, &S::effective_pedal), "effective pedal", {{"line", {{"dash", "dot"}}}})});
+      {series(t, col(ts, &S::pedal), "accelerator"), series(t, col(ts, &S::brake), "brake"),
+       series(t, col(ts, &S::effective_pedal), "effective pedal", {{"line", {{"dash", "dot"}}}})});
   add("mode", "Operating mode (0 el 1, 1 el 2, 2 hybrid 1, 3 hybrid 2, 4 lock-up) and transmission mode", "mode",
-      {line(t, col(ts, &S::operating_mode), "operating mode", {{"line", {{"shape", "hv"}}}}),
-       line(t, col(ts, &S::transmission_mode), "transmission mode", {{"line", {{"shape", "hv"}, {"dash", "dot"}}}}),
-       line(t, col(ts, &S::engine_state), "engine state (0 off, 1 crank, 2 run, 3 stop)", {{"line", {{"shape", "hv"}}}})});
+      {steps(t, col(ts, &S::operating_mode), "operating mode"),
+       steps(t, col(ts, &S::transmission_mode), "transmission mode", {{"dash", "dot"}}),
+       steps(t, col(ts, &S::engine_state), "engine state (0 off, 1 crank, 2 run, 3 stop)")});
   add("engine-speed", "Engine speed and set point", "speed, rpm",
-      {line(t, col(ts, &S::engine_speed_rpm), "engine speed"),
-       line(t, col(ts, &S::engine_set_point_rpm), "set point", {{"line", {{"dash", "dash"}}}}),
-       line(t, col(ts, &S::engine_raw_set_point_rpm), "variogram set point (pedal)", {{"line", {{"dash", "dot"}}}})});
+      {series(t, col(ts, &S::engine_speed_rpm), "engine speed"),
+       series(t, col(ts, &S::engine_set_point_rpm), "set point", {{"line", {{"dash", "dash"}}}}),
+       series(t, col(ts, &S::engine_raw_set_point_rpm), "variogram set point (pedal)", {{"line", {{"dash", "dot"}}}})});
   add("machine-torque", "Machine and engine torques", "torque, N m",
-      {line(t, col(ts, &S::generator_torque_nm), "generator"), line(t, col(ts, &S::traction_motor_torque_nm), "traction motor"),
-       line(t, col(ts, &S::engine_torque_nm), "engine")});
+      {series(t, col(ts, &S::generator_torque_nm), "generator"), series(t, col(ts, &S::traction_motor_torque_nm), "traction motor"),
+       series(t, col(ts, &S::engine_torque_nm), "engine")});
   add("machine-power", "Machine electric powers (> 0 drawn from the bus)", "power, kW",
-      {line(t, col(ts, &S::generator_electric_power_w, 1e-3), "generator"),
-       line(t, col(ts, &S::traction_motor_electric_power_w, 1e-3), "traction motor")});
+      {series(t, col(ts, &S::generator_electric_power_w, 1e-3), "generator"),
+       series(t, col(ts, &S::traction_motor_electric_power_w, 1e-3), "traction motor")});
   add("battery-power", "Battery power (> 0 discharge) and the SOCogram set point", "power, kW",
-      {line(t, col(ts, &S::battery_power_w, 1e-3), "battery"),
-       line(t, col(ts, &S::battery_power_set_w, 1e-3), "set point", {{"line", {{"dash", "dot"}}}})});
-  add("soc", "Battery state of charge", "SOC, -", {line(t, col(ts, &S::soc), "SOC")});
+      {series(t, col(ts, &S::battery_power_w, 1e-3), "battery"),
+       series(t, col(ts, &S::battery_power_set_w, 1e-3), "set point", {{"line", {{"dash", "dot"}}}})});
+  add("soc", "Battery state of charge", "SOC, -", {series(t, col(ts, &S::soc), "SOC")});
 }
 
 void add_operating_maps(Section& sec, const sim::TimeSeries& ts, const VehicleView& v, const std::string& p, bool socogram) {
@@ -398,16 +445,42 @@ void add_fuel(Report& r, const std::vector<scenarios::CycleFuelResult>& entries,
     const auto& g = *e.regression;
     std::vector<double> x, y;
     for (const auto& p : g.points) x.push_back(p.delta_soc), y.push_back(p.fuel_l_per_100km);
-    const double lo = std::min(0.0, *std::min_element(x.begin(), x.end())), hi = std::max(0.0, *std::max_element(x.begin(), x.end()));
+    double lo = 0.0, hi = 0.0;  // the fit drawn from delta SOC 0 to the runs
+    for (double v : x) lo = std::min(lo, v), hi = std::max(hi, v);
     json data = json::array({{{"type", "scatter"}, {"mode", "markers"}, {"name", "runs"}, {"x", x}, {"y", y}, {"marker", {{"size", 8}}}},
                              line({lo, hi}, {g.vs_delta_soc.at(lo), g.vs_delta_soc.at(hi)},
                                   fmt::format("fit, R^2 {:.3f}", g.vs_delta_soc.r2)),
                              {{"type", "scatter"}, {"mode", "markers"}, {"name", fmt::format("corrected {:.3f}", g.corrected_l_per_100km)},
                               {"x", json::array({0.0})}, {"y", json::array({g.corrected_l_per_100km})},
                               {"marker", {{"size", 12}, {"symbol", "star"}}}}});
-    sec.figures.push_back(figure("fuel-regression-" + e.name, fmt::format("{}: fuel against delta SOC (R101 {})", e.name,
-                                                                           g.r101.valid ? "valid" : "NOT valid"),
+    sec.figures.push_back(figure("fuel-regression-" + e.name, fmt::format("{}: fuel against delta SOC (R101 {}){}", e.name,
+                                                                           g.r101.valid ? "valid" : "NOT valid",
+                                                                           thesis_figure(e.name, "5.9", "5.11")),
                                  data, "delta SOC (end - start), -", "fuel, l/100 km"));
+  }
+  // The multicycle runs: SOC at every cycle boundary (the thesis marks each new cycle).
+  for (const auto& e : entries) {
+    if (!e.multicycle || e.multicycle->repetitions.empty()) continue;
+    const auto& m = *e.multicycle;
+    std::vector<double> k{0.0}, soc{m.repetitions.front().soc_start}, fuel;
+    std::vector<double> kr;
+    for (std::size_t i = 0; i < m.repetitions.size(); ++i) {
+      k.push_back(static_cast<double>(i + 1));
+      soc.push_back(m.repetitions[i].soc_end);
+      kr.push_back(static_cast<double>(i) + 0.5);
+      fuel.push_back(m.repetitions[i].fuel_l_per_100km);
+    }
+    auto f = figure("fuel-multicycle-" + e.name,
+                    fmt::format("{}: SOC at each cycle boundary of the multicycle run ({}){}", e.name,
+                                m.settled ? fmt::format("settled from repetition {}", m.settled_from + 1) : "not settled",
+                                thesis_figure(e.name, "5.10", "5.12")),
+                    json::array({{{"type", "scatter"}, {"mode", "lines+markers"}, {"name", "SOC"}, {"x", k}, {"y", soc},
+                                  {"marker", {{"size", 8}, {"color", "red"}}}},
+                                 {{"type", "bar"}, {"name", "fuel per repetition, l/100 km"}, {"x", kr}, {"y", fuel},
+                                  {"yaxis", "y2"}, {"opacity", 0.3}, {"width", 0.8}}}),
+                    "repetitions of the cycle", "SOC, -");
+    f.layout["yaxis2"] = {{"title", {{"text", "fuel, l/100 km"}}}, {"overlaying", "y"}, {"side", "right"}, {"rangemode", "tozero"}};
+    sec.figures.push_back(std::move(f));
   }
   r.sections.push_back(std::move(sec));
 }
@@ -441,10 +514,17 @@ void add_performance(Report& r, const std::vector<scenarios::SummaryRow>& rows, 
       road(data);
       return data;
     };
-    sec.figures.push_back(figure("traction-pedal", fmt::format("Traction force per pedal, {:.0f} kg, SOC {:.2f}, with road load", traction->mass_kg, traction->soc_start),
+    sec.figures.push_back(figure("traction-pedal",
+                                 fmt::format("Traction force per pedal, {:.0f} kg, SOC {:.2f}, with road load (thesis fig. 5.1: "
+                                             "1700 kg, SOC 0.75)",
+                                             traction->mass_kg, traction->soc_start),
                                  curves(traction->pedal_curves, false), "speed, km/h", "traction force, N"));
     if (!traction->soc_curves.empty())
-      sec.figures.push_back(figure("traction-soc", "Traction force at full pedal per start SOC, with road load", curves(traction->soc_curves, true),
+      sec.figures.push_back(figure("traction-soc",
+                                   fmt::format("Traction force at full pedal per start SOC, {:.0f} kg, with road load (thesis "
+                                               "figs. 5.2 at 1700 kg and 5.3 at the gross mass)",
+                                               traction->mass_kg),
+                                   curves(traction->soc_curves, true),
                                    "speed, km/h", "traction force, N"));
   }
   r.sections.push_back(std::move(sec));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "report/html.h"
+#include "scenarios/compare.h"
 #include "scenarios/dimensioning.h"
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
@@ -36,7 +37,7 @@ void add_run(Report& r, const sim::RunSummary& s, const sim::TimeSeries& ts, con
 struct SeriesPlots {
   bool trace = true;  // the speed plot draws the cycle's trace (the samples' target speed)
   std::string trace_name = "cycle";
-  std::string speed_title = "Vehicle speed against the cycle";
+  std::string speed_title = "Vehicle speed against the cycle (thesis fig. 4.1)";
   std::vector<std::pair<std::string, const sim::TimeSeries*>> others;  // more runs on the speed plot
   std::vector<double> speed_lines_kmh;                                  // dashed marks (a test's end speed)
 };
@@ -87,6 +88,23 @@ void add_takeoff(Report& r, const scenarios::TakeoffResult& t, const VehicleView
 // -battery-histogram; RUN the run's id, e.g. cycle-nedc, accel-0-100).
 void add_dimensioning(Report& r, const scenarios::DimensioningResult& d, const scenarios::DutyLimits& limits);
 Table dimensioning_table(const scenarios::DimensioningResult& d);
+
+// The energy audit's flows as the Sankey draws them (names of its nodes), in joules, >= 0.
+struct EnergyFlow {
+  std::string from, to, name;
+  double j = 0;
+};
+std::vector<EnergyFlow> energy_flows(const sim::EnergyAudit& a);
+// The flows with their names, kJ and share of the fuel energy, one pair of columns per run
+// (labels empty for a single run), then the terminal energy, sources, sinks and residual.
+Table audit_table(const std::string& title, const std::vector<std::pair<std::string, const sim::EnergyAudit*>>& runs);
+
+// The comparison of cars (hevsim compare --report, the study): a table of the fuel per cycle
+// and the performance figures with the differences against the first car, the same as
+// grouped bar charts (ids compare-fuel, compare-difference (two cars or more),
+// compare-acceleration, compare-top-speed, compare-gradient: one bar per car and category),
+// and per cycle the cars' energy flows side by side.
+void add_comparison(Report& r, const std::vector<scenarios::VehicleComparison>& vehicles);
 
 // Key figures as a table (the study's terminal output uses the same rows).
 Table run_key_figures(const sim::RunSummary& s);

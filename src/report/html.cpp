@@ -1,6 +1,7 @@
 #include "report/html.h"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -44,6 +45,10 @@ std::string script_safe(const std::string& s) {
   return out;
 }
 
+// Screen: one column of at most 1200 px. Print (A4, Chromium's "print to PDF"): the contents
+// on the first page, each section on a new page, plots and table rows not split across
+// pages, the plots redrawn at the page's width (boot script) at their screen height, no plot
+// toolbar.
 const char* const style = R"(
 body{font-family:system-ui,sans-serif;margin:1.5em auto;max-width:1200px;color:#222}
 h1{margin-bottom:.2em} .sub{color:#666;margin-top:0}
@@ -53,20 +58,84 @@ td:first-child,th:first-child{text-align:left}
 .plot{width:100%;height:420px;margin-bottom:1em}
 section{border-top:2px solid #ddd;margin-top:1.5em}
 .files a{margin-right:1em}
+nav.toc ol{columns:2;margin:.3em 0 1em 0} nav.toc li{break-inside:avoid}
+#hevsim-status{color:#a00}
+@page{size:A4;margin:12mm}
+@media print{
+body{max-width:none;margin:0;font-size:9pt}
+nav.toc{break-after:page}
+section{break-before:page;border-top:none;margin-top:0}
+h2,h3{break-after:avoid}
+tr,.plot{break-inside:avoid}
+table{font-size:8pt}
+.modebar-container{display:none!important}
+a{color:inherit;text-decoration:none}
+}
 )";
 
-// Draws every figure from the embedded data; marks the body when done (the browser test waits for it).
+// Unpacks Plotly.js (gzip, base64: a third of its 4.8 MB), draws every figure from the
+// embedded data and marks the body when done (the browser test waits for it). For printing,
+// the plots are redrawn at the width of the printed page and back after it.
 const char* const boot = R"(
-(function(){
+(async function(){
+  var status = document.getElementById('hevsim-status');
+  try {
+    var bin = atob(document.getElementById('hevsim-plotly').textContent);
+    var bytes = new Uint8Array(bin.length);
+    for (var i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    var js = await new Response(new Blob([bytes]).stream().pipeThrough(new DecompressionStream('gzip'))).text();
+    var s = document.createElement('script');
+    s.textContent = js;
+    document.head.appendChild(s);
+  } catch (e) {
+    status.textContent = 'The plots need a browser that can unpack gzip (DecompressionStream: Chromium 80, Firefox 113, Safari 16.4 or later): ' + e;
+    throw e;
+  }
   var doc = JSON.parse(document.getElementById('hevsim-data').textContent);
   window.HEVSIM_PLOTS = doc.figures.map(function(f){ return f.id; });
   var pending = doc.figures.map(function(f){
-    var layout = Object.assign({title:{text:f.title}, margin:{t:40,l:60,r:20,b:50}}, f.layout);
+    var layout = Object.assign({title:{text:f.title, font:{size:14}}, margin:{t:40,l:60,r:20,b:50}}, f.layout);
     return Plotly.newPlot(f.id, f.data, layout, {responsive:true, displaylogo:false});
   });
+  function resize(){ doc.figures.forEach(function(f){ Plotly.Plots.resize(f.id); }); }
+  window.addEventListener('beforeprint', resize);
+  window.addEventListener('afterprint', resize);
+  window.matchMedia('print').addEventListener('change', resize);
   Promise.all(pending).then(function(){ document.body.setAttribute('data-rendered', String(pending.length)); });
 })();
 )";
+
+// gzip (RFC 1952, what DecompressionStream('gzip') reads) and base64 of a text.
+std::string gzip(const std::string& in) {
+  z_stream z{};
+  if (deflateInit2(&z, Z_BEST_COMPRESSION, Z_DEFLATED, 15 + 16, 9, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw std::runtime_error("report: zlib deflateInit2 failed");
+  std::string out(deflateBound(&z, static_cast<uLong>(in.size())), '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+  z.avail_in = static_cast<uInt>(in.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  const int rc = deflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  if (rc != Z_STREAM_END) throw std::runtime_error("report: zlib deflate failed");
+  return out;
+}
+
+std::string base64(const std::string& in) {
+  static const char* const abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const auto b = [&](std::size_t k) { return k < in.size() ? static_cast<unsigned char>(in[k]) : 0u; };
+    const unsigned v = (b(i) << 16) | (b(i + 1) << 8) | b(i + 2);
+    out += abc[(v >> 18) & 63];
+    out += abc[(v >> 12) & 63];
+    out += i + 1 < in.size() ? abc[(v >> 6) & 63] : '=';
+    out += i + 2 < in.size() ? abc[v & 63] : '=';
+  }
+  return out;
+}
 
 // The plots' numbers to 6 significant digits (a plot needs no more; the exports beside the
 // report keep full precision): halves the file of a long run. Integers stay as they are.
@@ -124,15 +193,21 @@ std::string render_html(const Report& report, const std::string& plotly_js) {
   std::string h;
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
   h += "<title>" + escape(report.title) + "</title>\n<style>" + style + "</style>\n";
-  h += "<script>" + script_safe(plotly_js) + "</script>\n</head><body>\n";
+  h += "</head><body>\n";
   h += "<h1>" + escape(report.title) + "</h1>\n<p class=\"sub\">" + escape(report.subtitle) + "</p>\n";
+  h += "<p id=\"hevsim-status\"></p>\n";
   if (!report.files.empty()) {
     h += "<p class=\"files\">Exports: ";
-    for (const auto& f : report.files) h += "<a href=\"" + escape(f) + "\">" + escape(f) + "</a>";
+    for (const auto& f : report.files) h += "<a href=\"" + escape(f) + "\">" + escape(f) + "</a> ";
     h += "</p>\n";
   }
-  for (const auto& s : report.sections) {
-    h += "<section><h2>" + escape(s.title) + "</h2>\n";
+  h += "<nav class=\"toc\"><h2>Contents</h2><ol>\n";
+  for (std::size_t k = 0; k < report.sections.size(); ++k)
+    h += fmt::format("<li><a href=\"#section-{}\">{}</a></li>\n", k + 1, escape(report.sections[k].title));
+  h += "</ol></nav>\n";
+  for (std::size_t k = 0; k < report.sections.size(); ++k) {
+    const auto& s = report.sections[k];
+    h += fmt::format("<section id=\"section-{}\"><h2>", k + 1) + escape(s.title) + "</h2>\n";
     if (!s.note.empty()) h += "<p>" + escape(s.note) + "</p>\n";
     for (const auto& t : s.tables) {
       if (!t.title.empty()) h += "<h3>" + escape(t.title) + "</h3>\n";
@@ -152,6 +227,7 @@ std::string render_html(const Report& report, const std::string& plotly_js) {
   // NaN and infinity become null in the JSON: Plotly leaves a gap there.
   h += "<script type=\"application/json\" id=\"hevsim-data\">" + script_safe(nlohmann::json{{"figures", figs}}.dump()) +
        "</script>\n";
+  h += "<script type=\"application/gzip;base64\" id=\"hevsim-plotly\">" + base64(gzip(plotly_js)) + "</script>\n";
   h += "<script>" + std::string(boot) + "</script>\n</body></html>\n";
   return h;
 }

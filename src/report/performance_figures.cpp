@@ -49,18 +49,6 @@ json band(double t0, double t1) {
           {"fillcolor", "rgba(255, 200, 0, 0.15)"}, {"line", {{"width", 0}}}};
 }
 
-// Every k-th sample (and the last) so that a long run's plots keep about max_points points; a
-// plot, not a result: the exports keep every sample.
-sim::TimeSeries thinned(const sim::TimeSeries& ts, std::size_t max_points) {
-  const std::size_t n = ts.samples.size();
-  if (n <= max_points) return ts;
-  const std::size_t k = (n + max_points - 1) / max_points;
-  sim::TimeSeries out;
-  for (std::size_t i = 0; i < n; i += k) out.samples.push_back(ts.samples[i]);
-  if ((n - 1) % k != 0) out.samples.push_back(ts.samples.back());
-  return out;
-}
-
 }  // namespace
 
 void add_acceleration(Report& r, const scenarios::AccelerationResult& a, const VehicleView& v) {
@@ -81,10 +69,22 @@ void add_acceleration(Report& r, const scenarios::AccelerationResult& a, const V
               "Time 0 is the first full-pedal step (a rolling start levels at the start speed before it).", {k.t}, {}};
   SeriesPlots o;
   o.trace = false;
-  o.speed_title = a.from_kmh > 0 ? "Vehicle speed (dashed: the start and end speeds)" : "Vehicle speed (dashed: the end speed)";
+  // The thesis' figures of the same runs: 0-100 km/h figs. 5.4 (acceleration and speed) and 5.5
+  // (engine speed), 80-120 km/h figs. 5.6 and 5.7.
+  const bool rolling = a.from_kmh > 0;
+  o.speed_title = fmt::format("Vehicle speed and acceleration ({}; thesis fig. {})",
+                              rolling ? "dashed: the start and end speeds" : "dashed: the end speed", rolling ? "5.6" : "5.4");
   o.speed_lines_kmh = {a.to_kmh};
-  if (a.from_kmh > 0) o.speed_lines_kmh.push_back(a.from_kmh);
+  if (rolling) o.speed_lines_kmh.push_back(a.from_kmh);
   add_run_plots(sec, a.series, v, "accel", o);
+  for (auto& f : sec.figures) {
+    if (f.id == "accel-speed") {
+      f.data.push_back(series(col(a.series, &sim::Sample::time_s), col(a.series, &sim::Sample::acceleration_m_s2),
+                              "acceleration, m/s2", {{"yaxis", "y2"}, {"line", {{"color", "gray"}}}}));
+      f.layout["yaxis2"] = {{"title", {{"text", "acceleration, m/s2"}}}, {"overlaying", "y"}, {"side", "right"}};
+    }
+    if (f.id == "accel-engine-speed") f.title += fmt::format(" (thesis fig. {})", rolling ? "5.7" : "5.5");
+  }
   r.sections.push_back(std::move(sec));
 }
 
@@ -106,31 +106,27 @@ void add_top_speed(Report& r, const scenarios::TopSpeedResult& t, const scenario
   k.add("traction force against road load, N", num(st.traction_force_n, 0) + " / " + num(st.road_load_n, 0));
   k.add("SOC over the window", num(st.soc_start, 3) + " -> " + num(st.soc_end, 3));
   k.add("transmission mode at the end", std::to_string(st.transmission_mode));
-  const auto series = thinned(t.series, 4000);
-  std::string note = "Criterion: " + t.criterion + ".";
-  if (series.samples.size() < t.series.samples.size())
-    note += fmt::format(" The plots show {} of the run's {} samples (--out writes them all).", series.samples.size(),
-                        t.series.samples.size());
-  Section sec{"Top speed", note, {k.t}, {}};
+  const auto& run = t.series;
+  Section sec{"Top speed", "Criterion: " + t.criterion + ".", {k.t}, {}};
   SeriesPlots o;
   o.trace = false;
   o.speed_title = "Approach to the top speed (kickdown from a rolling start; dashed: the top speed)";
   if (t.sustained) o.speed_lines_kmh = {t.top_speed_kmh};
-  add_time_series(sec, series, "top-speed", o);
+  add_time_series(sec, run, "top-speed", o);
 
   // The power balance over the run, and its mean over the window that decided the result.
   using S = sim::Sample;
   std::vector<double> time, engine, wheels;
-  for (const auto& s : series.samples) {
+  for (const auto& s : run.samples) {
     time.push_back(s.time_s);
     engine.push_back(s.engine_torque_nm * s.engine_speed_rpm / rpm_per_rad_s * 1e-3);
     wheels.push_back(s.traction_force_n * s.speed_kmh * units::kmh_to_m_s * 1e-3);
   }
   auto f = figure("top-speed-power", "Power balance: engine, machines, battery and traction power at the wheels (shaded: the window)",
-                  json::array({line(time, engine, "engine (torque x speed)"), line(time, wheels, "at the wheels (traction force x speed)"),
-                               line(time, col(series, &S::battery_power_w, 1e-3), "battery (> 0 discharge)"),
-                               line(time, col(series, &S::generator_electric_power_w, 1e-3), "generator electric"),
-                               line(time, col(series, &S::traction_motor_electric_power_w, 1e-3), "traction motor electric")}),
+                  json::array({series(time, engine, "engine (torque x speed)"), series(time, wheels, "at the wheels (traction force x speed)"),
+                               series(time, col(run, &S::battery_power_w, 1e-3), "battery (> 0 discharge)"),
+                               series(time, col(run, &S::generator_electric_power_w, 1e-3), "generator electric"),
+                               series(time, col(run, &S::traction_motor_electric_power_w, 1e-3), "traction motor electric")}),
                   "time, s", "power, kW");
   if (!time.empty()) f.layout["shapes"] = json::array({band(time.back() - def.sustained.window_s, time.back())});
   sec.figures.push_back(std::move(f));
@@ -142,7 +138,7 @@ void add_top_speed(Report& r, const scenarios::TopSpeedResult& t, const scenario
   sec.figures.push_back(figure("top-speed-balance",
                                fmt::format("Sustained power balance, mean over the last {:.0f} s", def.sustained.window_s),
                                json::array({{{"type", "bar"}, {"x", names}, {"y", kw}, {"name", "kW"}}}), "", "power, kW"));
-  add_operating_maps(sec, series, v, "top-speed", false);
+  add_operating_maps(sec, run, v, "top-speed", false);
   r.sections.push_back(std::move(sec));
 }
 

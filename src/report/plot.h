@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "components/machine.h"
+#include "report/decimate.h"
 #include "report/html.h"
 #include "scenarios/dimensioning.h"
 #include "sim/time_series.h"
@@ -33,9 +34,28 @@ inline json line(const std::vector<double>& x, const std::vector<double>& y, con
   return t;
 }
 
+// A time-series line decimated for display (report/decimate.h): its shape and every turning
+// point of 1 % of its range kept.
+inline json series(const std::vector<double>& x, const std::vector<double>& y, const std::string& name,
+                   json extra = json::object()) {
+  const auto idx = decimate_for_display(x, y);
+  return line(pick(x, idx), pick(y, idx), name, std::move(extra));
+}
+
+// A step line (modes, states; Plotly's shape "hv" is set here, `line_style` adds to it): the
+// samples where the value changes, which draw the same steps.
+inline json steps(const std::vector<double>& x, const std::vector<double>& y, const std::string& name,
+                  json line_style = json::object()) {
+  const auto idx = decimate_steps(y);
+  line_style["shape"] = "hv";
+  return line(pick(x, idx), pick(y, idx), name, {{"line", std::move(line_style)}});
+}
+
+// A cloud of operating points, one per display cell (report/decimate.h).
 inline json points(const std::vector<double>& x, const std::vector<double>& y, const std::string& name,
                    json extra = json::object()) {
-  json t = {{"type", "scattergl"}, {"mode", "markers"}, {"name", name}, {"x", x}, {"y", y},
+  const auto idx = decimate_cloud(x, y, cloud_grid_x, cloud_grid_y);
+  json t = {{"type", "scattergl"}, {"mode", "markers"}, {"name", name}, {"x", pick(x, idx)}, {"y", pick(y, idx)},
             {"marker", {{"size", 3}, {"opacity", 0.5}}}};
   t.update(extra);
   return t;

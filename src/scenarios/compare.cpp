@@ -39,6 +39,7 @@ CycleFigures conventional_cycle(const vehicle::VehicleSpec& spec, const MatrixEn
   f.trace_error_max_kmh = r.trace_error_max_kmh;
   f.energy_residual = r.audit.residual_relative();
   f.max_engine_speed_rpm = r.details.value("max_engine_speed_rpm", 0.0);
+  f.audit = r.audit;
   return f;
 }
 
@@ -54,6 +55,7 @@ CycleFigures hybrid_cycle(const vehicle::VehicleSpec& spec, const MatrixEntry& e
   f.distance_error_percent = 100.0 * (p.distance_km / p.cycle_distance_km - 1.0);
   f.trace_error_max_kmh = p.trace_error_max_kmh;
   f.energy_residual = p.audit.residual_relative();
+  f.audit = p.audit;
   if (s.hybrid_correction) {
     const auto reg = run_regression(runner, c, e.engine_temp_c, e.settings);
     f.corrected_l_per_100km = reg.corrected_l_per_100km;
@@ -256,6 +258,7 @@ nlohmann::json CycleFigures::to_json() const {
     j["corrected_co2_g_per_km"] = opt(corrected_co2_g_per_km);
   }
   if (max_engine_speed_rpm > 0) j["max_engine_speed_rpm"] = max_engine_speed_rpm;
+  if (audit) j["energy_audit"] = audit->to_json();
   return j;
 }
 

@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/energy_audit.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::scenarios {
@@ -46,6 +47,7 @@ struct CycleFigures {
   std::optional<double> corrected_l_per_100km, corrected_co2_g_per_km;  // hybrids
   double distance_error_percent = 0, trace_error_max_kmh = 0, energy_residual = 0;
   double max_engine_speed_rpm = 0;  // conventional car
+  std::optional<sim::EnergyAudit> audit;  // of the run (hybrid: the run from the multicycle start SOC); none for a combination
   nlohmann::json to_json() const;
 };
 

@@ -1,5 +1,6 @@
 hevsim_add_tests(report_mat_test SOURCES mat_test.cpp LIBS hevsim_report PkgConfig::MATIO)
-hevsim_add_tests(report_html_test SOURCES html_test.cpp LIBS hevsim_report)
+hevsim_add_tests(report_html_test SOURCES html_test.cpp LIBS hevsim_report ZLIB::ZLIB)
+hevsim_add_tests(report_decimate_test SOURCES decimate_test.cpp LIBS hevsim_report)
 
 if(HEVSIM_BUILD_TESTS)
   # The browser test: `hevsim cycle --report` writes a report, Debian's chromium (driven by
@@ -43,12 +44,22 @@ if(HEVSIM_BUILD_TESTS)
     COMMAND hevsim perf reference-hev grade --speed 90 --report ${browser_dir}/grade.html)
   add_test(NAME report_browser_generate_takeoff
     COMMAND hevsim perf reference-hev takeoff --report ${browser_dir}/takeoff.html)
-  set(generated cycle fuel traction accel top_speed grade takeoff)
+  # The comparison report: two cars, two fuel entries; its bar charts draw one bar per car and
+  # category (fuel 2 x 2; differences 1 x (2 + 5 performance figures); accelerations 2 x 2;
+  # top speed 2 x 1; gradients 2 x 2).
+  add_test(NAME report_browser_generate_compare
+    COMMAND hevsim compare reference-hev conventional-120kw --cycles ec-city ec-highway --report ${browser_dir}/compare.html)
+  set(compare_plots compare-fuel compare-difference compare-acceleration compare-top-speed compare-gradient)
+  set(compare_bars compare-fuel=4 compare-difference=7 compare-acceleration=4 compare-top-speed=2 compare-gradient=4)
+  string(REPLACE ";" "," compare_plots "${compare_plots}")
+  string(REPLACE ";" "," compare_bars "${compare_bars}")
+  set(generated cycle fuel traction accel top_speed grade takeoff compare)
   set_tests_properties(report_browser_generate report_browser_generate_fuel report_browser_generate_traction
     report_browser_generate_accel report_browser_generate_top_speed report_browser_generate_grade
-    report_browser_generate_takeoff PROPERTIES FIXTURES_SETUP report_browser)
+    report_browser_generate_takeoff report_browser_generate_compare PROPERTIES FIXTURES_SETUP report_browser)
   set(cases "cycle|${cycle_plots}" "fuel|fuel-regression-ec-highway" "traction|traction-pedal,traction-soc"
-      "accel|${accel_plots}" "top_speed|${top_speed_plots}" "grade|${grade_plots}" "takeoff|${takeoff_plots}")
+      "accel|${accel_plots}" "top_speed|${top_speed_plots}" "grade|${grade_plots}" "takeoff|${takeoff_plots}"
+      "compare|${compare_plots}|${compare_bars}")
 
   # The whole study report (hevsim study reference-hev: the NEDC run, the fuel matrix, the
   # performance summary, traction, the dimensioning runs), every plot it lists. It takes
@@ -60,7 +71,11 @@ if(HEVSIM_BUILD_TESTS)
     set(dim_runs cycle-nedc cycle-wltc3b cycle-us06 accel-0-100 accel-80-120)
     hevsim_plot_ids(study_plots cycle ${series} ${maps} socogram-1 socogram-2 socogram-3 ${duty} energy-flow)
     hevsim_plot_ids(fuel_plots fuel-regression ${fuel_names})
-    list(APPEND study_plots ${fuel_plots} traction-pedal traction-soc)
+    hevsim_plot_ids(multicycle_plots fuel-multicycle ${fuel_names})
+    list(APPEND study_plots ${fuel_plots} ${multicycle_plots} traction-pedal traction-soc)
+    # The comparison with the two shipped conventional cars: 3 cars, 6 fuel figures, 5 performance figures.
+    list(APPEND study_plots compare-fuel compare-difference compare-acceleration compare-top-speed compare-gradient)
+    set(study_bars compare-fuel=18,compare-difference=22,compare-acceleration=6,compare-top-speed=3,compare-gradient=6)
     foreach(run ${dim_runs})
       hevsim_plot_ids(dim_plots dim-${run} speed generator-envelope traction-motor-envelope battery-power
                       generator-histogram traction-motor-histogram battery-histogram)
@@ -70,13 +85,23 @@ if(HEVSIM_BUILD_TESTS)
     add_test(NAME report_browser_generate_study COMMAND hevsim study reference-hev --out ${browser_dir}/study)
     set_tests_properties(report_browser_generate_study PROPERTIES FIXTURES_SETUP report_browser_study TIMEOUT 600
       LABELS study)
-    list(APPEND cases "study|${study_plots}")
+    list(APPEND cases "study|${study_plots}|${study_bars}")
+    # The study's report stays light: the series decimated for display, Plotly.js gzipped.
+    add_test(NAME report_study_size
+      COMMAND ${CMAKE_COMMAND} -DFILE=${browser_dir}/study/report.html -DMAX_BYTES=5000000
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_file_smaller.cmake)
+    set_tests_properties(report_study_size PROPERTIES FIXTURES_REQUIRED report_browser_study)
   endif()
 
   foreach(case ${cases})
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)
     list(GET parts 1 plots)
+    set(bars "")
+    list(LENGTH parts nparts)
+    if(nparts GREATER 2)
+      list(GET parts 2 bars)
+    endif()
     set(test report_browser_${name})
     set(html ${browser_dir}/${name}.html)
     set(fixture report_browser)
@@ -89,7 +114,7 @@ if(HEVSIM_BUILD_TESTS)
     if(HEVSIM_NODE)
       add_test(NAME ${test}
         COMMAND ${HEVSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.js ${HEVSIM_NODE_MODULES}
-                ${html} ${browser_dir}/${name}.png ${plots})
+                ${html} ${browser_dir}/${name}.png ${plots} ${bars})
     else()
       add_test(NAME ${test} COMMAND sh -c "echo 'node not found: run scripts/setup.sh' >&2; exit 1")
     endif()

@@ -1,13 +1,15 @@
 // Opens a generated report in headless Chromium (Debian's, driven by playwright-core) and
 // checks that every listed plot rendered with data, that nothing was logged as an error and
-// that no network request was made (the file must be self-contained). Saves a screenshot.
-//   node browser_test.js NODE_MODULES REPORT.html SCREENSHOT.png ID[,ID...]
+// that no network request was made (the file must be self-contained), that the table of
+// contents links every section, and that the bar charts named in BARS drew the number of bars
+// given (one per car and category in a comparison). Saves a screenshot.
+//   node browser_test.js NODE_MODULES REPORT.html SCREENSHOT.png ID[,ID...] [ID=BARS[,ID=BARS...]]
 'use strict';
 const path = require('path');
 const fs = require('fs');
 const os = require('os');
 
-const [nodeModules, report, screenshot, expectList] = process.argv.slice(2);
+const [nodeModules, report, screenshot, expectList, barList] = process.argv.slice(2);
 if (!expectList) {
   console.error('usage: node browser_test.js NODE_MODULES REPORT.html SCREENSHOT.png ID[,ID...]');
   process.exit(2);
@@ -69,6 +71,34 @@ if (!fs.existsSync(report)) {
     for (const s of states) {
       console.log(`${s.ok ? 'ok  ' : 'FAIL'} ${s.id}: ${s.why}`);
       if (!s.ok) failures.push(`plot ${s.id} not rendered with data (${s.why})`);
+    }
+    // The table of contents: one link per section, each to an existing section.
+    const toc = await page.evaluate(() => {
+      const sections = Array.from(document.querySelectorAll('section')).map((s) => s.id);
+      const links = Array.from(document.querySelectorAll('nav.toc a')).map((a) => a.getAttribute('href'));
+      return { sections, links };
+    });
+    if (toc.sections.length === 0) failures.push('no sections');
+    for (const id of toc.sections) {
+      if (!id) failures.push('a section without an id (the contents cannot link it)');
+      else if (!toc.links.includes('#' + id)) failures.push(`the contents do not link section ${id}`);
+    }
+    for (const href of toc.links)
+      if (!toc.sections.includes(href.replace(/^#/, ''))) failures.push(`the contents link ${href}, which is no section`);
+    console.log(`contents: ${toc.links.length} links, ${toc.sections.length} sections`);
+    // Bar charts: the bars drawn (a bar with no value draws an empty path).
+    for (const spec of (barList ? barList.split(',') : [])) {
+      const [id, n] = spec.split('=');
+      const drawn = await page.evaluate((id) => {
+        const el = document.getElementById(id);
+        if (!el) return -1;
+        return Array.from(el.querySelectorAll('.barlayer .point path')).filter((p) => {
+          const d = p.getAttribute('d') || '';
+          return d !== '' && d !== 'M0,0Z';
+        }).length;
+      }, id);
+      console.log(`${drawn === Number(n) ? 'ok  ' : 'FAIL'} ${id}: ${drawn} bars, expected ${n}`);
+      if (drawn !== Number(n)) failures.push(`bar chart ${id}: ${drawn} bars drawn, expected ${n}`);
     }
     fs.mkdirSync(path.dirname(path.resolve(screenshot)), { recursive: true });
     await page.screenshot({ path: screenshot, fullPage: true });

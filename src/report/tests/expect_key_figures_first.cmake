@@ -1,12 +1,12 @@
 # Requires that a report's first section opens with its key figures: the first table after the
 # first section title (and its note) is titled "Key figures". -DREPORT=file.html
 file(READ "${REPORT}" html)
-string(FIND "${html}" "<section><h2>" at)
+string(FIND "${html}" "<section id=\"section-1\"><h2>" at)
 if(at LESS 0)
   message(FATAL_ERROR "${REPORT}: no section")
 endif()
 string(SUBSTRING "${html}" ${at} 3000 head)
-if(NOT head MATCHES "^<section><h2>[^<]*</h2>\n(<p>[^<]*</p>\n)?<h3>Key figures</h3>\n<table>")
+if(NOT head MATCHES "^<section id=\"section-1\"><h2>[^<]*</h2>\n(<p>[^<]*</p>\n)?<h3>Key figures</h3>\n<table>")
   message(FATAL_ERROR "${REPORT}: the first section does not start with the key figures table:\n${head}")
 endif()
 string(FIND "${head}" "<div class=\"plot\"" plot)

@@ -93,6 +93,7 @@ const CommandRegistration reg(30, [](CLI::App& app) {
     run.dt_s = args->dt_s;
     run.record = !args->out_dir.empty() || !args->report_file.empty() || !args->mat_file.empty();
     if (!args->report_file.empty()) report::load_plotly_js();  // fail before the run, not after it
+    if (!args->mat_file.empty()) report::require_matio();
     // The vehicle outlives the run: the report draws on its maps and calibration.
     std::unique_ptr<sim::ConventionalVehicle> conv;
     std::unique_ptr<sim::HybridVehicle> hybrid;

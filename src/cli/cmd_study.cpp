@@ -58,6 +58,7 @@ void run_study(const StudyArgs& a) {
     throw io::DataError(fmt::format("study: {} is a conventional car; the reference study is for a hybrid (use cycle, fuel, compare)",
                                     spec.name));
   report::load_plotly_js();  // a missing Plotly.js is an error before minutes of work, not after
+  report::require_matio();    // and so is a missing libmatio (the .mat exports)
   const std::filesystem::path dir = a.out_dir;
   const auto matrix = sc::load_fuel_matrix(sc::default_fuel_matrix_file());
   const auto def = sc::load_performance_definition(sc::default_performance_file());

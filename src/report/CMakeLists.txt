@@ -2,13 +2,22 @@
 # MATLAB .mat exports (libmatio) so that a Simulink user can overlay results.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# libmatio pulls in HDF5, curl, TLS, Kerberos and LDAP: hevsim loads it (dlopen) only when a .mat
+# file is written, so it is not linked; its header gives the functions' types.
+set(HEVSIM_MATIO_LIBRARY "libmatio.so.11" CACHE STRING "The MAT-file library loaded when a .mat file is written")
+find_library(HEVSIM_MATIO_FILE NAMES ${HEVSIM_MATIO_LIBRARY} HINTS ${MATIO_LIBRARY_DIRS})
+if(NOT HEVSIM_MATIO_FILE)
+  message(FATAL_ERROR "${HEVSIM_MATIO_LIBRARY} not found (Debian package libmatio11): set HEVSIM_MATIO_LIBRARY to the soname of libmatio")
+endif()
 find_package(ZLIB REQUIRED)  # the inlined Plotly.js is gzipped
 # scripts/setup.sh installs Plotly.js from npm here; HEVSIM_PLOTLY_JS at run time overrides it.
 set(HEVSIM_PLOTLY_JS "${PROJECT_SOURCE_DIR}/build/npm/node_modules/plotly.js-dist-min/plotly.min.js"
   CACHE FILEPATH "Plotly.js (plotly.min.js) inlined into the HTML reports")
 add_library(hevsim_report html.cpp mat.cpp decimate.cpp figures.cpp compare_figures.cpp performance_figures.cpp dimensioning_figures.cpp progress.cpp)
-target_compile_definitions(hevsim_report PRIVATE HEVSIM_PLOTLY_JS="${HEVSIM_PLOTLY_JS}")
+target_compile_definitions(hevsim_report PRIVATE HEVSIM_PLOTLY_JS="${HEVSIM_PLOTLY_JS}"
+  HEVSIM_MATIO_LIBRARY="${HEVSIM_MATIO_LIBRARY}")
+target_include_directories(hevsim_report SYSTEM PRIVATE ${MATIO_INCLUDE_DIRS})
 target_include_directories(hevsim_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hevsim_report PUBLIC hevsim_sim hevsim_scenarios hevsim_io nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::MATIO ZLIB::ZLIB fmt::fmt hevsim_warnings)
+  PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS} fmt::fmt hevsim_warnings)
 add_subdirectory(tests)

@@ -4,19 +4,73 @@
 #include <matio.h>
 
 #include <cctype>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <set>
 #include <system_error>
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include "io/error.h"
 
+#ifndef HEVSIM_MATIO_LIBRARY
+#define HEVSIM_MATIO_LIBRARY "libmatio.so.11"
+#endif
+
 namespace hevsim::report {
 namespace {
 
+// libmatio, and the HDF5, curl, TLS, Kerberos and LDAP libraries it pulls in, are loaded when
+// a .mat file is written, not at every start of hevsim: the functions used here are looked
+// up by name (matio.h still gives their types).
+struct Matio {
+  decltype(&::Mat_CreateVer) CreateVer = nullptr;
+  decltype(&::Mat_Close) Close = nullptr;
+  decltype(&::Mat_VarCreate) VarCreate = nullptr;
+  decltype(&::Mat_VarCreateStruct) VarCreateStruct = nullptr;
+  decltype(&::Mat_VarFree) VarFree = nullptr;
+  decltype(&::Mat_VarSetCell) VarSetCell = nullptr;
+  decltype(&::Mat_VarSetStructFieldByName) VarSetStructFieldByName = nullptr;
+  decltype(&::Mat_VarWrite) VarWrite = nullptr;
+};
+
+Matio load_matio() {
+  const char* env = std::getenv("HEVSIM_MATIO_LIBRARY");
+  const std::string name = env && *env ? env : HEVSIM_MATIO_LIBRARY;
+  void* h = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);  // never closed: loaded once per process
+  if (!h)
+    throw io::DataError(fmt::format("mat: cannot load the MAT-file library {} ({}): the .mat export needs libmatio "
+                                    "(Debian package libmatio11, installed by scripts/setup.sh; HEVSIM_MATIO_LIBRARY "
+                                    "names another)",
+                                    name, dlerror()));
+  Matio m;
+  auto find = [&](auto& fn, const char* symbol) {
+    void* p = dlsym(h, symbol);
+    if (!p) throw io::DataError(fmt::format("mat: {} has no function {}: expected libmatio 1.5", name, symbol));
+    static_assert(sizeof fn == sizeof p);
+    std::memcpy(&fn, &p, sizeof p);  // an object pointer to a function pointer, as POSIX allows
+  };
+  find(m.CreateVer, "Mat_CreateVer");
+  find(m.Close, "Mat_Close");
+  find(m.VarCreate, "Mat_VarCreate");
+  find(m.VarCreateStruct, "Mat_VarCreateStruct");
+  find(m.VarFree, "Mat_VarFree");
+  find(m.VarSetCell, "Mat_VarSetCell");
+  find(m.VarSetStructFieldByName, "Mat_VarSetStructFieldByName");
+  find(m.VarWrite, "Mat_VarWrite");
+  return m;
+}
+
+// Loaded on first use (a failed load is tried again at the next use, and reported again).
+const Matio& matio() {
+  static const Matio m = load_matio();
+  return m;
+}
+
 struct VarDeleter {
-  void operator()(matvar_t* v) const { Mat_VarFree(v); }
+  void operator()(matvar_t* v) const { matio().VarFree(v); }
 };
 using VarPtr = std::unique_ptr<matvar_t, VarDeleter>;
 
@@ -27,7 +81,7 @@ matvar_t* checked(matvar_t* v, const std::string& name) {
 
 matvar_t* double_matrix(const char* name, std::size_t rows, std::size_t cols, const double* data) {
   std::size_t dims[2] = {rows, cols};
-  return checked(Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(data), 0),
+  return checked(matio().VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(data), 0),
                  name ? name : "(field)");
 }
 
@@ -60,14 +114,14 @@ matvar_t* make_struct(const char* name, const std::vector<const nlohmann::json*>
   }
   for (const auto& f : fields) field_ptrs.push_back(f.c_str());
   std::size_t dims[2] = {1, elems.size()};
-  matvar_t* s = checked(Mat_VarCreateStruct(name, 2, dims, field_ptrs.empty() ? nullptr : field_ptrs.data(),
+  matvar_t* s = checked(matio().VarCreateStruct(name, 2, dims, field_ptrs.empty() ? nullptr : field_ptrs.data(),
                                             static_cast<unsigned>(field_ptrs.size())),
                         name ? name : "(struct)");
   for (std::size_t i = 0; i < elems.size(); ++i)
     for (std::size_t f = 0; f < keys.size(); ++f) {
       const auto it = elems[i]->find(keys[f]);
       matvar_t* fv = it != elems[i]->end() ? make_var(nullptr, *it) : make_var(nullptr, nlohmann::json());
-      Mat_VarSetStructFieldByName(s, fields[f].c_str(), i, fv);  // the struct owns fv now
+      matio().VarSetStructFieldByName(s, fields[f].c_str(), i, fv);  // the struct owns fv now
     }
   return s;
 }
@@ -81,7 +135,7 @@ matvar_t* make_var(const char* name, const nlohmann::json& v) {
   if (v.is_string()) {
     const auto& s = v.get_ref<const std::string&>();
     std::size_t dims[2] = {1, s.size()};
-    return checked(Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UINT8, 2, dims, const_cast<char*>(s.data()), 0), "(string)");
+    return checked(matio().VarCreate(name, MAT_C_CHAR, MAT_T_UINT8, 2, dims, const_cast<char*>(s.data()), 0), "(string)");
   }
   if (v.is_object()) return make_struct(name, {&v});
   // Arrays.
@@ -109,12 +163,14 @@ matvar_t* make_var(const char* name, const nlohmann::json& v) {
   }
   // Mixed arrays: a cell array.
   std::size_t dims[2] = {1, v.size()};
-  matvar_t* c = checked(Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0), "(cell)");
-  for (std::size_t i = 0; i < v.size(); ++i) Mat_VarSetCell(c, static_cast<int>(i), make_var(nullptr, v[i]));
+  matvar_t* c = checked(matio().VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0), "(cell)");
+  for (std::size_t i = 0; i < v.size(); ++i) matio().VarSetCell(c, static_cast<int>(i), make_var(nullptr, v[i]));
   return c;
 }
 
 }  // namespace
+
+void require_matio() { matio(); }
 
 std::string mat_name(const std::string& name) {
   std::string out;
@@ -145,22 +201,22 @@ void MatFile::write(const std::filesystem::path& file) const {
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   const auto dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
   const auto tmp = dir / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
-  mat_t* mat = Mat_CreateVer(tmp.c_str(), nullptr, MAT_FT_MAT5);
+  mat_t* mat = matio().CreateVer(tmp.c_str(), nullptr, MAT_FT_MAT5);
   if (!mat) throw io::DataError(fmt::format("{}: cannot create the .mat file", tmp.string()));
   try {
     for (const auto& e : entries_) {
       VarPtr v(e.is_vector ? double_matrix(e.name.c_str(), e.vector.size(), e.vector.empty() ? 0 : 1, e.vector.data())
                            : make_var(e.name.c_str(), e.value));
-      if (Mat_VarWrite(mat, v.get(), MAT_COMPRESSION_ZLIB) != 0)
+      if (matio().VarWrite(mat, v.get(), MAT_COMPRESSION_ZLIB) != 0)
         throw io::DataError(fmt::format("{}: cannot write the variable {}", tmp.string(), e.name));
     }
   } catch (...) {
-    Mat_Close(mat);
+    matio().Close(mat);
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
     throw;
   }
-  Mat_Close(mat);
+  matio().Close(mat);
   std::filesystem::rename(tmp, file);
 }
 

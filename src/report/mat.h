@@ -12,6 +12,10 @@
 
 namespace hevsim::report {
 
+// Loads libmatio (on first use; HEVSIM_MATIO_LIBRARY names another file): a clear DataError
+// when it is missing, so that a command can fail before its run rather than after it.
+void require_matio();
+
 // A MATLAB identifier from any name: letters, digits and '_', starting with a letter,
 // at most 63 characters.
 std::string mat_name(const std::string& name);

@@ -141,6 +141,12 @@ if(HEVSIM_BUILD_TESTS)
               "-DEXPECT=Plotly.js not found at '/no/such/plotly.min.js': run scripts/setup.sh"
               -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
   endforeach()
+  # libmatio is loaded only for a .mat export: missing, it is an error before the run, naming it.
+  add_test(NAME report_cli_missing_matio
+    COMMAND ${CMAKE_COMMAND} -E env HEVSIM_MATIO_LIBRARY=libno-such-matio.so.1
+            ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=cycle,reference-hev,eudc,--mat,${browser_dir}/never.mat"
+            "-DEXPECT=cannot load the MAT-file library libno-such-matio\\.so\\.1 .*Debian package libmatio11"
+            -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
   add_test(NAME report_cli_study_conventional COMMAND hevsim study conventional-96kw --out ${browser_dir}/never)
   set_tests_properties(report_cli_study_conventional PROPERTIES WILL_FAIL ON)
   # A dimensioning definition naming a key the vehicle does not have: its file, line and key;

@@ -260,7 +260,8 @@ std::vector<EnergyFlow> energy_flows(const sim::EnergyAudit& a) {
           {hub, "battery (stored)", "battery (stored)", gain(a.battery_stored_change_j)},
           {hub, "kinetic energy gained", "kinetic energy gained", gain(a.kinetic_change_j)},
           {hub, "potential energy gained", "potential energy gained", gain(a.potential_change_j)},
-          {hub, "generator losses", "generator losses", a.generator_loss_j},
+          // A conventional car books its alternator's losses as the generator's.
+          {hub, "generator losses", "generator losses (conventional car: alternator)", a.generator_loss_j},
           {hub, "traction-motor losses", "traction-motor losses", a.traction_motor_loss_j},
           {hub, "battery resistive", "battery resistive", a.battery_resistive_loss_j},
           {hub, "battery coulombic", "battery coulombic", a.battery_coulombic_loss_j},

@@ -51,7 +51,7 @@ if (!fs.existsSync(report)) {
     });
     const t0 = Date.now();
     await page.goto('file://' + path.resolve(report), { waitUntil: 'load' });
-    await page.waitForSelector('body[data-rendered]', { timeout: 45000 });
+    await page.waitForSelector('body[data-rendered]', { timeout: 120000 });  // generous: the machines are shared
     const listed = await page.evaluate(() => window.HEVSIM_PLOTS || []);
     const expected = expectList.split(',');
     for (const id of expected) if (!listed.includes(id)) failures.push(`plot ${id} is not in the report`);

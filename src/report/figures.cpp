@@ -481,6 +481,7 @@ void add_fuel(Report& r, const std::vector<scenarios::CycleFuelResult>& entries,
                                   {"yaxis", "y2"}, {"opacity", 0.3}, {"width", 0.8}}}),
                     "repetitions of the cycle", "SOC, -");
     f.layout["yaxis2"] = {{"title", {{"text", "fuel, l/100 km"}}}, {"overlaying", "y"}, {"side", "right"}, {"rangemode", "tozero"}};
+    f.layout["legend"] = {{"orientation", "h"}, {"y", -0.25}};  // clear of the right axis
     sec.figures.push_back(std::move(f));
   }
   r.sections.push_back(std::move(sec));

@@ -12,6 +12,7 @@ endif()
 option(HEVSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HEVSIM_BUILD_TESTS "Build the unit tests" ON)
 option(HEVSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HEVSIM_FUZZ "Build the libFuzzer targets (clang++ only; every library with fuzzer coverage, ASan and UBSan)" OFF)
 
 include(cmake/warnings.cmake)
 

@@ -1,5 +1,12 @@
 # Warnings as errors for every hevsim target; sanitizers when asked.
 add_library(hevsim_warnings INTERFACE)
+if(HEVSIM_FUZZ)
+  # The fuzzing build (clang): coverage for libFuzzer plus ASan and UBSan in every library, UB
+  # fatal. Warnings are the GCC builds' gate (clang's set differs), so they are not errors here.
+  target_compile_options(hevsim_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=all -fno-omit-frame-pointer -g -fno-math-errno)
+  target_link_options(hevsim_warnings INTERFACE -fsanitize=address,undefined)
+else()
 target_compile_options(hevsim_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Werror -Wshadow -Wconversion -Wno-sign-conversion
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
@@ -10,6 +17,7 @@ target_compile_options(hevsim_warnings INTERFACE
 if(HEVSIM_SANITIZE)
   target_compile_options(hevsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(hevsim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 endif()
 
 # hevsim_add_tests(NAME SOURCES... LIBS ...): one GoogleTest program beside the code it tests.

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "cli/options.h"
 #include "io/data_paths.h"
 #include "scenarios/compare.h"
 #include "vehicle/vehicle.h"
@@ -25,7 +26,7 @@ const CommandRegistration reg(70, [](CLI::App& app) {
   cmd->add_option("--cycles", a->cycles,
                   "Fuel matrix entries or combinations (data/tests/fuel_matrix.toml), default: ec-city ec-highway "
                   "ec-combined us-city us-highway us-combined");
-  cmd->add_option("--dt-s", a->dt_s, "Fixed step, s")->check(CLI::Range(1e-4, 1.0));
+  cmd->add_option("--dt-s", a->dt_s, "Fixed step, s")->check(number_in(sim::min_step_s, sim::max_step_s, "s"));
   cmd->add_flag("--no-correction", a->no_correction, "Hybrids: skip the SOC regression (raw fuel only; faster)");
   cmd->add_flag("--json", a->json, "Print as JSON");
   cmd->callback([a] {

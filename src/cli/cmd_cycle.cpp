@@ -5,10 +5,12 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "cli/options.h"
 #include "cycle/drive_cycle.h"
 #include "io/csv.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "io/output.h"
 #include "report/figures.h"
 #include "report/mat.h"
 #include "scenarios/dimensioning.h"
@@ -57,13 +59,13 @@ const CommandRegistration reg(30, [](CLI::App& app) {
   cmd->add_option("vehicle", args->vehicle, "Vehicle: a shipped name (reference-hev) or a path")->required();
   cmd->add_option("cycle", args->cycle, "Cycle: a shipped name (nedc, ece15x4, eudc, ftp75, udds, hwfet, us06, wltc3b) or a CSV with time_s,speed_kmh")
       ->required();
-  cmd->add_option("--soc-start", args->soc_start, "Battery SOC at the start (0..1)")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--soc-start", args->soc_start, "Battery SOC at the start (0..1)")->check(number_in(0.0, 1.0));
   cmd->add_option("--engine-temp-c", args->engine_temp_c, "Engine coolant temperature at the start, C")
-      ->check(CLI::Range(-40.0, 130.0));
-  cmd->add_option("--repeat", args->repeat, "Run the cycle this many times back to back")->check(CLI::Range(1, 1000));
-  cmd->add_option("--dt-s", args->dt_s, "Fixed step, s")->check(CLI::Range(1e-4, 1.0));
+      ->check(number_in(-40.0, 130.0, "C"));
+  cmd->add_option("--repeat", args->repeat, "Run the cycle this many times back to back")->check(count_in(1, 1000));
+  cmd->add_option("--dt-s", args->dt_s, "Fixed step, s")->check(number_in(sim::min_step_s, sim::max_step_s, "s"));
   cmd->add_option("--mass-kg", args->mass_kg, "Vehicle mass, kg (default: the vehicle's test mass)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(components::min_mass_kg, components::max_mass_kg, "kg"));
   cmd->add_option("--out", args->out_dir, "Write timeseries.csv and summary.json to this folder");
   cmd->add_option("--report", args->report_file, "Write a self-contained HTML report (plots, key figures) to this file");
   cmd->add_option("--mat", args->mat_file, "Write a MATLAB .mat file: one vector per time-series column and a summary struct");
@@ -84,6 +86,11 @@ const CommandRegistration reg(30, [](CLI::App& app) {
       real_limits = scenarios::DutyLimits::of(real);
     }
     const auto trace = cycle::load_cycle(io::resolve_cycle(args->cycle));
+    // Outputs are checked before the run (not onto a folder or an input file just read).
+    for (const auto& f : {args->report_file, args->mat_file})
+      if (!f.empty()) io::check_output_file(f);
+    if (!args->out_dir.empty())
+      for (const char* f : {"timeseries.csv", "summary.json"}) io::check_output_file(std::filesystem::path(args->out_dir) / f);
     sim::BuildOptions build;
     if (args->mass_kg > 0) build.mass_kg = args->mass_kg;
     sim::RunOptions run;

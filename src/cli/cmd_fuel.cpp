@@ -7,10 +7,12 @@
 #include <sstream>
 
 #include "cli/command.h"
+#include "cli/options.h"
 #include "cycle/drive_cycle.h"
 #include "io/csv.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "io/output.h"
 #include "report/figures.h"
 #include "scenarios/fuel.h"
 #include "vehicle/vehicle.h"
@@ -207,18 +209,18 @@ const CommandRegistration reg(35, [](CLI::App& app) {
       ->check(CLI::IsMember({"regression", "multicycle", "balanced", "all"}));
   cmd->add_option("--soc", a->soc, "Start SOCs for the regression, comma separated (default from the matrix file)")
       ->delimiter(',')
-      ->check(CLI::Range(0.01, 0.99));
+      ->check(number_in(0.01, 0.99));
   a->temp_opt = cmd->add_option("--engine-temp-c", a->engine_temp_c,
                                 "Engine start temperature, C (overrides the matrix; default 20 C for a cycle not in it)")
-                    ->check(CLI::Range(-40.0, 130.0));
+                    ->check(number_in(-40.0, 130.0, "C"));
   a->soc_tol_opt = cmd->add_option("--soc-tolerance", a->soc_tolerance, "Multicycle: |SOC_end(k) - SOC_end(k-1)| counted as settled")
-                       ->check(CLI::Range(1e-6, 0.1));
-  a->repeats_opt = cmd->add_option("--max-repeats", a->max_repeats, "Multicycle: cycles run")->check(CLI::Range(2, 100));
-  a->mc_soc_opt = cmd->add_option("--multicycle-soc", a->multicycle_soc, "Multicycle: start SOC")->check(CLI::Range(0.01, 0.99));
+                       ->check(number_in(1e-6, 0.1));
+  a->repeats_opt = cmd->add_option("--max-repeats", a->max_repeats, "Multicycle: cycles run")->check(count_in(2, 100));
+  a->mc_soc_opt = cmd->add_option("--multicycle-soc", a->multicycle_soc, "Multicycle: start SOC")->check(number_in(0.01, 0.99));
   a->bal_tol_opt = cmd->add_option("--balanced-tolerance", a->balanced_tolerance, "Balanced: |delta SOC| accepted")
-                       ->check(CLI::Range(1e-6, 0.1));
-  cmd->add_option("--dt-s", a->dt_s, "Fixed step, s")->check(CLI::Range(1e-4, 1.0));
-  cmd->add_option("--mass-kg", a->mass_kg, "Vehicle mass, kg (default: the vehicle's test mass)")->check(CLI::PositiveNumber);
+                       ->check(number_in(1e-6, 0.1));
+  cmd->add_option("--dt-s", a->dt_s, "Fixed step, s")->check(number_in(sim::min_step_s, sim::max_step_s, "s"));
+  cmd->add_option("--mass-kg", a->mass_kg, "Vehicle mass, kg (default: the vehicle's test mass)")->check(number_in(components::min_mass_kg, components::max_mass_kg, "kg"));
   cmd->add_flag("--matrix", a->matrix, "Run every entry of the fuel test matrix and print one table");
   cmd->add_option("--matrix-file", a->matrix_file, "The fuel test matrix (default: data/tests/fuel_matrix.toml)");
   cmd->add_option("--out", a->out_dir, "Write fuel.json (and for --matrix fuel_matrix.csv) to this folder");
@@ -234,7 +236,10 @@ const CommandRegistration reg(35, [](CLI::App& app) {
     runner.dt_s = a->dt_s;
     const double co2 = runner.co2_kg_per_l();
 
-    if (!a->report_file.empty()) report::load_plotly_js();  // fail before the runs, not after them
+    if (!a->report_file.empty()) {
+      report::load_plotly_js();  // fail before the runs, not after them
+      io::check_output_file(a->report_file);
+    }
     nlohmann::json out;
     std::vector<TableRow> rows;
     std::vector<sc::CycleFuelResult> report_entries;  // what the report shows

@@ -8,9 +8,11 @@
 #include <memory>
 
 #include "cli/command.h"
+#include "cli/options.h"
 #include "io/csv.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "io/output.h"
 #include "report/figures.h"
 #include "scenarios/dimensioning.h"
 #include "scenarios/performance.h"
@@ -86,6 +88,7 @@ void run(const PerfArgs& a, CLI::App& perf) {
     c.record_interval_s = std::max(c.record_interval_s, c.dt_s);
   }
   const bool want_report = !a.report_file.empty();
+  if (want_report) io::check_output_file(a.report_file);  // before the runs: not onto a folder or an input
   if (want_report) report::load_plotly_js();  // a missing Plotly.js is an error before the runs, not after
   const std::string head = fmt::format("{}, {:.0f} kg, SOC start {:.2f}, engine {:.0f} C, dt {:.3f} s{}", spec.name,
                                        c.mass_kg, c.soc_start, c.engine_temp_c, c.dt_s, a.lift_limits ? ", limits lifted" : "");
@@ -241,12 +244,12 @@ const CommandRegistration reg(40, [](CLI::App& app) {
   auto* perf = app.add_subcommand("perf", "Performance tests (thesis 5.1): accel, top-speed, grade, takeoff, traction, summary");
   perf->add_option("vehicle", a->vehicle, "Vehicle: a shipped name (reference-hev) or a path")->required();
   perf->add_option("--mass-kg", a->mass_kg, "Vehicle mass, kg (default: the vehicle's test mass)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(components::min_mass_kg, components::max_mass_kg, "kg"));
   a->soc_opt = perf->add_option("--soc-start", a->soc_start, "Battery SOC at the start (default: the test file's)")
-                   ->check(CLI::Range(0.0, 1.0));
+                   ->check(number_in(0.0, 1.0));
   a->temp_opt = perf->add_option("--engine-temp-c", a->engine_temp_c, "Engine coolant temperature at the start, C (default: the test file's)")
-                    ->check(CLI::Range(-40.0, 130.0));
-  a->dt_opt = perf->add_option("--dt-s", a->dt_s, "Fixed step, s (default: the test file's)")->check(CLI::Range(1e-4, 0.1));
+                    ->check(number_in(-40.0, 130.0, "C"));
+  a->dt_opt = perf->add_option("--dt-s", a->dt_s, "Fixed step, s (default: the test file's)")->check(number_in(sim::min_step_s, sim::max_step_s, "s"));
   perf->add_option("--tests", a->tests, "Performance test definitions (default: data/tests/performance.toml)")
       ->check(CLI::ExistingFile);
   perf->add_option("--report", a->report_file, "Write a self-contained HTML report (key figures, plots of the run) to this file");
@@ -257,12 +260,12 @@ const CommandRegistration reg(40, [](CLI::App& app) {
 
   auto* accel = perf->add_subcommand("accel", "Full-pedal acceleration: from 0 (maximum performance) or rolling (kickdown after levelling)");
   a->from_opt = accel->add_option("--from", a->from_kmh, "Start speed, km/h (default: the test file's standing start)")
-                    ->check(CLI::Range(0.0, 300.0));
-  a->to_opt = accel->add_option("--to", a->to_kmh, "End speed, km/h")->check(CLI::Range(1.0, 400.0));
+                    ->check(number_in(0.0, 300.0, "km/h"));
+  a->to_opt = accel->add_option("--to", a->to_kmh, "End speed, km/h")->check(number_in(1.0, 400.0, "km/h"));
   perf->add_subcommand("top-speed", "Sustained top speed (kickdown on a level road until steady, not from the battery)");
   auto* grade = perf->add_subcommand("grade", "Largest grade held at a speed");
   a->speed_opt = grade->add_option("--speed", a->grade_speed_kmh, "Speed, km/h (default: the test file's)")
-                     ->check(CLI::Range(1.0, 300.0));
+                     ->check(number_in(1.0, 300.0, "km/h"));
   perf->add_subcommand("takeoff", "Largest grade for a standing start");
   perf->add_subcommand("traction", "Traction force against speed by pedal and by start SOC, with road-load curves");
   perf->add_subcommand("summary", "Every test at the test mass and the gross mass and the test file's start SOCs");

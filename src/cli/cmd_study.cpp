@@ -12,6 +12,7 @@
 #include "io/csv.h"
 #include "io/data_paths.h"
 #include "io/error.h"
+#include "io/output.h"
 #include "report/figures.h"
 #include "report/mat.h"
 #include "report/progress.h"
@@ -55,7 +56,10 @@ void run_study(const StudyArgs& a) {
     throw io::DataError(fmt::format("study: {} is a conventional car; the reference study is for a hybrid (use cycle, fuel, compare)",
                                     spec.name));
   report::load_plotly_js();  // a missing Plotly.js is an error before minutes of work, not after
-  const std::filesystem::path dir = a.out_dir;
+  // Written into a fresh folder beside --out and moved into place at the end: an interrupted
+  // study leaves the earlier one whole (or nothing), never a mix of two runs.
+  io::StagedFolder out(a.out_dir, "study.json");
+  const std::filesystem::path dir = out.staging();
   const auto matrix = sc::load_fuel_matrix(sc::default_fuel_matrix_file());
   const auto def = sc::load_performance_definition(sc::default_performance_file());
   const auto cond = sc::default_conditions(spec, def);
@@ -164,13 +168,14 @@ void run_study(const StudyArgs& a) {
   rep.sections.back().tables.clear();
   report::add_dimensioning(rep, dims, real_limits);
   report::write_report(dir / "report.html", rep);
+  out.commit();
   progress.done();
 
   print_table(fuel_table);
   print_table(perf_table);
   print_table(dim_table);
   print_table(key);
-  std::cout << fmt::format("report: {}\nexports beside it: {}\n", (dir / "report.html").string(), fmt::join(rep.files, ", "));
+  std::cout << fmt::format("report: {}\nexports beside it: {}\n", (std::filesystem::path(a.out_dir) / "report.html").string(), fmt::join(rep.files, ", "));
 }
 
 const CommandRegistration reg(60, [](CLI::App& app) {

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/options.h"
 #include "io/csv.h"
 #include "scenarios/sweep.h"
 
@@ -24,7 +25,7 @@ const CommandRegistration reg(80, [](CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
   auto* cmd = app.add_subcommand("sweep", "Run the variants of a sweep spec (TOML) on its cycles, in parallel");
   cmd->add_option("spec", a->spec, "Sweep spec file (e.g. data/sweeps/example.toml)")->required();
-  cmd->add_option("--threads", a->threads, "Worker threads (default: all cores)");
+  cmd->add_option("--threads", a->threads, "Worker threads (default: all cores)")->check(count_in(1, 1024));
   cmd->add_option("--out", a->out, "Folder for sweep.csv and sweep.json");
   cmd->add_flag("--json", a->json, "Print as JSON");
   cmd->callback([a] {

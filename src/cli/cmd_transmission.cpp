@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "cli/command.h"
+#include "cli/options.h"
 #include "io/data_paths.h"
 #include "io/error.h"
 #include "numerics/units.h"
@@ -133,9 +134,14 @@ const CommandRegistration reg(40, [](CLI::App& app) {
   cmd->add_option("vehicle", o->vehicle, "Vehicle: a vehicle.toml, a folder holding one, or a shipped name")->required();
   cmd->add_flag("--json", o->json, "Print as JSON");
   cmd->add_flag("--diagram", o->diagram, "Include the speed-ratio diagram (Itot against Ivar, fig. 3.3)");
-  cmd->add_option("--wheel-radius-m", o->wheel_radius_m, "Wheel radius when vehicle.toml has no [body] wheel_radius_m");
-  cmd->add_option("--engine-rpm", o->engine_rpm, "Engine speed for the vehicle speed at the 1->2 shift")->capture_default_str();
-  cmd->add_option("--vehicle-kmh", o->vehicle_kmh, "Vehicle speed for the engine speed in mode 3")->capture_default_str();
+  cmd->add_option("--wheel-radius-m", o->wheel_radius_m, "Wheel radius when vehicle.toml has no [body] wheel_radius_m")
+      ->check(number_in(0.1, 2.0, "m"));
+  cmd->add_option("--engine-rpm", o->engine_rpm, "Engine speed for the vehicle speed at the 1->2 shift")
+      ->capture_default_str()
+      ->check(number_in(1.0, 20000.0, "rpm"));
+  cmd->add_option("--vehicle-kmh", o->vehicle_kmh, "Vehicle speed for the engine speed in mode 3")
+      ->capture_default_str()
+      ->check(number_in(1.0, 500.0, "km/h"));
   cmd->callback([o] { run(*o); });
 });
 

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; a refused option or argument is bad input, exit code 2 as a data error.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const hevsim::io::DataError& e) {
     std::cerr << "hevsim: error: " << e.what() << "\n";
     return 2;

@@ -13,6 +13,12 @@
 
 namespace hevsim::components {
 
+// The vehicle masses the model admits (body.test_mass_kg, gross_vehicle_mass_kg, --mass-kg):
+// from a light quadricycle to a heavy truck and trailer; outside that the road load and driver
+// calibrations mean nothing.
+inline constexpr double min_mass_kg = 100.0;
+inline constexpr double max_mass_kg = 100000.0;
+
 struct BodyParams {
   double test_mass_kg = 0;
   double gross_vehicle_mass_kg = 0;

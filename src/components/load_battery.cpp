@@ -8,6 +8,7 @@
 
 #include "components/load.h"
 #include "io/error.h"
+#include "io/number.h"
 
 namespace hevsim::components {
 
@@ -28,11 +29,9 @@ std::vector<std::string> split_cells(const std::string& line) {
 
 double parse_number(const std::filesystem::path& file, int line, const std::string& column, const std::string& s) {
   if (s.empty()) io::fail(file, line, column, "expected a number, found an empty cell");
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size()) io::fail(file, line, column, "expected a number, found \"" + s + "\"");
-  if (!std::isfinite(v)) io::fail(file, line, column, "expected a finite number, found \"" + s + "\"");
-  return v;
+  const auto v = io::parse_plain_decimal(s);  // as every CSV cell: no hex, inf or nan
+  if (!v) io::fail(file, line, column, "expected a finite number written as a plain decimal, found \"" + s + "\"");
+  return *v;
 }
 
 struct ModuleTables {
@@ -79,8 +78,11 @@ ModuleTables read_module_csv(const std::filesystem::path& file, double temp_c) {
     std::vector<double> values;
     for (std::size_t j = 2; j < cells.size(); ++j)
       values.push_back(parse_number(file, n, "column " + std::to_string(j + 1) + " (" + head[j] + ")", cells[j]));
+    // Positive, and bounded: a module's voltage up to 1 kV, its resistance up to 100 ohm.
+    const double bound = q.starts_with("r_") ? 100.0 : 1000.0;
     for (double v : values)
-      if (!(v > 0)) io::fail(file, n, q, "expected positive values, found " + std::to_string(v));
+      if (!(v > 0 && v <= bound))
+        io::fail(file, n, q, "expected values in (0, " + std::to_string(static_cast<int>(bound)) + "], found " + std::to_string(v));
     out.rows[q] = std::move(values);
   }
   if (!header) io::fail(file, 0, "", "expected a header row and data rows, found an empty file");
@@ -104,15 +106,16 @@ BatteryParams load_battery(io::TomlReader& t) {
   const double temp_c = t.number("data_temp_c", io::between(-40, 80));
   p.modules_in_series = static_cast<int>(t.integer("modules_in_series", 1, 10000));
   p.parallel_strings = static_cast<int>(t.integer("parallel_strings", 1, 1000));
-  p.module_capacity_ah = t.number("module_capacity_ah", io::positive);
-  p.module_nominal_voltage_v = t.number("module_nominal_voltage_v", io::positive);
-  p.coulombic_efficiency_charge = t.number("coulombic_efficiency_charge", io::Range{0, 1, true, false});
-  p.module_min_voltage_v = t.number("module_min_voltage_v", io::non_negative);
-  p.module_max_voltage_v = t.number("module_max_voltage_v", io::Range{p.module_min_voltage_v, 1e6, true, false});
-  p.max_discharge_current_per_string_a = t.number("max_discharge_current_per_string_a", io::positive);
-  p.max_charge_current_per_string_a = t.number("max_charge_current_per_string_a", io::positive);
-  p.max_discharge_power_w = t.number("max_discharge_power_kw", io::positive) * 1e3;
-  p.max_charge_power_w = t.number("max_charge_power_kw", io::positive) * 1e3;
+  // Plausibility ranges: a module is a cell to a 1 kV pack; currents and powers of any road vehicle.
+  p.module_capacity_ah = t.number("module_capacity_ah", io::Range{0, 2000, true, false});
+  p.module_nominal_voltage_v = t.number("module_nominal_voltage_v", io::Range{0, 1000, true, false});
+  p.coulombic_efficiency_charge = t.number("coulombic_efficiency_charge", io::Range{0.5, 1, false, false});
+  p.module_min_voltage_v = t.number("module_min_voltage_v", io::between(0, 1000));
+  p.module_max_voltage_v = t.number("module_max_voltage_v", io::Range{p.module_min_voltage_v, 1000, true, false});
+  p.max_discharge_current_per_string_a = t.number("max_discharge_current_per_string_a", io::Range{0, 5000, true, false});
+  p.max_charge_current_per_string_a = t.number("max_charge_current_per_string_a", io::Range{0, 5000, true, false});
+  p.max_discharge_power_w = t.number("max_discharge_power_kw", io::Range{0, 2000, true, false}) * 1e3;
+  p.max_charge_power_w = t.number("max_charge_power_kw", io::Range{0, 2000, true, false}) * 1e3;
   p.soc_min = t.number("soc_min", io::fraction);
   p.soc_max = t.number("soc_max", io::Range{p.soc_min, 1, true, false});
   t.finish();

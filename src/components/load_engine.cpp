@@ -40,16 +40,21 @@ ColdStartParams read_cold_start(io::TomlReader& c, double thermostat_c) {
   ColdStartParams p;
   const std::string model = c.choice("model", {"off", "equation", "map"});
   p.model = model == "off" ? ColdStartModel::off : model == "map" ? ColdStartModel::map : ColdStartModel::equation;
-  p.coefficient = c.number("fuel_coefficient", io::non_negative);
-  p.exponent = c.number("fuel_exponent", io::positive);
+  // Bounded: a cold engine burns at most a few times its hot fuel (ADVISOR's c is about 0.1).
+  p.coefficient = c.number("fuel_coefficient", io::between(0, 5));
+  p.exponent = c.number("fuel_exponent", io::Range{0, 5, true, false});
   p.reference_temp_c = c.number("reference_temp_c", io::between(-40, thermostat_c - 1));
   if (auto m = c.optional_table("measured_map")) {
     const auto file = m->file_path("cold_to_hot_ratio_map");
     const io::CsvGrid g = io::read_grid_csv(file, "speed_rpm/torque_Nm");
+    for (std::size_t k = 0; k < g.values.size(); ++k)
+      if (!(g.values[k] >= 0.1 && g.values[k] <= 10))
+        io::fail(file, g.lines[k / g.column_axis.size()], "column " + std::to_string(k % g.column_axis.size() + 2),
+                 "expected a cold-to-hot fuel ratio in [0.1, 10], found " + std::to_string(g.values[k]));
     p.cold_to_hot_ratio = numerics::Table2D(to_rad_s(g.row_axis), g.column_axis, g.values,
                                             numerics::Extrapolation::clamp, file.filename().string());
     p.map_cold_temp_c = m->number("map_cold_temp_c", io::between(-40, thermostat_c - 1));
-    p.map_torque_scale = m->number("map_torque_scale", io::positive);
+    p.map_torque_scale = m->number("map_torque_scale", io::between(0.1, 10));
     m->finish();
   } else if (p.model == ColdStartModel::map) {
     c.fail("measured_map", "missing table (expected [cold_start.measured_map] when model = \"map\")");
@@ -68,23 +73,28 @@ EngineParams load_engine(const std::filesystem::path& file) {
 EngineParams load_engine(io::TomlReader& t) {
   EngineParams p;
   p.name = t.string("name");
-  const double idle_rpm = t.number("idle_speed_rpm", io::positive);
-  const double max_rpm = t.number("max_speed_rpm", io::Range{idle_rpm, 1e5, true, false});
+  // Plausibility ranges: any combustion engine of a road vehicle (README "Validated ranges").
+  const double idle_rpm = t.number("idle_speed_rpm", io::between(100, 3000));
+  const double max_rpm = t.number("max_speed_rpm", io::Range{idle_rpm, 20000, true, false});
   const double firing_rpm = t.number("firing_speed_rpm", io::between(0, idle_rpm));
   p.idle_speed_rad_s = units::rpm(idle_rpm);
   p.max_speed_rad_s = units::rpm(max_rpm);
   p.firing_speed_rad_s = units::rpm(firing_rpm);
-  p.inertia_kg_m2 = t.number("inertia_kg_m2", io::positive);
+  p.inertia_kg_m2 = t.number("inertia_kg_m2", io::Range{0, 20, true, false});
 
   // Torque curves.
   const auto curves_file = t.file_path("torque_curves");
-  const double speed_scale = t.number_or("speed_scale", 1.0, io::positive);
-  const double valid_from_rpm = t.number("full_load_valid_from_rpm", io::non_negative) * speed_scale;
+  const double speed_scale = t.number_or("speed_scale", 1.0, io::between(0.1, 10));
+  const double valid_from_rpm = t.number("full_load_valid_from_rpm", io::between(0, 20000)) * speed_scale;
   const io::CsvTable curves = io::read_csv(curves_file);
   auto speed = curves.column("speed_rpm");
   for (double& w : speed) w *= speed_scale;
   const auto full = curves.column("max_torque_Nm");
   const auto motoring = curves.column("closed_throttle_torque_Nm");
+  for (std::size_t i = 0; i < full.size(); ++i)
+    if (full[i] < 0 || full[i] > 1e4)
+      io::fail(curves_file, curves.lines[i], "max_torque_Nm",
+               "expected a full-load torque in [0, 10000] N m, found " + std::to_string(full[i]));
   for (std::size_t i = 1; i < speed.size(); ++i)
     if (!(speed[i] > speed[i - 1]))
       io::fail(curves_file, curves.lines[i], "speed_rpm", "expected strictly increasing values, found " +
@@ -113,10 +123,10 @@ EngineParams load_engine(io::TomlReader& t) {
     fx.push_back(max_rpm);
     fy.push_back(0.0);
   }
-  const double scale = t.number_or("torque_scale", 1.0, io::positive);
+  const double scale = t.number_or("torque_scale", 1.0, io::between(0.1, 10));
   for (double& y : fy) y *= scale;
   if (t.has("max_power_kw")) {
-    const double cap_w = t.number("max_power_kw", io::positive) * 1e3;
+    const double cap_w = t.number("max_power_kw", io::Range{0, 2000, true, false}) * 1e3;
     std::vector<double> cx, cy;
     for (std::size_t i = 0; i + 1 < fx.size(); ++i)
       for (double x = fx[i]; x < fx[i + 1]; x += 25.0) {
@@ -133,9 +143,9 @@ EngineParams load_engine(io::TomlReader& t) {
   std::vector<double> mx = speed, my = motoring;
   for (double& y : my) y *= scale;
   for (std::size_t i = 0; i < my.size(); ++i)
-    if (my[i] > 0)
+    if (motoring[i] > 0 || motoring[i] < -1e4)
       io::fail(curves_file, curves.lines[i], "closed_throttle_torque_Nm",
-               "expected a torque <= 0 (drag), found " + std::to_string(my[i]));
+               "expected a torque in [-10000, 0] N m (drag), found " + std::to_string(motoring[i]));
   if (mx.front() > 0) {
     mx.insert(mx.begin(), 0.0);
     my.insert(my.begin(), 0.0);
@@ -145,9 +155,11 @@ EngineParams load_engine(io::TomlReader& t) {
   // Hot fuel map.
   const auto fuel_file = t.file_path("fuel_rate_map");
   io::CsvGrid g = io::read_grid_csv(fuel_file, "speed_rpm/torque_Nm");
+  // A fuel rate is >= 0 and below 200 g/s (8.5 MW of diesel: beyond any road vehicle's engine).
   for (std::size_t k = 0; k < g.values.size(); ++k)
-    if (g.values[k] < 0)
-      io::fail(fuel_file, 0, "", "expected fuel rates >= 0 g/s, found " + std::to_string(g.values[k]));
+    if (g.values[k] < 0 || g.values[k] > 200)
+      io::fail(fuel_file, g.lines[k / g.column_axis.size()], "column " + std::to_string(k % g.column_axis.size() + 2),
+               "expected a fuel rate in [0, 200] g/s, found " + std::to_string(g.values[k]));
   for (double& w : g.row_axis) w *= speed_scale;
   for (double& v : g.values) v *= speed_scale;
   if (idle_rpm < g.row_axis.front()) {
@@ -165,13 +177,13 @@ EngineParams load_engine(io::TomlReader& t) {
   auto fuel = t.table("fuel");
   p.fuel_density_g_per_l = fuel.number("density_g_per_l", io::between(500, 1200));
   p.fuel_lhv_j_per_g = fuel.number("lower_heating_value_mj_per_kg", io::between(10, 150)) * 1e3;
-  p.co2_kg_per_l = fuel.number("co2_kg_per_l", io::positive);
+  p.co2_kg_per_l = fuel.number("co2_kg_per_l", io::Range{0, 5, true, false});
   fuel.finish();
 
   auto th = t.table("thermal");
-  p.thermal.thermal_mass_j_per_k = th.number("thermal_mass_j_per_k", io::positive);
+  p.thermal.thermal_mass_j_per_k = th.number("thermal_mass_j_per_k", io::Range{0, 1e7, true, false});
   p.thermal.waste_heat_to_coolant_fraction = th.number("waste_heat_to_coolant_fraction", io::fraction);
-  p.thermal.ambient_conductance_w_per_k = th.number("ambient_conductance_w_per_k", io::non_negative);
+  p.thermal.ambient_conductance_w_per_k = th.number("ambient_conductance_w_per_k", io::between(0, 1e5));
   p.thermal.thermostat_temp_c = th.number("thermostat_temp_c", io::between(40, 130));
   p.thermal.ambient_temp_c = th.number("ambient_temp_c", io::between(-40, p.thermal.thermostat_temp_c));
   th.finish();

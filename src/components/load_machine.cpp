@@ -16,13 +16,15 @@ MachineParams load_machine(io::TomlReader& t) {
   MachineParams p;
   p.name = t.string("name");
   const auto map_file = t.file_path("electric_power_map");
-  const double map_peak_torque_nm = t.number("map_peak_torque_nm", io::positive);
-  const double map_max_speed_rpm = t.number("map_max_speed_rpm", io::positive);
-  p.peak_torque_nm = t.number("peak_torque_nm", io::positive);
-  const double max_speed_rpm = t.number("max_speed_rpm", io::positive);
-  p.peak_power_w = t.number("peak_power_kw", io::positive) * 1e3;
+  // Plausibility ranges: any traction machine of a road vehicle (up to 10 kN m, 50 000 rpm, 2 MW).
+  const io::Range torque{0, 1e4, true, false}, speed{0, 5e4, true, false};
+  const double map_peak_torque_nm = t.number("map_peak_torque_nm", torque);
+  const double map_max_speed_rpm = t.number("map_max_speed_rpm", speed);
+  p.peak_torque_nm = t.number("peak_torque_nm", torque);
+  const double max_speed_rpm = t.number("max_speed_rpm", speed);
+  p.peak_power_w = t.number("peak_power_kw", io::Range{0, 2000, true, false}) * 1e3;
   p.continuous_power_w = t.number("continuous_power_kw", io::Range{0, p.peak_power_w / 1e3, true, false}) * 1e3;
-  p.inertia_kg_m2 = t.number("inertia_kg_m2", io::positive);
+  p.inertia_kg_m2 = t.number("inertia_kg_m2", io::Range{0, 10, true, false});
   p.limits_lifted = t.boolean("limits_lifted");
   t.finish();
 
@@ -33,7 +35,7 @@ MachineParams load_machine(io::TomlReader& t) {
   // Loss map L = P_dc - w T on the map's own axes (speeds >= 0, four-quadrant use by symmetry).
   const io::CsvGrid g = io::read_grid_csv(map_file, "speed_rpm/torque_Nm");
   if (g.row_axis.front() < 0)
-    io::fail(map_file, 0, "speed_rpm", "expected speeds >= 0 (the map is mirrored for reverse rotation), found " +
+    io::fail(map_file, g.lines.front(), "speed_rpm", "expected speeds >= 0 (the map is mirrored for reverse rotation), found " +
                                            std::to_string(g.row_axis.front()));
   std::vector<double> w = g.row_axis, loss = g.values;
   const std::size_t nt = g.column_axis.size();
@@ -43,7 +45,7 @@ MachineParams load_machine(io::TomlReader& t) {
       double& l = loss[i * nt + j];
       l -= w[i] * g.column_axis[j];
       if (l < 0)
-        io::fail(map_file, 0, "",
+        io::fail(map_file, g.lines[i], "column " + std::to_string(j + 2),
                  "expected electric input power >= mechanical power (loss >= 0), found a loss of " + std::to_string(l) +
                      " W at " + std::to_string(g.row_axis[i]) + " rpm, " + std::to_string(g.column_axis[j]) + " N m");
     }

@@ -1,5 +1,6 @@
 #include "control/calibration.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "io/csv.h"
@@ -33,7 +34,12 @@ numerics::Table2D socogram_table(TomlReader& t, const char* key) {
   const auto path = t.file_path(key);
   const auto grid = io::read_grid_csv(path, "soc/pedal");
   for (double s : grid.row_axis)
-    if (s < 0.0 || s > 1.0) io::fail(path, 1, "soc", "expected SOC values in [0, 1], found " + std::to_string(s));
+    if (s < 0.0 || s > 1.0) io::fail(path, grid.header_line, "soc", "expected SOC values in [0, 1], found " + std::to_string(s));
+  // A battery power set point within +-1 MW (any road vehicle's battery).
+  for (std::size_t k = 0; k < grid.values.size(); ++k)
+    if (std::abs(grid.values[k]) > 1e6)
+      io::fail(path, grid.lines[k / grid.column_axis.size()], "column " + std::to_string(k % grid.column_axis.size() + 2),
+               "expected a battery power set point within +-1e6 W, found " + std::to_string(grid.values[k]));
   // Stored as (pedal, soc) for evaluation as power(pedal, soc).
   std::vector<double> v(grid.values.size());
   const std::size_t ns = grid.row_axis.size(), np = grid.column_axis.size();
@@ -64,9 +70,11 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     v.level_out_pedals = t.numbers("level_out_pedals", io::Range{0.0, 0.99, true, true});
     v.shift_zone_1_2 = t.number("shift_zone_1_2", io::Range{0.0, 0.5, true, false});
     v.shift_zone_2_3 = t.number("shift_zone_2_3", io::Range{0.0, 0.5, true, false});
-    v.max_performance_below_m_s = t.number("max_performance_below_kmh", io::positive) * kmh_to_m_s;
-    v.grid_max_speed_m_s = t.number("grid_max_speed_kmh", io::positive) * kmh_to_m_s;
-    v.grid_step_m_s = t.number("grid_step_kmh", io::positive) * kmh_to_m_s;
+    // The variogram's speed grid: up to 400 km/h in steps of 0.1 to 20 km/h (at most 4 000
+    // points: a finer grid adds nothing and a step of 1e-7 would not fit in memory).
+    v.max_performance_below_m_s = t.number("max_performance_below_kmh", io::Range{0, 100, true, false}) * kmh_to_m_s;
+    v.grid_max_speed_m_s = t.number("grid_max_speed_kmh", io::between(20, 400)) * kmh_to_m_s;
+    v.grid_step_m_s = t.number("grid_step_kmh", io::between(0.1, 20)) * kmh_to_m_s;
     try {
       numerics::require_strictly_increasing(v.cruise_pedals, t.key_path("cruise_pedals"));
       numerics::require_strictly_increasing(v.level_out_pedals, t.key_path("level_out_pedals"));
@@ -79,9 +87,9 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
   }
   {
     auto t = root.table("mode_control");
-    c.mode.lockup_steady_time_s = t.number("lockup_steady_time_s", io::non_negative);
-    c.mode.lockup_steady_accel_m_s2 = t.number("lockup_steady_accel_m_s2", io::positive);
-    c.mode.downshift_delay_s = t.number("downshift_delay_s", io::non_negative);
+    c.mode.lockup_steady_time_s = t.number("lockup_steady_time_s", io::between(0, 600));
+    c.mode.lockup_steady_accel_m_s2 = t.number("lockup_steady_accel_m_s2", io::Range{0, 10, true, false});
+    c.mode.downshift_delay_s = t.number("downshift_delay_s", io::between(0, 600));
     t.finish();
   }
   {
@@ -90,22 +98,23 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     e.soc_min = t.number("soc_min", io::fraction);
     e.soc_stop_margin = t.number("soc_stop_margin", io::between(0.0, 0.5));
     e.mode_1_pedal_min = t.number("mode_1_pedal_min", io::fraction);
-    e.max_speed_m_s = curve(t, "pedal", "max_speed_kmh", io::between(0.0, 1.1), io::non_negative, 1.0, kmh_to_m_s);
-    e.reentry_speed_m_s = t.number("reentry_speed_kmh", io::non_negative) * kmh_to_m_s;
-    e.traction_motor_max_torque_nm = t.number("traction_motor_max_torque_nm", io::positive);
-    e.match_speed_m_s = t.number("match_speed_kmh", io::positive) * kmh_to_m_s;
+    e.max_speed_m_s = curve(t, "pedal", "max_speed_kmh", io::between(0.0, 1.1), io::between(0, 400), 1.0, kmh_to_m_s);
+    e.reentry_speed_m_s = t.number("reentry_speed_kmh", io::between(0, 400)) * kmh_to_m_s;
+    e.traction_motor_max_torque_nm = t.number("traction_motor_max_torque_nm", io::Range{0, 1e4, true, false});
+    e.match_speed_m_s = t.number("match_speed_kmh", io::Range{0, 400, true, false}) * kmh_to_m_s;
     t.finish();
   }
   {
     auto t = root.table("engine_start");
-    c.start.crank_target_rad_s = t.number("crank_target_rpm", io::positive) * rpm_to_rad_s;
-    c.start.stop_below_rad_s = t.number("stop_below_rpm", io::positive) * rpm_to_rad_s;
+    c.start.crank_target_rad_s = t.number("crank_target_rpm", io::Range{0, 5000, true, false}) * rpm_to_rad_s;
+    c.start.stop_below_rad_s = t.number("stop_below_rpm", io::Range{0, 5000, true, false}) * rpm_to_rad_s;
     t.finish();
   }
   {
     auto t = root.table("engine_speed_control");
-    c.engine_speed.kp_nm_per_rad_s = t.number("kp_nm_per_rad_s", io::positive);
-    c.engine_speed.ki_nm_per_rad = t.number("ki_nm_per_rad", io::non_negative);
+    // PI gains of the engine-speed control (2 and 6 here): beyond these bounds it is unstable.
+    c.engine_speed.kp_nm_per_rad_s = t.number("kp_nm_per_rad_s", io::Range{0, 1000, true, false});
+    c.engine_speed.ki_nm_per_rad = t.number("ki_nm_per_rad", io::between(0, 10000));
     t.finish();
   }
   {
@@ -113,12 +122,12 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     c.socogram.power_w[0] = socogram_table(t, "mode_1");
     c.socogram.power_w[1] = socogram_table(t, "mode_2");
     c.socogram.power_w[2] = socogram_table(t, "lockup");
-    c.socogram.regen_power_w = curve(t, "regen_soc", "regen_power_kw", io::fraction, io::Range{-1e6, 0.0}, 1.0, 1000.0);
+    c.socogram.regen_power_w = curve(t, "regen_soc", "regen_power_kw", io::fraction, io::Range{-1000.0, 0.0}, 1.0, 1000.0);
     t.finish();
   }
   {
     auto t = root.table("brakes");
-    c.regen_speed_min_m_s = t.number("regen_speed_min_kmh", io::non_negative) * kmh_to_m_s;
+    c.regen_speed_min_m_s = t.number("regen_speed_min_kmh", io::between(0, 100)) * kmh_to_m_s;
     t.finish();
   }
   root.finish();

@@ -92,8 +92,17 @@ DriveCycle DriveCycle::resample(double dt_s) const {
   return out;
 }
 
-DriveCycle load_cycle(const std::filesystem::path& file) {
-  const io::CsvTable csv = io::read_csv(file);
+// A cycle from its CSV table (the checks of load_cycle).
+DriveCycle cycle_from_csv(const io::CsvTable& csv);
+
+DriveCycle load_cycle(const std::filesystem::path& file) { return cycle_from_csv(io::read_csv(file)); }
+
+DriveCycle parse_cycle(std::string_view text, const std::filesystem::path& file) {
+  return cycle_from_csv(io::parse_csv(text, file));
+}
+
+DriveCycle cycle_from_csv(const io::CsvTable& csv) {
+  const std::filesystem::path& file = csv.file;
   DriveCycle c;
   c.name = file.stem().string();
   c.time_s = csv.column("time_s");
@@ -101,7 +110,7 @@ DriveCycle load_cycle(const std::filesystem::path& file) {
   const bool has_grade = csv.has_column("grade_percent");
   for (const auto& h : csv.header)
     if (h != "time_s" && h != "speed_kmh" && h != "grade_percent")
-      io::fail(file, 1, h, "unknown column (expected time_s, speed_kmh and optionally grade_percent)");
+      io::fail(file, csv.header_line, h, "unknown column (expected time_s, speed_kmh and optionally grade_percent)");
   if (c.time_s.size() < 2) io::fail(file, csv.lines[0], "", "expected at least 2 rows, found 1");
   if (c.time_s[0] != 0.0)
     io::fail(file, csv.lines[0], "time_s", "expected the cycle to start at 0 s, found " + std::to_string(c.time_s[0]));
@@ -110,12 +119,28 @@ DriveCycle load_cycle(const std::filesystem::path& file) {
       io::fail(file, csv.lines[i], "time_s",
                "expected strictly increasing times, found " + std::to_string(c.time_s[i]) + " after " +
                    std::to_string(c.time_s[i - 1]));
+    if (c.time_s[i] > max_cycle_duration_s)
+      io::fail(file, csv.lines[i], "time_s",
+               "expected times up to " + std::to_string(static_cast<long>(max_cycle_duration_s)) +
+                   " s (7 days; a longer drive is a --repeat of a cycle), found " + std::to_string(c.time_s[i]));
     if (speed_kmh[i] < 0)
       io::fail(file, csv.lines[i], "speed_kmh", "expected a speed >= 0, found " + std::to_string(speed_kmh[i]));
+    if (speed_kmh[i] > max_cycle_speed_kmh)
+      io::fail(file, csv.lines[i], "speed_kmh",
+               "expected a speed <= " + std::to_string(static_cast<int>(max_cycle_speed_kmh)) + " km/h, found " +
+                   std::to_string(speed_kmh[i]));
     c.speed_m_s.push_back(speed_kmh[i] * units::kmh_to_m_s);
   }
-  if (has_grade)
-    for (double g : csv.column("grade_percent")) c.grade.push_back(g / 100.0);
+  if (has_grade) {
+    const auto grade = csv.column("grade_percent");
+    for (std::size_t i = 0; i < grade.size(); ++i) {
+      if (std::abs(grade[i]) > max_cycle_grade_percent)
+        io::fail(file, csv.lines[i], "grade_percent",
+                 "expected a grade within +-" + std::to_string(static_cast<int>(max_cycle_grade_percent)) +
+                     " % (the steepest public roads), found " + std::to_string(grade[i]));
+      c.grade.push_back(grade[i] / 100.0);
+    }
+  }
   return c;
 }
 

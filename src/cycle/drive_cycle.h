@@ -9,6 +9,7 @@
 //   accel_at(t): slope of the segment [t_i, t_i+1) holding t (0 outside the cycle);
 //   distance_m(): trapezoidal integral of the speed.
 #include <filesystem>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,15 @@ class TraceLookup {
   mutable numerics::SegmentHint speed_hint_, grade_hint_, point_hint_;
 };
 
+// What a cycle file may hold: times up to 7 days (longer drives are a --repeat), speeds up to
+// 400 km/h (beyond any road car), grades within +-40 % (steeper than any public road, below
+// the slope where tyres hold).
+inline constexpr double max_cycle_duration_s = 7.0 * 24 * 3600;
+inline constexpr double max_cycle_speed_kmh = 400.0;
+inline constexpr double max_cycle_grade_percent = 40.0;
+
 DriveCycle load_cycle(const std::filesystem::path& file);
+// The same from text already read (file names it in messages; the fuzz target's entry).
+DriveCycle parse_cycle(std::string_view text, const std::filesystem::path& file);
 
 }  // namespace hevsim::cycle

@@ -11,13 +11,15 @@ DriverParams load_driver(const std::filesystem::path& file) {
   auto t = io::TomlReader::open(file);
   DriverParams p;
   p.look_ahead_s = t.number("look_ahead_s", io::between(0.0, 10.0));
-  p.kp_n_per_m_s = t.number("kp_n_per_m_s", io::non_negative);
-  p.ki_n_per_m = t.number("ki_n_per_m", io::non_negative);
-  p.full_pedal_force_n = t.number("full_pedal_force_n", io::positive);
-  p.full_pedal_power_w = t.number("full_pedal_power_kw", io::positive) * 1000.0;
+  // Plausibility ranges: gains and feels of a driver of any road vehicle (the default's are
+  // 8 000 N per m/s, 2 000 N per m, 6 kN, 90 kW); beyond them the driver model is unstable or inert.
+  p.kp_n_per_m_s = t.number("kp_n_per_m_s", io::between(0, 1e6));
+  p.ki_n_per_m = t.number("ki_n_per_m", io::between(0, 1e6));
+  p.full_pedal_force_n = t.number("full_pedal_force_n", io::Range{0, 1e6, true, false});
+  p.full_pedal_power_w = t.number("full_pedal_power_kw", io::Range{0, 5000, true, false}) * 1000.0;
   p.coast_force_n = t.number("coast_force_n", io::Range{-1e5, 0.0});
   p.standstill_brake = t.number("standstill_brake", io::fraction);
-  p.pedal_rate_per_s = t.number("pedal_rate_per_s", io::positive);
+  p.pedal_rate_per_s = t.number("pedal_rate_per_s", io::Range{0, 1000, true, false});
   t.finish();
   return p;
 }

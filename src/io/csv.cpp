@@ -1,13 +1,21 @@
 #include "io/csv.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstring>
+
 #include "io/error.h"
+#include "io/number.h"
+#include "io/output.h"
+#include "io/text_check.h"
 
 namespace hevsim::io {
 
@@ -34,13 +42,14 @@ double parse_cell(const std::filesystem::path& file, int line, std::size_t col, 
   const std::string s = trim(raw);
   const std::string key = "column " + std::to_string(col + 1) + (name.empty() ? "" : " (" + name + ")");
   if (s.empty()) fail(file, line, key, "expected a number, found an empty cell");
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE)
-    fail(file, line, key, "expected a number, found \"" + s + "\"");
-  if (!std::isfinite(v)) fail(file, line, key, "expected a finite number, found \"" + s + "\"");
-  return v;
+  // Plain decimals only (io/number.h): no hex floats, inf, nan or a leading '+'.
+  const auto v = parse_plain_decimal(s);
+  if (!v) fail(file, line, key, "expected a finite number written as a plain decimal (like 12.5, -3 or 1.2e-3), found \"" + s + "\"");
+  return *v;
+}
+
+std::string fmt_rows(std::size_t n) {
+  return "expected at least 2 rows of data below the header, found " + std::to_string(n);
 }
 
 struct Lines {
@@ -48,9 +57,18 @@ struct Lines {
   std::vector<int> number;
 };
 
-Lines read_lines(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) fail(file, 0, "", "cannot open the file (expected an existing, readable CSV file)");
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream f(file, std::ios::binary);
+  if (!f) fail(file, 0, "", "cannot open the file (expected an existing, readable CSV file)");
+  std::ostringstream all;
+  all << f.rdbuf();
+  note_input_file(file);
+  return all.str();
+}
+
+Lines split_lines(const std::filesystem::path& file, std::string_view text) {
+  refuse_byte_order_mark(file, text);  // as in TOML files
+  std::istringstream in{std::string(text)};
   Lines out;
   std::string line;
   int n = 0;
@@ -61,16 +79,20 @@ Lines read_lines(const std::filesystem::path& file) {
     out.text.push_back(t);
     out.number.push_back(n);
   }
-  if (out.text.empty()) fail(file, 0, "", "expected a header row and data rows, found an empty file");
+  if (out.text.empty())
+    fail(file, std::max(n, 1), "", "expected a header row and data rows, found an empty file (or only comments)");
   return out;
 }
 
 }  // namespace
 
-CsvTable read_csv(const std::filesystem::path& file) {
-  const Lines lines = read_lines(file);
+CsvTable read_csv(const std::filesystem::path& file) { return parse_csv(read_text(file), file); }
+
+CsvTable parse_csv(std::string_view text, const std::filesystem::path& file) {
+  const Lines lines = split_lines(file, text);
   CsvTable t;
   t.file = file;
+  t.header_line = lines.number[0];
   for (auto& h : split(lines.text[0])) t.header.push_back(trim(h));
   for (std::size_t j = 0; j < t.header.size(); ++j) {
     if (t.header[j].empty())
@@ -104,7 +126,7 @@ std::size_t CsvTable::column_index(const std::string& name) const {
     if (header[j] == name) return j;
   std::string found;
   for (const auto& h : header) found += (found.empty() ? "" : ", ") + h;
-  fail(file, 1, name, "missing column (expected a column named \"" + name + "\", found " + found + ")");
+  fail(file, header_line, name, "missing column (expected a column named \"" + name + "\", found " + found + ")");
 }
 
 std::vector<double> CsvTable::column(const std::string& name) const {
@@ -123,14 +145,19 @@ numerics::Table1D table_from_columns(const CsvTable& csv, const std::string& x, 
     if (!(xs[i] > xs[i - 1]))
       fail(csv.file, csv.lines[i], x,
            "expected strictly increasing values, found " + std::to_string(xs[i]) + " after " + std::to_string(xs[i - 1]));
-  if (xs.size() < 2) fail(csv.file, 0, x, "expected at least 2 rows");
+  if (xs.size() < 2) fail(csv.file, csv.lines.back(), x, "expected at least 2 rows of data, found 1");
   return numerics::Table1D(xs, ys, policy, csv.file.filename().string() + ":" + y);
 }
 
 CsvGrid read_grid_csv(const std::filesystem::path& file, const std::string& expected_axes) {
-  const Lines lines = read_lines(file);
+  return parse_grid_csv(read_text(file), file, expected_axes);
+}
+
+CsvGrid parse_grid_csv(std::string_view text, const std::filesystem::path& file, const std::string& expected_axes) {
+  const Lines lines = split_lines(file, text);
   CsvGrid g;
   g.file = file;
+  g.header_line = lines.number[0];
   const auto head = split(lines.text[0]);
   const std::string axes = trim(head[0]);
   const auto slash = axes.find('/');
@@ -162,9 +189,11 @@ CsvGrid read_grid_csv(const std::filesystem::path& file, const std::string& expe
            std::string("expected the row axis (") + g.row_axis_name + ") strictly increasing, found " + trim(cells[0]) +
                " after " + std::to_string(g.row_axis.back()) + (r == g.row_axis.back() ? " (duplicated value)" : ""));
     g.row_axis.push_back(r);
+    g.lines.push_back(lines.number[i]);
     for (std::size_t j = 1; j < cells.size(); ++j) g.values.push_back(parse_cell(file, lines.number[i], j, "", cells[j]));
   }
-  if (g.row_axis.size() < 2) fail(file, 0, "", "expected at least 2 rows of data");
+  if (g.row_axis.size() < 2)
+    fail(file, lines.number.back(), "", fmt_rows(g.row_axis.size()));
   return g;
 }
 
@@ -175,19 +204,38 @@ numerics::Table2D CsvGrid::table(numerics::Extrapolation policy) const {
 void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
   const auto dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::error_code ec;
+  check_output_file(path);  // not onto a folder, not onto an input of the run
   std::filesystem::create_directories(dir, ec);
-  const auto tmp = dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw DataError(path.string() + ": cannot write the file (folder not writable?)");
-    out << text;
-    out.flush();
-    if (!out) throw DataError(path.string() + ": writing failed (disk full?)");
+  // The temporary file is created exclusively under an unpredictable name (mkstemp: O_EXCL, so
+  // no planted file or link is followed or reused) in the target's folder, then renamed over
+  // the target (rename replaces a link itself, never its target). Removed when anything fails.
+  std::string name = (dir / ("." + path.filename().string() + ".tmpXXXXXX")).string();
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0)
+    throw DataError(path.string() + ": cannot create a file in " + dir.string() + ": " + std::strerror(errno));
+  auto give_up = [&](const std::string& why) {
+    ::close(fd);
+    ::unlink(name.c_str());
+    throw DataError(path.string() + ": " + why);
+  };
+  // mkstemp makes the file 0600; an output file gets the usual permissions (0666 less the umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (::fchmod(fd, static_cast<mode_t>(0666) & ~mask) != 0) give_up(std::string("cannot set permissions: ") + std::strerror(errno));
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) give_up(std::string("writing failed: ") + std::strerror(errno));
+    done += static_cast<std::size_t>(n);
   }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw DataError(path.string() + ": cannot replace the file: " + ec.message());
+  if (::close(fd) != 0) {
+    ::unlink(name.c_str());
+    throw DataError(path.string() + ": writing failed: " + std::strerror(errno));
+  }
+  if (::rename(name.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(name.c_str());
+    throw DataError(path.string() + ": cannot replace the file: " + std::strerror(e));
   }
 }
 

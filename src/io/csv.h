@@ -6,11 +6,14 @@
 //  - a grid (map): the first header cell names both axes as "row_axis/column_axis"
 //    (speed_rpm/torque_Nm), the rest of the header is the column axis, the first cell
 //    of each row the row axis value; axes must be strictly increasing.
-// Every cell must be a finite number; an empty cell, a NaN, a ragged row or a
-// duplicated axis value is an error that names the file, line and column.
+// Every cell must be a plain decimal number (io/number.h: [-]digits[.digits][e[+-]digits];
+// blanks around a cell are ignored; hex floats, inf, nan, a leading '+' are not numbers); an
+// empty cell, a ragged row or a duplicated axis value is an error that names the file, line
+// and column. A UTF-8 byte-order mark is refused (as in TOML files).
 // Lines that are empty or start with '#' are comments.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "numerics/table.h"
@@ -22,6 +25,7 @@ struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;  // rows[i][j]: row i, column j
   std::vector<int> lines;                 // file line of each row
+  int header_line = 1;
 
   // The named column; a missing column is an error naming the file and the columns found.
   std::vector<double> column(const std::string& name) const;
@@ -30,18 +34,23 @@ struct CsvTable {
 };
 
 CsvTable read_csv(const std::filesystem::path& file);
+// The same from text already read (file names it in messages).
+CsvTable parse_csv(std::string_view text, const std::filesystem::path& file);
 
 struct CsvGrid {
   std::filesystem::path file;
   std::string row_axis_name, column_axis_name;
   std::vector<double> row_axis, column_axis;
   std::vector<double> values;  // row-major
+  std::vector<int> lines;      // file line of each row
+  int header_line = 1;
 
   numerics::Table2D table(numerics::Extrapolation policy = numerics::Extrapolation::clamp) const;
 };
 
 // expected_axes ("speed_rpm/torque_Nm"), when not empty, must equal the first header cell.
 CsvGrid read_grid_csv(const std::filesystem::path& file, const std::string& expected_axes = "");
+CsvGrid parse_grid_csv(std::string_view text, const std::filesystem::path& file, const std::string& expected_axes = "");
 
 // A 1-D table from two columns of a column table; x must be strictly increasing.
 numerics::Table1D table_from_columns(const CsvTable& csv, const std::string& x, const std::string& y,

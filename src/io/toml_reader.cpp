@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "io/error.h"
+#include "io/output.h"
+#include "io/text_check.h"
 
 namespace hevsim::io {
 
@@ -82,6 +84,7 @@ TomlReader::~TomlReader() = default;
 TomlReader TomlReader::parse(std::string_view text, const std::filesystem::path& file) {
   auto impl = std::make_shared<Impl>();
   impl->file = file;
+  check_toml_bytes(file, text);  // before toml++ sees them: what it cannot parse safely is refused here
   try {
     impl->root = std::make_shared<toml::table>(toml::parse(text, file.string()));
   } catch (const toml::parse_error& e) {
@@ -177,6 +180,7 @@ TomlReader TomlReader::open(const std::filesystem::path& file) {
   if (!in) io::fail(file, 0, "", "cannot open the file (expected an existing, readable TOML file)");
   std::ostringstream ss;
   ss << in.rdbuf();
+  note_input_file(file);  // no output of this run may overwrite it
   TomlReader r = parse(ss.str(), file);
   if (active_overrides && !active_overrides->empty()) {
     const auto me = canonical_or_same(file);

@@ -69,8 +69,21 @@ SweepSpec load_sweep(const fs::path& spec_toml) {
                  fmt::format("combine = \"list\" needs {} values (as the first parameter), found {}", count,
                              p.values.size()));
   } else {
-    for (const auto& p : s.parameters) count *= p.values.size();
+    // Counted without overflow: a product beyond the limit stops the count (16^16 would wrap to 0).
+    for (const auto& p : s.parameters) {
+      if (count > max_sweep_runs / p.values.size())
+        io::fail(spec_toml, v.line(), "variants",
+                 fmt::format("the grid has more than {} variants (at most {} runs, variants times cycles, are run; "
+                             "use fewer values or combine = \"list\")",
+                             max_sweep_runs, max_sweep_runs));
+      count *= p.values.size();
+    }
   }
+  if (count > max_sweep_runs / s.cycles.size())
+    io::fail(spec_toml, v.line(), "variants",
+             fmt::format("{} variants on {} cycles are {} runs, more than the {} a sweep may run (use fewer values or "
+                         "cycles)",
+                         count, s.cycles.size(), count * s.cycles.size(), max_sweep_runs));
   for (std::size_t i = 0; i < count; ++i) {
     std::vector<io::TomlOverride> ovr;
     std::vector<double> vals;

@@ -31,6 +31,10 @@ struct SweepParameter {
   std::vector<double> values;
 };
 
+// The most runs (variants times cycles) a sweep may hold: refused at loading beyond it, before
+// anything runs (each run takes about a tenth of a second and some memory for its row).
+inline constexpr std::size_t max_sweep_runs = 100000;
+
 struct SweepSpec {
   std::filesystem::path file, vehicle_toml;
   std::vector<std::filesystem::path> cycles;

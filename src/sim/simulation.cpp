@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+
+#include <fmt/format.h>
 
 #include "components/body.h"
+#include "io/error.h"
 #include "numerics/units.h"
 
 namespace hevsim::sim {
@@ -238,6 +242,39 @@ cycle::DriveCycle repeated(const cycle::DriveCycle& c, int n) {
       if (!c.grade.empty()) r.grade.push_back(c.grade[i]);
     }
   return r;
+}
+
+void check_step(double dt_s) {
+  if (!(dt_s >= min_step_s && dt_s <= max_step_s))
+    throw io::DataError(fmt::format("step {} s: expected a step in {} .. {} s (the range in which the model is valid)",
+                                    dt_s, min_step_s, max_step_s));
+}
+
+void check_recording(const std::string& cycle, double duration_s, const RunOptions& o) {
+  if (!o.record) return;
+  const double samples = duration_s / std::max(o.record_interval_s, o.dt_s);
+  if (samples > max_recorded_samples)
+    throw io::DataError(fmt::format("{}: a time series of {:.3g} s at {} s would hold {:.3g} samples (about {:.0f} MB as "
+                                    "CSV), more than the {:.0e} a run records: run it without a time series (no "
+                                    "--out, --report or --mat) or a shorter cycle",
+                                    cycle, duration_s, std::max(o.record_interval_s, o.dt_s), samples,
+                                    samples * 560.0 / 1e6, max_recorded_samples));
+}
+
+void check_run(const RunSummary& s) {
+  if (std::getenv("HEVSIM_MEASURE_TMP")) return;  // TEMPORARY: measurement only
+  const std::string run = fmt::format("{} on {} (dt {} s, mass {} kg)", s.vehicle, s.cycle, s.dt_s, s.mass_kg);
+  const double figures[] = {s.fuel_g, s.distance_m, s.soc_end, s.engine_temp_end_c, s.trace_error_rms_kmh,
+                            s.audit.sources_j(), s.audit.sinks_j()};
+  for (double f : figures)
+    if (!std::isfinite(f))
+      throw io::DataError(run + ": the run produced a non-finite result (NaN or infinity): not a valid run; check the "
+                                "vehicle data");
+  const double r = s.audit.residual_relative();
+  if (!(std::abs(r) <= max_audit_residual))
+    throw io::DataError(fmt::format("{}: the energy audit does not close (residual {:.2e} of the turnover, beyond {:.0e}): "
+                                    "not a valid run; check the step and the vehicle data",
+                                    run, r, max_audit_residual));
 }
 
 RunResult run_cycle(HybridVehicle& v, const cycle::DriveCycle& cycle_once, const RunOptions& o) {

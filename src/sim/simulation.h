@@ -36,6 +36,13 @@ namespace hevsim::sim {
 // Default fixed step; the convergence study (sim tests) shows fuel and SOC change within
 // 0.2 % of a run at a ten times smaller step.
 inline constexpr double default_step_s = 0.01;
+// The steps in which the model is valid (README "Step size"; measured on the NEDC: energy
+// residual and fuel against the step). Every run refuses a step outside them.
+inline constexpr double min_step_s = 1e-4;
+inline constexpr double max_step_s = 1.0;
+// A run whose energy audit does not close to this share of the turnover is an error, not a
+// result (well-posed runs close to about 1e-7).
+inline constexpr double max_audit_residual = 1e-4;
 
 struct InitialState {
   double soc = 0.6;
@@ -147,6 +154,18 @@ struct DrivelineReading {
 };
 Sample driveline_sample(const DrivelineReading& d);
 
+// The most time-series samples a run records (about 28 h of driving at the default 0.1 s; some
+// 360 MB in memory, 550 MB as CSV): a run that would record more is refused before it starts.
+inline constexpr double max_recorded_samples = 1e6;
+
+// Refuses (io::DataError) a recording run beyond max_recorded_samples.
+void check_recording(const std::string& cycle, double duration_s, const RunOptions& o);
+// Refuses (io::DataError) a step outside [min_step_s, max_step_s] or not a finite number.
+void check_step(double dt_s);
+// Refuses a finished run that is not a result: a non-finite figure, or an energy audit that
+// does not close to max_audit_residual of the turnover.
+void check_run(const RunSummary& s);
+
 // The cycle `repeat` times back to back (the shared standstill sample once).
 cycle::DriveCycle repeated(const cycle::DriveCycle& c, int repeat);
 
@@ -160,8 +179,10 @@ template <class Sim, class Vehicle>
 RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const RunOptions& o) {
   using units::m_s_to_kmh;
   const cycle::DriveCycle trace = repeated(cycle_once, o.repeat);
+  check_step(o.dt_s);
   const double dt = o.dt_s;
   const double duration = trace.duration_s();
+  check_recording(trace.name, duration, o);
   const auto steps = static_cast<long>(std::ceil(duration / dt - 1e-9));
   const double look = v.driver_params.look_ahead_s;
   const double fuel_density = v.engine.params().fuel_density_g_per_l;
@@ -250,6 +271,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   s.max_shift_slip_rad_s = tot.max_shift_slip_rad_s;
   s.battery_limited_steps = tot.battery_limited_steps;
   if constexpr (requires { sim.details_json(); }) s.details = sim.details_json();
+  check_run(s);
   return result;
 }
 

@@ -38,12 +38,14 @@ Role read_role(TomlReader& t) {
   return Role::wheels;
 }
 
+constexpr long long min_teeth = 5, max_teeth = 500;
+
 TransmissionDescription read(TomlReader& r) {
   TransmissionDescription d;
   d.file = r.file();
   d.name = r.string("name");
   if (auto s = r.optional_table("shift")) {
-    d.sync_tolerance_rad_s = s->number("sync_tolerance_rad_s", io::non_negative);
+    d.sync_tolerance_rad_s = s->number("sync_tolerance_rad_s", io::between(0, 100));
     d.sync_tolerance_relative = s->number("sync_tolerance_relative", io::fraction);
     s->finish();
   }
@@ -52,7 +54,7 @@ TransmissionDescription read(TomlReader& r) {
     m.where = where_of(t, "name");
     m.name = t.string("name");
     m.symbol = t.string_or("symbol", m.name);
-    m.inertia_kgm2 = t.number("inertia_kgm2", io::non_negative);
+    m.inertia_kgm2 = t.number("inertia_kgm2", io::between(0, 1000));  // up to a truck's wheels
     m.role = read_role(t);
     t.finish();
     d.members.push_back(std::move(m));
@@ -64,8 +66,9 @@ TransmissionDescription read(TomlReader& r) {
     p.sun = t.string("sun");
     p.ring = t.string("ring");
     p.carrier = t.string("carrier");
-    p.z_sun = t.integer("z_sun", 1, 100000);
-    p.z_ring = t.integer("z_ring", 1, 100000);
+    // Tooth counts of real gears: 5 (a pinion) to 500 (a large ring gear).
+    p.z_sun = t.integer("z_sun", min_teeth, max_teeth);
+    p.z_ring = t.integer("z_ring", min_teeth, max_teeth);
     if (p.z_ring <= p.z_sun)
       t.fail("z_ring", "expected more ring teeth than sun teeth (z_sun = " + std::to_string(p.z_sun) +
                            "), found " + std::to_string(p.z_ring));
@@ -83,12 +86,12 @@ TransmissionDescription read(TomlReader& r) {
       t.fail(teeth ? "ratio_a_over_b" : "name",
              "expected either tooth counts z_a and z_b (an external mesh) or ratio_a_over_b, not both or neither");
     if (teeth) {
-      m.z_a = t.integer("z_a", 1, 100000);
-      m.z_b = t.integer("z_b", 1, 100000);
+      m.z_a = t.integer("z_a", min_teeth, max_teeth);
+      m.z_b = t.integer("z_b", min_teeth, max_teeth);
       m.ratio_a_over_b = static_cast<double>(m.z_b) / static_cast<double>(m.z_a);
       m.reverses = true;
     } else {
-      m.ratio_a_over_b = t.number("ratio_a_over_b", io::positive);
+      m.ratio_a_over_b = t.number("ratio_a_over_b", io::between(0.01, 100));
       m.reverses = t.boolean_or("reverses", true);
     }
     t.finish();
@@ -126,18 +129,19 @@ TransmissionDescription read(TomlReader& r) {
     DragDesc g;
     g.where = where_of(t, "member");
     g.member = t.string("member");
-    g.smoothing_rad_s = t.number("smoothing_rad_s", io::positive);
+    // Drag of a transmission member: at most 1 kN m (losses, not brakes), speeds up to 5000 rad/s.
+    g.smoothing_rad_s = t.number("smoothing_rad_s", io::Range{0, 100, true, false});
     if (t.has("speed_rad_s") || t.has("torque_nm")) {
-      g.speed_rad_s = t.numbers("speed_rad_s", io::non_negative);
-      g.torque_nm = t.numbers("torque_nm", io::non_negative);
+      g.speed_rad_s = t.numbers("speed_rad_s", io::between(0, 5000));
+      g.torque_nm = t.numbers("torque_nm", io::between(0, 1000));
       if (g.speed_rad_s.size() != g.torque_nm.size() || g.speed_rad_s.size() < 2)
         t.fail("torque_nm", "expected as many values as speed_rad_s (at least 2)");
       for (std::size_t i = 1; i < g.speed_rad_s.size(); ++i)
         if (!(g.speed_rad_s[i] > g.speed_rad_s[i - 1])) t.fail("speed_rad_s", "expected strictly increasing speeds");
     } else {
-      g.constant_nm = t.number_or("constant_nm", 0.0, io::non_negative);
-      g.linear_nm_per_rad_s = t.number_or("linear_nm_per_rad_s", 0.0, io::non_negative);
-      g.quadratic_nm_per_rad_s2 = t.number_or("quadratic_nm_per_rad_s2", 0.0, io::non_negative);
+      g.constant_nm = t.number_or("constant_nm", 0.0, io::between(0, 1000));
+      g.linear_nm_per_rad_s = t.number_or("linear_nm_per_rad_s", 0.0, io::between(0, 10));
+      g.quadratic_nm_per_rad_s2 = t.number_or("quadratic_nm_per_rad_s2", 0.0, io::between(0, 0.1));
     }
     t.finish();
     d.drags.push_back(std::move(g));
@@ -179,7 +183,7 @@ VehicleTransmissionRef read_vehicle_transmission(const std::filesystem::path& ve
   v.transmission_file = r.file_path("transmission");
   if (r.has("body")) {
     auto body = r.table("body");
-    if (body.has("wheel_radius_m")) v.wheel_radius_m = body.number("wheel_radius_m", io::positive);
+    if (body.has("wheel_radius_m")) v.wheel_radius_m = body.number("wheel_radius_m", io::between(0.1, 2));
   }
   return v;
 }

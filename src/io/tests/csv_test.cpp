@@ -18,7 +18,8 @@ TEST(Csv, ReadsColumnsByName) {
 
 TEST(Csv, BadCellsNameFileLineAndColumn) {
   const auto p = write("c.csv", "time_s,speed_kmh\n0,0\n1,abc\n");
-  EXPECT_EQ(error_of([&] { read_csv(p); }), p.string() + ":3: column 2 (speed_kmh): expected a number, found \"abc\"");
+  EXPECT_EQ(error_of([&] { read_csv(p); }), p.string() + ":3: column 2 (speed_kmh): expected a finite number written as a plain decimal "
+                                                   "(like 12.5, -3 or 1.2e-3), found \"abc\"");
   const auto q = write("d.csv", "time_s,speed_kmh\n0,\n");
   EXPECT_EQ(error_of([&] { read_csv(q); }), q.string() + ":2: column 2 (speed_kmh): expected a number, found an empty cell");
   const auto n = write("n.csv", "time_s,speed_kmh\n0,nan\n");

@@ -1,2 +1,3 @@
 hevsim_add_tests(sim_tests SOURCES simulation_test.cpp LIBS hevsim_sim)
 hevsim_add_tests(sim_conventional_tests SOURCES conventional_test.cpp LIBS hevsim_sim)
+hevsim_add_tests(sim_perturbation_tests SOURCES perturbation_test.cpp LIBS hevsim_sim)

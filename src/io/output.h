@@ -1,0 +1,34 @@
+#pragma once
+// Output safety: the files a run read are remembered, so that no output is written over one of
+// them (a --report onto vehicle.toml); a folder of many outputs (a study) is written into a
+// fresh staging folder beside its target and moved into place at the end.
+#include <filesystem>
+
+namespace hevsim::io {
+
+// Remembers a file read as input (the TOML and CSV readers call it; thread-safe).
+void note_input_file(const std::filesystem::path& file);
+
+// Refuses (DataError naming the path) an output onto a folder or onto a file this process read
+// as input (the same file by device and inode, so links and other spellings count too).
+void check_output_file(const std::filesystem::path& file);
+
+// A folder written as a whole: files go to staging() (a new hidden folder beside the target,
+// made by mkdtemp), commit() puts it in the target's place. A target that exists must be an
+// earlier run's folder (holding `marker`): it is replaced whole, so that an interrupted run
+// never leaves a mix of two runs. Without commit() the staging folder is removed.
+class StagedFolder {
+ public:
+  StagedFolder(std::filesystem::path target, std::filesystem::path marker);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+  const std::filesystem::path& staging() const { return staging_; }
+  void commit();
+
+ private:
+  std::filesystem::path target_, marker_, staging_;
+  bool committed_ = false;
+};
+
+}  // namespace hevsim::io

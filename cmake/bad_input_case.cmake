@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)
 # Runs one case of the bad-input corpus (data/tests/bad_inputs/*.case): copies the shipped data
 # to WORK, breaks one file as the case says, runs hevsim on the copy (HEVSIM_DATA=WORK) and
 # requires exit code 2 with the case's expected message on stderr.

@@ -18,11 +18,19 @@ cmake --build "$dir" --parallel "$(nproc)" --target fuzz_toml fuzz_csv fuzz_cycl
 
 # Seeds: the shipped files of each kind, copied into a fresh working corpus per run (libFuzzer
 # adds what it finds there; the seeds in data/ stay as they are).
+seed() {  # seed TARGET PATTERN FOLDER...: the files, numbered (many share a name)
+  local target=$1 pattern=$2 n=0 f
+  shift 2
+  while IFS= read -r f; do
+    n=$((n + 1))
+    cp "$f" "$dir/corpus/$target/$n-$(basename "$f")"
+  done < <(find "$@" -name "$pattern" | sort)
+}
 rm -rf "$dir/corpus" && mkdir -p "$dir"/corpus/{toml,csv,cycle,sweep} "$dir/artifacts"
-find data -name '*.toml' -exec cp -t "$dir/corpus/toml" {} +
-find data -name '*.csv' -exec cp -t "$dir/corpus/csv" {} +
-find data/cycles data/tests/bad_cycles data/tests/bad_inputs -name '*.csv' -exec cp -t "$dir/corpus/cycle" {} +
-find data/sweeps data/tests/bad_inputs -name '*.toml' -exec cp -t "$dir/corpus/sweep" {} +
+seed toml '*.toml' data
+seed csv '*.csv' data
+seed cycle '*.csv' data/cycles data/tests/bad_cycles data/tests/bad_inputs
+seed sweep '*.toml' data/sweeps data/tests/bad_inputs
 
 status=0
 for t in toml csv cycle sweep; do

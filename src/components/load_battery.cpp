@@ -1,5 +1,6 @@
 // Battery data: module tables "quantity,temp_C,soc=0,soc=0.1,..." (ADVISOR per-module export).
 // The rows of data_temp_c are used; voc_V, r_discharge_ohm and r_charge_ohm are required.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -46,6 +47,7 @@ ModuleTables read_module_csv(const std::filesystem::path& file, double temp_c) {
   std::string text;
   int n = 0;
   bool header = false;
+  int header_line = 1;
   std::vector<std::string> head;
   while (std::getline(in, text)) {
     ++n;
@@ -54,6 +56,7 @@ ModuleTables read_module_csv(const std::filesystem::path& file, double temp_c) {
     const auto cells = split_cells(text);
     if (!header) {
       header = true;
+      header_line = n;
       head = cells;
       if (cells.size() < 4 || cells[0] != "quantity" || cells[1] != "temp_C")
         io::fail(file, n, "", "expected the header \"quantity,temp_C,soc=0,...,soc=1\", found \"" + text + "\"");
@@ -85,10 +88,10 @@ ModuleTables read_module_csv(const std::filesystem::path& file, double temp_c) {
         io::fail(file, n, q, "expected values in (0, " + std::to_string(static_cast<int>(bound)) + "], found " + std::to_string(v));
     out.rows[q] = std::move(values);
   }
-  if (!header) io::fail(file, 0, "", "expected a header row and data rows, found an empty file");
+  if (!header) io::fail(file, std::max(n, 1), "", "expected a header row and data rows, found an empty file");
   for (const char* q : {"voc_V", "r_discharge_ohm", "r_charge_ohm"})
     if (!out.rows.contains(q))
-      io::fail(file, 0, q, "missing row (expected a row \"" + std::string(q) + "\" at temp_C = " + std::to_string(temp_c) + ")");
+      io::fail(file, header_line, q, "missing row (expected a row \"" + std::string(q) + "\" at temp_C = " + std::to_string(temp_c) + ")");
   return out;
 }
 
@@ -106,16 +109,17 @@ BatteryParams load_battery(io::TomlReader& t) {
   const double temp_c = t.number("data_temp_c", io::between(-40, 80));
   p.modules_in_series = static_cast<int>(t.integer("modules_in_series", 1, 10000));
   p.parallel_strings = static_cast<int>(t.integer("parallel_strings", 1, 1000));
-  // Plausibility ranges: a module is a cell to a 1 kV pack; currents and powers of any road vehicle.
-  p.module_capacity_ah = t.number("module_capacity_ah", io::Range{0, 2000, true, false});
+  // Plausibility ranges: a module is a cell to a 1 kV pack; currents (1 ... 5000 A) and powers
+  // (0.1 ... 2000 kW) of any road vehicle's battery.
+  p.module_capacity_ah = t.number("module_capacity_ah", io::between(0.1, 2000));
   p.module_nominal_voltage_v = t.number("module_nominal_voltage_v", io::Range{0, 1000, true, false});
   p.coulombic_efficiency_charge = t.number("coulombic_efficiency_charge", io::Range{0.5, 1, false, false});
   p.module_min_voltage_v = t.number("module_min_voltage_v", io::between(0, 1000));
   p.module_max_voltage_v = t.number("module_max_voltage_v", io::Range{p.module_min_voltage_v, 1000, true, false});
-  p.max_discharge_current_per_string_a = t.number("max_discharge_current_per_string_a", io::Range{0, 5000, true, false});
-  p.max_charge_current_per_string_a = t.number("max_charge_current_per_string_a", io::Range{0, 5000, true, false});
-  p.max_discharge_power_w = t.number("max_discharge_power_kw", io::Range{0, 2000, true, false}) * 1e3;
-  p.max_charge_power_w = t.number("max_charge_power_kw", io::Range{0, 2000, true, false}) * 1e3;
+  p.max_discharge_current_per_string_a = t.number("max_discharge_current_per_string_a", io::between(1, 5000));
+  p.max_charge_current_per_string_a = t.number("max_charge_current_per_string_a", io::between(1, 5000));
+  p.max_discharge_power_w = t.number("max_discharge_power_kw", io::between(0.1, 2000)) * 1e3;
+  p.max_charge_power_w = t.number("max_charge_power_kw", io::between(0.1, 2000)) * 1e3;
   p.soc_min = t.number("soc_min", io::fraction);
   p.soc_max = t.number("soc_max", io::Range{p.soc_min, 1, true, false});
   t.finish();

@@ -16,15 +16,16 @@ MachineParams load_machine(io::TomlReader& t) {
   MachineParams p;
   p.name = t.string("name");
   const auto map_file = t.file_path("electric_power_map");
-  // Plausibility ranges: any traction machine of a road vehicle (up to 10 kN m, 50 000 rpm, 2 MW).
-  const io::Range torque{0, 1e4, true, false}, speed{0, 5e4, true, false};
+  // Plausibility ranges: any traction machine of a road vehicle (1 N m ... 10 kN m, 100 ...
+  // 50 000 rpm, up to 2 MW); below them the loss map scaled to the machine is meaningless.
+  const io::Range torque = io::between(1, 1e4), speed = io::between(100, 5e4);
   const double map_peak_torque_nm = t.number("map_peak_torque_nm", torque);
   const double map_max_speed_rpm = t.number("map_max_speed_rpm", speed);
   p.peak_torque_nm = t.number("peak_torque_nm", torque);
   const double max_speed_rpm = t.number("max_speed_rpm", speed);
-  p.peak_power_w = t.number("peak_power_kw", io::Range{0, 2000, true, false}) * 1e3;
+  p.peak_power_w = t.number("peak_power_kw", io::between(0.1, 2000)) * 1e3;
   p.continuous_power_w = t.number("continuous_power_kw", io::Range{0, p.peak_power_w / 1e3, true, false}) * 1e3;
-  p.inertia_kg_m2 = t.number("inertia_kg_m2", io::Range{0, 10, true, false});
+  p.inertia_kg_m2 = t.number("inertia_kg_m2", io::between(1e-5, 10));
   p.limits_lifted = t.boolean("limits_lifted");
   t.finish();
 

@@ -68,6 +68,7 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     auto& v = c.variogram;
     v.cruise_pedals = t.numbers("cruise_pedals", io::between(0.0, 0.99));
     v.level_out_pedals = t.numbers("level_out_pedals", io::Range{0.0, 0.99, true, true});
+    v.level_out_pedals_line = t.line_of("level_out_pedals");
     v.shift_zone_1_2 = t.number("shift_zone_1_2", io::Range{0.0, 0.5, true, false});
     v.shift_zone_2_3 = t.number("shift_zone_2_3", io::Range{0.0, 0.5, true, false});
     // The variogram's speed grid: up to 400 km/h in steps of 0.1 to 20 km/h (at most 4 000
@@ -106,8 +107,9 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
   }
   {
     auto t = root.table("engine_start");
-    c.start.crank_target_rad_s = t.number("crank_target_rpm", io::Range{0, 5000, true, false}) * rpm_to_rad_s;
-    c.start.stop_below_rad_s = t.number("stop_below_rpm", io::Range{0, 5000, true, false}) * rpm_to_rad_s;
+    // The generator cranks towards 100 ... 5000 rpm (below 100 rpm no engine fires).
+    c.start.crank_target_rad_s = t.number("crank_target_rpm", io::between(100, 5000)) * rpm_to_rad_s;
+    c.start.stop_below_rad_s = t.number("stop_below_rpm", io::between(10, 5000)) * rpm_to_rad_s;
     t.finish();
   }
   {

@@ -19,6 +19,7 @@ struct VariogramRules {
   double max_performance_below_m_s = 0.0;  // full pedal below this speed selects the 1.1 line
   double grid_max_speed_m_s = 0.0;
   double grid_step_m_s = 0.0;
+  int level_out_pedals_line = 0;  // where level_out_pedals stands in control.toml (for messages)
 };
 
 struct ModeControlRules {

@@ -92,9 +92,11 @@ Variogram build_variogram(const PlantFigures& p, const ControlCalibration& cal) 
     zero_e.push_back(std::max(e0, idle));
   }
   if (points.size() < 2)
-    throw std::invalid_argument(cal.file.string() +
-                                ": variogram.level_out_pedals: fewer than 2 of these pedals level the car in lock-up "
-                                "within the grid; expected pedals whose engine torque meets the road load");
+    throw std::invalid_argument(
+        cal.file.string() + ":" + std::to_string(cal.variogram.level_out_pedals_line) +
+        ": variogram.level_out_pedals: fewer than 2 of these pedals level the car in lock-up within the grid at a "
+        "mass of " + std::to_string(static_cast<long>(p.mass_kg)) +
+        " kg; expected pedals whose engine torque meets the road load (or a vehicle the engine can carry)");
   auto line_0 = [&](double w) {
     if (w <= zero_w.front()) {
       // From idle at standstill to the first level-out point.

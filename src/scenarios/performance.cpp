@@ -528,6 +528,8 @@ TakeoffTrial run_takeoff_trial(const vehicle::VehicleSpec& spec, const Performan
       t.reached = true;
       break;
     }
+    // Rolling back against full pedal is a failed take-off, whatever speed it reaches later.
+    if (sim.speed_m_s() < -sim::max_rollback_m_s) break;
   }
   t.time_s = sim.time_s();
   return t;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -250,6 +249,13 @@ void check_step(double dt_s) {
                                     dt_s, min_step_s, max_step_s));
 }
 
+void check_rollback(const std::string& cycle, double min_speed_m_s, double at_s) {
+  if (min_speed_m_s < -max_rollback_m_s)
+    throw io::DataError(fmt::format("{}: the car rolled backwards (to {:.2f} km/h at {:.1f} s) against the driver's "
+                                    "demand: a failed take-off, not a valid run",
+                                    cycle, min_speed_m_s * 3.6, at_s));
+}
+
 void check_recording(const std::string& cycle, double duration_s, const RunOptions& o) {
   if (!o.record) return;
   const double samples = duration_s / std::max(o.record_interval_s, o.dt_s);
@@ -262,7 +268,6 @@ void check_recording(const std::string& cycle, double duration_s, const RunOptio
 }
 
 void check_run(const RunSummary& s) {
-  if (std::getenv("HEVSIM_MEASURE_TMP")) return;  // TEMPORARY: measurement only
   const std::string run = fmt::format("{} on {} (dt {} s, mass {} kg)", s.vehicle, s.cycle, s.dt_s, s.mass_kg);
   const double figures[] = {s.fuel_g, s.distance_m, s.soc_end, s.engine_temp_end_c, s.trace_error_rms_kmh,
                             s.audit.sources_j(), s.audit.sinks_j()};

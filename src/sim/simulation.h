@@ -38,8 +38,8 @@ namespace hevsim::sim {
 inline constexpr double default_step_s = 0.01;
 // The steps in which the model is valid (README "Step size"; measured on the NEDC: energy
 // residual and fuel against the step). Every run refuses a step outside them.
-inline constexpr double min_step_s = 1e-4;
-inline constexpr double max_step_s = 1.0;
+inline constexpr double min_step_s = 0.001;
+inline constexpr double max_step_s = 0.02;
 // A run whose energy audit does not close to this share of the turnover is an error, not a
 // result (well-posed runs close to about 1e-7).
 inline constexpr double max_audit_residual = 1e-4;
@@ -158,6 +158,12 @@ Sample driveline_sample(const DrivelineReading& d);
 // 360 MB in memory, 550 MB as CSV): a run that would record more is refused before it starts.
 inline constexpr double max_recorded_samples = 1e6;
 
+// A cycle never asks the car to reverse: rolling back faster than this is a failed run (a
+// take-off the powertrain or the hill hold could not manage), not a result.
+inline constexpr double max_rollback_m_s = 0.5 / 3.6;
+// Refuses (io::DataError) a run whose car rolled back beyond max_rollback_m_s.
+void check_rollback(const std::string& cycle, double min_speed_m_s, double at_s);
+
 // Refuses (io::DataError) a recording run beyond max_recorded_samples.
 void check_recording(const std::string& cycle, double duration_s, const RunOptions& o);
 // Refuses (io::DataError) a step outside [min_step_s, max_step_s] or not a finite number.
@@ -204,7 +210,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   const long record_every = std::max(1L, std::lround(o.record_interval_s / dt));
   if (o.record) result.series.samples.reserve(static_cast<std::size_t>(steps / record_every + 2));
 
-  double err_sq = 0.0;
+  double err_sq = 0.0, min_speed = 0.0, min_speed_t = 0.0;
   bool in_miss = false;
   const double rep_T = cycle_once.duration_s();
   RepetitionSummary rep{0, 0, o.soc_start, 0, 0, 0};
@@ -221,6 +227,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
     const auto cmd = driver.step(target, ahead.speed_m_s, ahead.accel_m_s2, sim.speed_m_s(), ahead.grade, h);
     sim.step(cmd, lookup.grade_at(t), h);
 
+    if (sim.speed_m_s() < min_speed) min_speed = sim.speed_m_s(), min_speed_t = t + h;
     // Trace following.
     const double err_kmh = (sim.speed_m_s() - target) * m_s_to_kmh;
     err_sq += err_kmh * err_kmh * h;
@@ -272,6 +279,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   s.battery_limited_steps = tot.battery_limited_steps;
   if constexpr (requires { sim.details_json(); }) s.details = sim.details_json();
   check_run(s);
+  check_rollback(trace.name, min_speed, min_speed_t);
   return result;
 }
 

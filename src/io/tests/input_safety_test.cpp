@@ -181,7 +181,7 @@ TEST(StagedFolder, ReplacesAnEarlierRunWholeOrLeavesIt) {
   EXPECT_EQ(n, 1);  // no staging or old folder left beside it
   // A folder that holds something else is not replaced.
   std::filesystem::create_directories(dir / "home");
-  write("StagedFolder.ReplacesAnEarlierRunWholeOrLeavesIt/home/notes.txt", "mine");
+  std::ofstream(dir / "home" / "notes.txt") << "mine";
   EXPECT_NE(error_of([&] { hevsim::io::StagedFolder f(dir / "home", "study.json"); }).find("holds no earlier run"),
             std::string::npos);
 }

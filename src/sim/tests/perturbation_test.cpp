@@ -1,9 +1,10 @@
 // Property: every scalar numeric key of the reference hybrid's TOML files, set to 0, -1, a tiny,
 // a huge value or NaN (a perturbed copy of the data folder), is either refused with its place
 // (an io::DataError naming the file and line) or gives a short run with finite results and a
-// closing energy audit. Bounded: each key gets one of the five values, in turn by key (so
-// every value is tried on a fifth of the keys; HEVSIM_PERTURB_ALL=1 tries all five on every
-// key), on a 25 s synthetic cycle at the default step. Array values are left alone.
+// closing energy audit. Bounded: a 25 s synthetic cycle at the default step, every key with
+// all five values (about 555 runs, a few seconds; HEVSIM_PERTURB_SAMPLE=1 tries one value per
+// key, in turn). Array values and CSV cells are left alone (the corpus and fuzzers cover those);
+// HEVSIM_PERTURB_VERBOSE=1 prints each case's outcome.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,7 +73,9 @@ std::string with_value(const std::string& text, int line_no, const std::string& 
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
-    out << (n == line_no ? std::regex_replace(line, assignment, "$1" + value + "$3") : line) << "\n";
+    std::smatch m;
+    if (n == line_no && std::regex_match(line, m, assignment)) line = m[1].str() + value + m[3].str();
+    out << line << "\n";
   }
   return out.str();
 }
@@ -80,14 +83,14 @@ std::string with_value(const std::string& text, int line_no, const std::string& 
 }  // namespace
 
 TEST(Perturbation, EveryNumericKeyIsRefusedWithItsPlaceOrRunsSane) {
-  const fs::path work = testing::temp_dir() / "data";
+  const fs::path work = hevsim::testing::temp_dir() / "data";
   fs::remove_all(work);
   fs::copy(kData, work, fs::copy_options::recursive);
   const fs::path car = work / "vehicles" / "reference-hev";
   const std::vector<std::string> files = {"vehicle.toml", "engine.toml", "generator.toml", "traction_motor.toml",
                                           "battery.toml", "pergear.toml", "control.toml"};
   const std::vector<std::string> values = {"0", "-1", "1e-12", "1e12", "nan"};
-  const bool all = std::getenv("HEVSIM_PERTURB_ALL") != nullptr;
+  const bool all = std::getenv("HEVSIM_PERTURB_SAMPLE") == nullptr;
   const auto trace = short_cycle();
   sim::RunOptions run;
   run.record = false;
@@ -108,12 +111,14 @@ TEST(Perturbation, EveryNumericKeyIsRefusedWithItsPlaceOrRunsSane) {
           auto hybrid = sim::HybridVehicle::build(spec);
           const auto r = sim::run_cycle(*hybrid, trace, run);
           ++ran;
+          if (std::getenv("HEVSIM_PERTURB_VERBOSE")) std::cout << what << ": ran\n";
           // run_cycle refuses a run with non-finite figures or an audit that does not close; a
           // run that gets here must have both.
           EXPECT_TRUE(std::isfinite(r.summary.fuel_g) && std::isfinite(r.summary.soc_end)) << what;
           EXPECT_LE(std::abs(r.summary.audit.residual_relative()), sim::max_audit_residual) << what;
         } catch (const io::DataError& e) {
           ++refused;
+          if (std::getenv("HEVSIM_PERTURB_VERBOSE")) std::cout << what << ": " << e.what() << "\n";
           // Refused with its place: a file of the vehicle and a line ("name.toml:12:" or "x.csv:3:").
           const std::string msg = e.what();
           EXPECT_TRUE(std::regex_search(msg, std::regex(R"([A-Za-z0-9_]+\.(toml|csv):[1-9][0-9]*:)")))

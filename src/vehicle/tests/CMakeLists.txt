@@ -13,7 +13,7 @@ if(HEVSIM_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\"peak_power_kw\": 95\\.9")
   add_test(NAME cli_check_bad_vehicle
     COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=check,${check_data}/vehicles/bad-mass/vehicle.toml"
-            "-DEXPECT=vehicle.toml:[0-9]+: body.test_mass_kg: expected a positive number, found the number -1700"
+            "-DEXPECT=vehicle.toml:[0-9]+: body.test_mass_kg: expected a number in \\[100, 100000\\], found the number -1700"
             -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
   set_tests_properties(cli_check_bad_vehicle PROPERTIES FIXTURES_REQUIRED check_data)
 endif()

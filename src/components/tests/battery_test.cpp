@@ -147,7 +147,7 @@ TEST(BatteryLoad, BadFilesGiveThePreciseMessage) {
             bad_head.string() + ":1: expected the header \"quantity,temp_C,soc=0,...,soc=1\", found \"name,temp_C,soc=0,soc=1\"");
   ht::write("module.csv", "quantity,temp_C,soc=0,soc=1\nvoc_V,25,7,8\nr_discharge_ohm,25,0.03,0.03\n");
   EXPECT_EQ(error_of([&] { components::load_battery(h); }),
-            bad_head.string() + ": r_charge_ohm: missing row (expected a row \"r_charge_ohm\" at temp_C = 25.000000)");
+            bad_head.string() + ":1: r_charge_ohm: missing row (expected a row \"r_charge_ohm\" at temp_C = 25.000000)");
   ht::write("module.csv", "quantity,temp_C,soc=0,soc=1\nvoc_V,25,7,\n");
   EXPECT_EQ(error_of([&] { components::load_battery(h); }),
             bad_head.string() + ":2: column 4 (soc=1): expected a number, found an empty cell");

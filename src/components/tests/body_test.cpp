@@ -53,11 +53,11 @@ TEST(Body, GradeUsesTheAngleAndRollingActsOnlyWhenMoving) {
 TEST(BodyLoad, BadValuesAreErrors) {
   std::string neg = body_text;
   neg.replace(neg.find("test_mass_kg = 1700.0"), 21, "test_mass_kg = -1700.0");
-  EXPECT_EQ(error_of([&] { body_from(neg); }), "vehicle.toml:2: body.test_mass_kg: expected a positive number, found the number -1700");
+  EXPECT_EQ(error_of([&] { body_from(neg); }), "vehicle.toml:2: body.test_mass_kg: expected a number in [100, 100000], found the number -1700");
   EXPECT_EQ(error_of([&] { body_from(std::string(body_text) + "cd_a = 0.6\n"); }),
             "vehicle.toml:13: body.cd_a: unknown key (not part of this file's format; check its spelling)");
   std::string gvw = body_text;
   gvw.replace(gvw.find("gross_vehicle_mass_kg = 2000.0"), 30, "gross_vehicle_mass_kg = 1500.0");
   EXPECT_EQ(error_of([&] { body_from(gvw); }),
-            "vehicle.toml:3: body.gross_vehicle_mass_kg: expected a number in [1700, 1e+06], found the number 1500");
+            "vehicle.toml:3: body.gross_vehicle_mass_kg: expected a number in [1700, 100000], found the number 1500");
 }

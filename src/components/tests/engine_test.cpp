@@ -148,7 +148,7 @@ TEST(EngineLoad, NegativeInertiaIsAnError) {
   const auto f = edited_component("engine.toml", {{"inertia_kg_m2 = 0.20", "inertia_kg_m2 = -0.2"}});
   EXPECT_EQ(error_of([&] { components::load_engine(f); }),
             f.string() + ":" + std::to_string(ht::line_of(f, "inertia_kg_m2")) +
-                ": inertia_kg_m2: expected a positive number, found the number -0.2");
+                ": inertia_kg_m2: expected a number in (0, 20], found the number -0.2");
 }
 
 TEST(EngineLoad, MissingMapFileIsAnError) {
@@ -182,7 +182,7 @@ TEST(EngineLoad, BadTablesAreReportedWithFileAndLine) {
   ht::write("limits.csv", ht::read_text(shipped_limits));
 
   ht::write("fuel.csv", "speed_rpm/torque_Nm,10,20\n1000,0.1,nan\n2000,0.2,0.3\n");
-  EXPECT_EQ(error_of([&] { components::load_engine(f); }), fuel.string() + ":2: column 3: expected a finite number, found \"nan\"");
+  EXPECT_EQ(error_of([&] { components::load_engine(f); }), fuel.string() + ":2: column 3: expected a finite number written as a plain decimal (like 12.5, -3 or 1.2e-3), found \"nan\"");
   ht::write("fuel.csv", "speed_rpm/torque_Nm,10,20\n1000,0.1,\n2000,0.2,0.3\n");
   EXPECT_EQ(error_of([&] { components::load_engine(f); }), fuel.string() + ":2: column 3: expected a number, found an empty cell");
   ht::write("fuel.csv", "speed_rpm/torque_Nm,10,20\n2000,0.1,0.2\n1000,0.2,0.3\n");

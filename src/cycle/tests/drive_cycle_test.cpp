@@ -76,7 +76,7 @@ TEST(DriveCycle, BadFilesGiveThePreciseMessage) {
   EXPECT_EQ(error_of([&] { cycle::load_cycle(f); }),
             f.string() + ":4: time_s: expected strictly increasing times, found 2.000000 after 2.000000");
   write("c.csv", "time_s,speed_kmh\n0,0\n1,nan\n");
-  EXPECT_EQ(error_of([&] { cycle::load_cycle(f); }), f.string() + ":3: column 2 (speed_kmh): expected a finite number, found \"nan\"");
+  EXPECT_EQ(error_of([&] { cycle::load_cycle(f); }), f.string() + ":3: column 2 (speed_kmh): expected a finite number written as a plain decimal (like 12.5, -3 or 1.2e-3), found \"nan\"");
   write("c.csv", "time_s,speed_kmh\n0,0\n1,\n");
   EXPECT_EQ(error_of([&] { cycle::load_cycle(f); }), f.string() + ":3: column 2 (speed_kmh): expected a number, found an empty cell");
   write("c.csv", "time_s,speed_kmh\n0,0\n1,-3\n");

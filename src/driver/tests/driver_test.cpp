@@ -91,5 +91,5 @@ TEST(Driver, BadDriverFileIsRefusedWithTheKey) {
                                         "look_ahead_s = 0.5\nkp_n_per_m_s = -1\nki_n_per_m = 1\nfull_pedal_force_n = 1\n"
                                         "full_pedal_power_kw = 1\ncoast_force_n = -1\nstandstill_brake = 0.3\npedal_rate_per_s = 5\n");
   const auto msg = hevsim::testing::error_of([&] { load_driver(p); });
-  EXPECT_NE(msg.find("driver.toml:2: kp_n_per_m_s: expected a number >= 0, found the integer -1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("driver.toml:2: kp_n_per_m_s: expected a number in [0, 1e+06], found the integer -1"), std::string::npos) << msg;
 }

@@ -103,7 +103,7 @@ TEST(Vehicle, BadVehicleFilesGiveThePreciseMessage) {
     edit(file, "test_mass_kg = 1700.0", "test_mass_kg = -1700.0");
     EXPECT_EQ(error_of([&] { vehicle::load_vehicle(file); }),
               file.string() + ":" + std::to_string(line_of(file, "test_mass_kg")) +
-                  ": body.test_mass_kg: expected a positive number, found the number -1700");
+                  ": body.test_mass_kg: expected a number in [100, 100000], found the number -1700");
   }
   {
     const auto file = reference_copy();

@@ -49,7 +49,7 @@ PerformanceDefinition load_performance_definition(const std::filesystem::path& f
   auto t = io::TomlReader::open(file);
   PerformanceDefinition d;
   d.file = file;
-  d.dt_s = t.number("dt_s", io::Range{1e-4, 0.1});
+  d.dt_s = t.number("dt_s", io::between(sim::min_step_s, sim::max_step_s));  // the model's valid steps
   d.engine_temp_c = t.number("engine_temp_c", io::between(-40.0, 130.0));
   d.soc_start = t.number("soc_start", io::fraction);
   d.record_interval_s = t.number("record_interval_s", io::Range{1e-3, 10.0});

@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "io/error.h"
+#include "io/output.h"
+#include "io/text_check.h"
 
 namespace hevsim::io {
 
@@ -82,6 +84,7 @@ TomlReader::~TomlReader() = default;
 TomlReader TomlReader::parse(std::string_view text, const std::filesystem::path& file) {
   auto impl = std::make_shared<Impl>();
   impl->file = file;
+  check_toml_bytes(file, text);  // before toml++ sees them: what it cannot parse safely is refused here
   try {
     impl->root = std::make_shared<toml::table>(toml::parse(text, file.string()));
   } catch (const toml::parse_error& e) {
@@ -155,6 +158,7 @@ std::string override_problem(const std::filesystem::path& file, const std::strin
   std::ostringstream ss;
   ss << in.rdbuf();
   try {
+    check_toml_bytes(file, ss.str());  // what toml++ cannot parse safely never reaches it
     auto root = toml::parse(ss.str(), file.string());
     const toml::node* n = node_at(root, key);
     if (!n) return "no key \"" + key + "\" in " + file.string();
@@ -171,6 +175,7 @@ double number_at(const std::filesystem::path& file, const std::string& key) {
   std::ifstream in(file, std::ios::binary);
   std::ostringstream ss;
   ss << in.rdbuf();
+  check_toml_bytes(file, ss.str());
   auto root = toml::parse(ss.str(), file.string());
   const toml::node* n = node_at(root, key);
   return n->is_integer() ? static_cast<double>(*n->value<int64_t>()) : *n->value<double>();
@@ -194,6 +199,7 @@ TomlReader TomlReader::open(const std::filesystem::path& file) {
   if (!in) io::fail(file, 0, "", "cannot open the file (expected an existing, readable TOML file)");
   std::ostringstream ss;
   ss << in.rdbuf();
+  note_input_file(file);  // no output of this run may overwrite it
   TomlReader r = parse(ss.str(), file);
   if (active_scope) {
     const auto me = canonical_or_same(file);

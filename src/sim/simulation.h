@@ -36,6 +36,15 @@ namespace hevsim::sim {
 // Default fixed step; the convergence study (sim tests) shows fuel and SOC change within
 // 0.2 % of a run at a ten times smaller step.
 inline constexpr double default_step_s = 0.01;
+// The steps in which the model is valid (README "Step size"; measured on the NEDC: energy
+// residual and fuel against the step). Every run refuses a step outside them.
+inline constexpr double min_step_s = 0.001;
+inline constexpr double max_step_s = 0.02;
+// A run whose energy audit does not close to this share of the turnover is an error, not a
+// result. Most runs close to 1e-7, but runs where the battery or machine limits bind leave up
+// to about 3e-4 (measured: US06 with the limits lifted 3.1e-4, a one-string battery at 1900 kg
+// 1.1e-4), so the bound is 1e-3.
+inline constexpr double max_audit_residual = 1e-3;
 
 struct InitialState {
   double soc = 0.6;
@@ -147,6 +156,24 @@ struct DrivelineReading {
 };
 Sample driveline_sample(const DrivelineReading& d);
 
+// The most time-series samples a run records (about 28 h of driving at the default 0.1 s; some
+// 360 MB in memory, 550 MB as CSV): a run that would record more is refused before it starts.
+inline constexpr double max_recorded_samples = 1e6;
+
+// A cycle never asks the car to reverse: rolling back faster than this is a failed run (a
+// take-off the powertrain or the hill hold could not manage), not a result.
+inline constexpr double max_rollback_m_s = 0.5 / 3.6;
+// Refuses (io::DataError) a run whose car rolled back beyond max_rollback_m_s.
+void check_rollback(const std::string& cycle, double min_speed_m_s, double at_s);
+
+// Refuses (io::DataError) a recording run beyond max_recorded_samples.
+void check_recording(const std::string& cycle, double duration_s, const RunOptions& o);
+// Refuses (io::DataError) a step outside [min_step_s, max_step_s] or not a finite number.
+void check_step(double dt_s);
+// Refuses a finished run that is not a result: a non-finite figure, or an energy audit that
+// does not close to max_audit_residual of the turnover.
+void check_run(const RunSummary& s);
+
 // The cycle `repeat` times back to back (the shared standstill sample once).
 cycle::DriveCycle repeated(const cycle::DriveCycle& c, int repeat);
 
@@ -160,8 +187,10 @@ template <class Sim, class Vehicle>
 RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const RunOptions& o) {
   using units::m_s_to_kmh;
   const cycle::DriveCycle trace = repeated(cycle_once, o.repeat);
+  check_step(o.dt_s);
   const double dt = o.dt_s;
   const double duration = trace.duration_s();
+  check_recording(trace.name, duration, o);
   const auto steps = static_cast<long>(std::ceil(duration / dt - 1e-9));
   const double look = v.driver_params.look_ahead_s;
   const double fuel_density = v.engine.params().fuel_density_g_per_l;
@@ -183,7 +212,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   const long record_every = std::max(1L, std::lround(o.record_interval_s / dt));
   if (o.record) result.series.samples.reserve(static_cast<std::size_t>(steps / record_every + 2));
 
-  double err_sq = 0.0;
+  double err_sq = 0.0, min_speed = 0.0, min_speed_t = 0.0;
   bool in_miss = false;
   const double rep_T = cycle_once.duration_s();
   RepetitionSummary rep{0, 0, o.soc_start, 0, 0, 0};
@@ -200,6 +229,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
     const auto cmd = driver.step(target, ahead.speed_m_s, ahead.accel_m_s2, sim.speed_m_s(), ahead.grade, h);
     sim.step(cmd, lookup.grade_at(t), h);
 
+    if (sim.speed_m_s() < min_speed) min_speed = sim.speed_m_s(), min_speed_t = t + h;
     // Trace following.
     const double err_kmh = (sim.speed_m_s() - target) * m_s_to_kmh;
     err_sq += err_kmh * err_kmh * h;
@@ -250,6 +280,8 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   s.max_shift_slip_rad_s = tot.max_shift_slip_rad_s;
   s.battery_limited_steps = tot.battery_limited_steps;
   if constexpr (requires { sim.details_json(); }) s.details = sim.details_json();
+  check_run(s);
+  check_rollback(trace.name, min_speed, min_speed_t);
   return result;
 }
 

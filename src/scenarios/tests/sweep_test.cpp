@@ -32,7 +32,7 @@ fs::path write_spec(const std::string& name, const std::string& variants) {
 
 TEST(Sweep, SameResultsBitForBitOnOneAndTwoThreads) {
   const auto spec = load_sweep(write_spec("threads", "\"battery.parallel_strings\" = [1, 2]\n"
-                                                     "\"control.electric_propulsion.soc_min\" = [0.4, 0.59]\n"
+                                                     "\"control.electric_propulsion.soc_min\" = [0.4, 0.5]\n"
                                                      "\"vehicle.body.test_mass_kg\" = [1500, 1900]\n"));
   ASSERT_EQ(spec.variants.size(), 8u);
   const auto one = run_sweep(spec, 1), two = run_sweep(spec, 2);

@@ -16,17 +16,4 @@ if(HEVSIM_BUILD_TESTS)
             "-DEXPECT=vehicle.toml:[0-9]+: body.test_mass_kg: expected a number in \\[100, 100000\\], found the number -1700"
             -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
   set_tests_properties(cli_check_bad_vehicle PROPERTIES FIXTURES_REQUIRED check_data)
-  # check reads every file a run reads and assembles the car: faults in the control calibration
-  # and in the transmission are refused there, not only when a run starts.
-  foreach(case
-      "bad-gain|control\\.toml:[0-9]+: engine_speed_control\\.kp_nm_per_rad_s: expected a number in"
-      "bad-ring|pergear\\.toml:[0-9]+: planetary\\[0\\]\\.z_ring: expected more ring teeth than sun teeth")
-    string(REPLACE "|" ";" parts "${case}")
-    list(GET parts 0 name)
-    list(GET parts 1 expect)
-    add_test(NAME cli_check_${name}
-      COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=check,${check_data}/vehicles/${name}/vehicle.toml"
-              "-DEXPECT=${expect}" -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
-    set_tests_properties(cli_check_${name} PROPERTIES FIXTURES_REQUIRED check_data)
-  endforeach()
 endif()

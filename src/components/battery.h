@@ -67,6 +67,8 @@ class Battery {
 
   const BatteryParams& params() const { return p_; }
   BatteryOutput evaluate(double terminal_power_request_w) const;
+  // The electrical solution at a terminal power the bus already balanced (no limit applied).
+  BatteryOutput solve(double terminal_power_w) const;
   // The terminal power evaluate() would deliver for this request (the request within the
   // present limits), without the electrical solution: the step's limit check.
   double allowed_power_w(double terminal_power_request_w) const { return limited(terminal_power_request_w).power_w; }
@@ -125,10 +127,14 @@ inline Battery::Bound Battery::limited(double p) const {
 }
 
 inline BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
-  BatteryOutput out;
   const Bound allowed = limited(terminal_power_request_w);
-  const double p = allowed.power_w;
+  BatteryOutput out = solve(allowed.power_w);
   out.limit = allowed.limit;
+  return out;
+}
+
+inline BatteryOutput Battery::solve(double p) const {
+  BatteryOutput out;
   const double voc = open_circuit_voltage_v();
   const double r = p >= 0 ? discharge_resistance_ohm() : charge_resistance_ohm();
   // At the matched load the discriminant is zero up to rounding: never negative.

@@ -149,7 +149,9 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
                wm_tm = 0.5 * (w0_tm + state_.speed_rad_s(it_)), wm_wheels = 0.5 * (w0_wheels + state_.speed_rad_s(iw_));
   gen_.electric_power_w = gen_.torque_nm * wm_gen + gen_.loss_w;
   tm_.electric_power_w = tm_.torque_nm * wm_tm + tm_.loss_w;
-  batt_ = v_.battery.evaluate(gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w);
+  // The limits were applied to the bus at the step's start speeds (step 5); the battery carries
+  // what the machines draw over the step, else the bus would not balance.
+  batt_ = v_.battery.solve(gen_.electric_power_w + tm_.electric_power_w + body.auxiliary_load_w);
   v_.engine.advance(h, eng_, w_engine);
   v_.battery.advance(h, batt_);
   const double v_mid = wm_wheels * r;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <new>
 
 #include "cycle/drive_cycle.h"
@@ -49,6 +50,29 @@ sim::RunResult run(const std::string& cycle, double soc = 0.6, int repeat = 1, b
 }
 
 }  // namespace
+
+// With one battery string, a high SOC floor and a heavy car the battery's limits bind in many
+// steps. The limits are applied to the bus at the step's start speeds; over the step the
+// machines draw their shaft power at the mid-step speeds, and the battery must carry exactly
+// that. When the battery clamped that draw to its limit again, the machines worked with energy
+// no source delivered: the audit leaked 1.45e-3 of the turnover on this 60 s cycle. Carried,
+// it leaks 1.8e-4 (what remains is the limited step's re-solved machine torque; a bound of
+// 5e-4 holds it with margin and fails on the clamped bus).
+TEST(Simulation, AuditClosesWhereTheBatteryLimitsBind) {
+  const fs::path vehicle_toml = kData / "vehicles" / "reference-hev" / "vehicle.toml";
+  const auto limited = vehicle::load_vehicle(
+      vehicle_toml, {{vehicle::role_file(vehicle_toml, "battery"), "parallel_strings", 1, std::nullopt},
+                     {vehicle::role_file(vehicle_toml, "control"), "electric_propulsion.soc_min", 0.59, std::nullopt},
+                     {vehicle_toml, "body.test_mass_kg", 1900, std::nullopt}});
+  const fs::path cycle_csv = fs::temp_directory_path() / "hevsim_battery_limited_cycle.csv";
+  std::ofstream(cycle_csv) << "time_s,speed_kmh\n0,0\n5,0\n15,30\n35,50\n45,20\n55,0\n60,0\n";
+  auto car = sim::HybridVehicle::build(limited);
+  sim::RunOptions o;
+  o.record = false;
+  const auto r = sim::run_cycle(*car, cycle::load_cycle(cycle_csv), o).summary;
+  EXPECT_GT(r.battery_limited_steps, 20);
+  EXPECT_LT(std::abs(r.audit.residual_relative()), 5e-4);
+}
 
 class ReferenceCycle : public ::testing::TestWithParam<const char*> {};
 

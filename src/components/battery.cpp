@@ -21,40 +21,44 @@ const char* to_string(BatteryLimit limit) {
 
 Battery::Battery(BatteryParams params)
     : p_(std::move(params)),
-      soc_(0.5 * (p_.soc_min + p_.soc_max)),
       series_per_string_(static_cast<double>(p_.modules_in_series) / p_.parallel_strings),
       inv_capacity_c_(1.0 / (p_.module_capacity_ah * p_.parallel_strings * units::ah_to_c)),
       shared_soc_axis_(p_.module_ocv_v.same_axis(p_.module_r_discharge_ohm) &&
                        p_.module_ocv_v.same_axis(p_.module_r_charge_ohm)),
       pack_{static_cast<double>(p_.modules_in_series), p_.max_discharge_current_per_string_a * p_.parallel_strings,
             p_.max_charge_current_per_string_a * p_.parallel_strings, p_.module_min_voltage_v * p_.modules_in_series,
-            p_.module_max_voltage_v * p_.modules_in_series} {
-  update_at_soc();
+            p_.module_max_voltage_v * p_.modules_in_series} {}
+
+BatteryState Battery::state_at(double soc) const {
+  BatteryState s;
+  set_soc(s, soc);
+  return s;
 }
 
-void Battery::set_soc(double soc) {
-  soc_ = soc;
-  update_at_soc();
+void Battery::set_soc(BatteryState& s, double soc) const {
+  s.soc = soc;
+  update_at_soc(s);
 }
 
-void Battery::update_at_soc() {
+void Battery::update_at_soc(BatteryState& s) const {
+  const double soc = s.soc;
   double voc, r_discharge, r_charge;
   if (shared_soc_axis_) {
     // One search on the common SOC axis (this runs every step the current flows).
-    const auto at = p_.module_ocv_v.position(soc_, soc_hint_);
+    const auto at = p_.module_ocv_v.position(soc, s.soc_hint);
     voc = p_.module_ocv_v.at(at);
     r_discharge = p_.module_r_discharge_ohm.at(at);
     r_charge = p_.module_r_charge_ohm.at(at);
   } else {
-    voc = p_.module_ocv_v(soc_);
-    r_discharge = p_.module_r_discharge_ohm(soc_);
-    r_charge = p_.module_r_charge_ohm(soc_);
+    voc = p_.module_ocv_v(soc);
+    r_discharge = p_.module_r_discharge_ohm(soc);
+    r_charge = p_.module_r_charge_ohm(soc);
   }
-  at_soc_.voc_v = pack_.modules_in_series * voc;
-  at_soc_.r_discharge_ohm = r_discharge * series_per_string_;
-  at_soc_.r_charge_ohm = r_charge * series_per_string_;
-  at_soc_.discharge = discharge_bound();
-  at_soc_.charge = charge_bound();
+  s.voc_v = pack_.modules_in_series * voc;
+  s.r_discharge_ohm = r_discharge * series_per_string_;
+  s.r_charge_ohm = r_charge * series_per_string_;
+  s.discharge = discharge_bound(s);
+  s.charge = charge_bound(s);
 }
 double Battery::capacity_ah() const { return p_.module_capacity_ah * p_.parallel_strings; }
 double Battery::nominal_voltage_v() const { return p_.module_nominal_voltage_v * p_.modules_in_series; }
@@ -63,10 +67,10 @@ double Battery::energy_nominal_j() const { return nominal_voltage_v() * capacity
 // The largest current allowed by the current, voltage and (discharge) matched-load limits, turned
 // into power, then capped by the power limit. P(I) rises with I up to the matched load, so the
 // smallest current bound is the binding one.
-Battery::Bound Battery::discharge_bound() const {
-  if (soc_ <= p_.soc_min) return {0.0, BatteryLimit::soc_window};
-  const double voc = open_circuit_voltage_v();
-  const double r = discharge_resistance_ohm();
+BatteryBound Battery::discharge_bound(const BatteryState& s) const {
+  if (s.soc <= p_.soc_min) return {0.0, BatteryLimit::soc_window};
+  const double voc = s.voc_v;
+  const double r = s.r_discharge_ohm;
   // One division: this runs every step the current flows, and a chain of divisions is slow.
   const double conductance = 1.0 / r;
   double i_cap = 0.5 * voc * conductance;
@@ -84,10 +88,10 @@ Battery::Bound Battery::discharge_bound() const {
   return {p, limit};
 }
 
-Battery::Bound Battery::charge_bound() const {
-  if (soc_ >= p_.soc_max) return {0.0, BatteryLimit::soc_window};
-  const double voc = open_circuit_voltage_v();
-  const double r = charge_resistance_ohm();
+BatteryBound Battery::charge_bound(const BatteryState& s) const {
+  if (s.soc >= p_.soc_max) return {0.0, BatteryLimit::soc_window};
+  const double voc = s.voc_v;
+  const double r = s.r_charge_ohm;
   double i_cap = pack_.max_charge_current_a;  // magnitude
   BatteryLimit limit = BatteryLimit::current;
   if (const double i = (pack_.max_voltage_v - voc) * (1.0 / r); i < i_cap) {
@@ -99,15 +103,12 @@ Battery::Bound Battery::charge_bound() const {
   return {p, limit};
 }
 
-double Battery::max_discharge_power_w() const { return at_soc_.discharge.power_w; }
-double Battery::max_charge_power_w() const { return at_soc_.charge.power_w; }
-
-void Battery::advance(double dt_s, const BatteryOutput& out) {
+void Battery::advance(BatteryState& s, double dt_s, const BatteryOutput& out) const {
   const double i_eff = out.current_a >= 0 ? out.current_a : p_.coulombic_efficiency_charge * out.current_a;
-  const double next = std::clamp(soc_ - i_eff * dt_s * inv_capacity_c_, 0.0, 1.0);
-  if (next == soc_) return;  // no current (engine off at rest, ...): nothing to recompute
-  soc_ = next;
-  update_at_soc();
+  const double next = std::clamp(s.soc - i_eff * dt_s * inv_capacity_c_, 0.0, 1.0);
+  if (next == s.soc) return;  // no current (engine off at rest, ...): nothing to recompute
+  s.soc = next;
+  update_at_soc(s);
 }
 
 }  // namespace hevsim::components

@@ -2,7 +2,7 @@
 // Battery pack: N_s modules in series per string, N_p parallel strings, internal-resistance model.
 //
 // Input per step: terminal power request P_req [W] (> 0 discharge, < 0 charge).
-// Outputs: BatteryOutput. State: state of charge SOC (0..1).
+// Outputs: BatteryOutput. State (BatteryState, kept by the run): state of charge SOC (0..1).
 //
 // Pack quantities from module tables at the pack SOC:
 //   V_oc = N_s v_oc(SOC),  R = (N_s / N_p) r(SOC), r = r_discharge for I > 0, r_charge for I < 0,
@@ -61,47 +61,54 @@ struct BatteryOutput {
   BatteryLimit limit = BatteryLimit::none;
 };
 
+// A limit on the terminal power (a magnitude) and what sets it.
+struct BatteryBound {
+  double power_w;
+  BatteryLimit limit;
+};
+
+// The battery's run state: the SOC and the pack's figures at it (open-circuit voltage,
+// resistances and power bounds: computed once per SOC change, not per call, since the step asks
+// for them several times), with the SOC tables' segment found last.
+struct BatteryState {
+  double soc = 0.0;
+  double voc_v = 0, r_discharge_ohm = 0, r_charge_ohm = 0;
+  BatteryBound discharge{0.0, BatteryLimit::none}, charge{0.0, BatteryLimit::none};  // charge: magnitude
+  numerics::SegmentHint soc_hint;
+};
+
 class Battery {
  public:
-  explicit Battery(BatteryParams params);  // SOC starts at the middle of the window
+  explicit Battery(BatteryParams params);
 
   const BatteryParams& params() const { return p_; }
-  BatteryOutput evaluate(double terminal_power_request_w) const;
+  BatteryState state_at(double soc) const;
+  void set_soc(BatteryState& state, double soc) const;
+
+  BatteryOutput evaluate(const BatteryState& state, double terminal_power_request_w) const;
   // The electrical solution at a terminal power the bus already balanced (no limit applied).
-  BatteryOutput solve(double terminal_power_w) const;
+  BatteryOutput solve(const BatteryState& state, double terminal_power_w) const;
   // The terminal power evaluate() would deliver for this request (the request within the
-  // present limits), without the electrical solution: the step's limit check.
-  double allowed_power_w(double terminal_power_request_w) const { return limited(terminal_power_request_w).power_w; }
-  // Largest terminal powers at the present SOC, both as positive magnitudes.
-  double max_discharge_power_w() const;
-  double max_charge_power_w() const;
-  void advance(double dt_s, const BatteryOutput& out);
+  // state's limits), without the electrical solution: the step's limit check.
+  double allowed_power_w(const BatteryState& state, double terminal_power_request_w) const {
+    return limited(state, terminal_power_request_w).power_w;
+  }
+  // Largest terminal powers at the state's SOC, both as positive magnitudes.
+  double max_discharge_power_w(const BatteryState& state) const { return state.discharge.power_w; }
+  double max_charge_power_w(const BatteryState& state) const { return state.charge.power_w; }
+  // Integrates the SOC over a step.
+  void advance(BatteryState& state, double dt_s, const BatteryOutput& out) const;
 
-  double soc() const { return soc_; }
-  void set_soc(double soc);
-
-  double open_circuit_voltage_v() const { return at_soc_.voc_v; }
-  double discharge_resistance_ohm() const { return at_soc_.r_discharge_ohm; }
-  double charge_resistance_ohm() const { return at_soc_.r_charge_ohm; }
   double capacity_ah() const;
   double nominal_voltage_v() const;
   double energy_nominal_j() const;  // nominal voltage x capacity
 
  private:
-  struct Bound {
-    double power_w;
-    BatteryLimit limit;
-  };
-  struct AtSoc {
-    double voc_v = 0, r_discharge_ohm = 0, r_charge_ohm = 0;
-    Bound discharge{0.0, BatteryLimit::none}, charge{0.0, BatteryLimit::none};  // charge: magnitude
-  };
-  Bound discharge_bound() const;
-  Bound charge_bound() const;
-  Bound limited(double terminal_power_request_w) const;  // the request within the bounds
-  void update_at_soc();
+  BatteryBound discharge_bound(const BatteryState& state) const;
+  BatteryBound charge_bound(const BatteryState& state) const;
+  BatteryBound limited(const BatteryState& state, double terminal_power_request_w) const;  // within the bounds
+  void update_at_soc(BatteryState& state) const;
   BatteryParams p_;
-  double soc_;
   double series_per_string_;  // modules in series / parallel strings: module resistance to pack resistance
   double inv_capacity_c_;     // 1 / capacity in coulombs: a multiplication a step
   bool shared_soc_axis_;  // the three module tables on one SOC axis
@@ -110,33 +117,31 @@ class Battery {
     double modules_in_series, max_discharge_current_a, max_charge_current_a, min_voltage_v, max_voltage_v;
   };
   Pack pack_;
-  AtSoc at_soc_;
-  numerics::SegmentHint soc_hint_;  // the SOC tables' segment found last
 };
 
 // (Inline: the step loop evaluates the battery every step.)
-inline Battery::Bound Battery::limited(double p) const {
+inline BatteryBound Battery::limited(const BatteryState& state, double p) const {
   if (p > 0) {
-    const Bound& b = at_soc_.discharge;
+    const BatteryBound& b = state.discharge;
     if (p > b.power_w) return {b.power_w, b.limit};
   } else if (p < 0) {
-    const Bound& b = at_soc_.charge;
+    const BatteryBound& b = state.charge;
     if (-p > b.power_w) return {-b.power_w, b.limit};
   }
   return {p, BatteryLimit::none};
 }
 
-inline BatteryOutput Battery::evaluate(double terminal_power_request_w) const {
-  const Bound allowed = limited(terminal_power_request_w);
-  BatteryOutput out = solve(allowed.power_w);
+inline BatteryOutput Battery::evaluate(const BatteryState& state, double terminal_power_request_w) const {
+  const BatteryBound allowed = limited(state, terminal_power_request_w);
+  BatteryOutput out = solve(state, allowed.power_w);
   out.limit = allowed.limit;
   return out;
 }
 
-inline BatteryOutput Battery::solve(double p) const {
+inline BatteryOutput Battery::solve(const BatteryState& state, double p) const {
   BatteryOutput out;
-  const double voc = open_circuit_voltage_v();
-  const double r = p >= 0 ? discharge_resistance_ohm() : charge_resistance_ohm();
+  const double voc = state.voc_v;
+  const double r = p >= 0 ? state.r_discharge_ohm : state.r_charge_ohm;
   // At the matched load the discriminant is zero up to rounding: never negative.
   const double disc = std::max(0.0, voc * voc - 4.0 * r * p);
   const double i = 2.0 * p / (voc + std::sqrt(disc));

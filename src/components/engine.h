@@ -85,51 +85,57 @@ struct EngineOutput {
   bool torque_limited = false;  // the request exceeded the full-load torque
 };
 
+// The engine's run state: the coolant temperature, and the run's memory of its lookups (the
+// curves at the last speed, and the curves' and the fuel map's segments found last: at rest or
+// stopped the engine is evaluated at 0 rad/s step after step, and running, both curves share one
+// speed search when they share the axis). The memory changes no number.
+struct EngineState {
+  double coolant_temp_c = 0.0;
+  struct Lookup {
+    double speed_rad_s = std::nan(""), max_torque_nm = 0.0, motoring_torque_nm = 0.0;
+    numerics::SegmentHint curves_hint, motoring_hint;
+    numerics::Hint2D fuel_map_hint;
+  } lookup;
+};
+
 class Engine {
  public:
   explicit Engine(EngineParams params);
 
   const EngineParams& params() const { return p_; }
+  EngineState initial_state(double coolant_temp_c) const { return {coolant_temp_c, {}}; }
   double max_torque_nm(double speed_rad_s) const;
   double motoring_torque_nm(double speed_rad_s) const;  // negative
   double fuel_rate_hot_g_s(double speed_rad_s, double torque_nm) const;
   // The same with the full-load torque at this speed already known (evaluate() has it).
-  double fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm) const;
-  double cold_factor(double speed_rad_s, double torque_nm) const;  // at the present coolant temperature
+  double fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm,
+                           numerics::Hint2D& fuel_map_hint) const;
+  double cold_factor(double coolant_temp_c, double speed_rad_s, double torque_nm) const;
 
-  EngineOutput evaluate(double speed_rad_s, double torque_request_nm, bool fuel_on) const;
-  void advance(double dt_s, const EngineOutput& out, double speed_rad_s);
-
-  double coolant_temp_c() const { return coolant_temp_c_; }
-  void set_coolant_temp_c(double temp_c) { coolant_temp_c_ = temp_c; }
+  // The engine's output at the state's coolant temperature (the state's lookup memory is updated).
+  EngineOutput evaluate(EngineState& state, double speed_rad_s, double torque_request_nm, bool fuel_on) const;
+  // Integrates the coolant temperature over a step.
+  void advance(EngineState& state, double dt_s, const EngineOutput& out, double speed_rad_s) const;
 
  private:
-  // The full-load and closed-throttle torques at the last speed evaluate() saw (at rest or
-  // stopped the engine is evaluated at 0 rad/s step after step; running, both curves share one
-  // speed search when they share the axis). The same numbers as the lookups; an engine belongs
-  // to one vehicle, which runs in one simulation at a time.
-  struct Curves {
-    double speed_rad_s, max_torque_nm, motoring_torque_nm;
-  };
-  const Curves& curves_at(double speed_rad_s) const;
+  using Curves = EngineState::Lookup;
+  const Curves& curves_at(EngineState::Lookup& memo, double speed_rad_s) const;
   EngineParams p_;
-  double coolant_temp_c_;
   bool curves_share_axis_;
   double inv_thermal_mass_;  // 1 / J/K: a multiplication a step
-  mutable Curves curves_{std::nan(""), 0.0, 0.0};
-  mutable numerics::SegmentHint curves_hint_, motoring_hint_;  // the curves' speed segments found last
-  mutable numerics::Hint2D fuel_map_hint_;     // and the fuel map's
 };
 
 // (Inline: every step.)
-inline double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm) const {
+inline double Engine::fuel_rate_hot_g_s(double speed_rad_s, double torque_nm, double max_torque_nm,
+                                        numerics::Hint2D& fuel_map_hint) const {
   const double t = std::clamp(torque_nm, 0.0, max_torque_nm);
-  return std::max(0.0, p_.fuel_rate_hot_g_s(speed_rad_s, t, fuel_map_hint_));
+  return std::max(0.0, p_.fuel_rate_hot_g_s(speed_rad_s, t, fuel_map_hint));
 }
 
-inline EngineOutput Engine::evaluate(double speed_rad_s, double torque_request_nm, bool fuel_on) const {
+inline EngineOutput Engine::evaluate(EngineState& state, double speed_rad_s, double torque_request_nm,
+                                     bool fuel_on) const {
   EngineOutput out;
-  const Curves& c = curves_at(speed_rad_s);
+  const Curves& c = curves_at(state.lookup, speed_rad_s);
   const double t_mot = c.motoring_torque_nm;
   if (!fuel_on || speed_rad_s < p_.firing_speed_rad_s || torque_request_nm <= t_mot) {
     out.torque_nm = t_mot;
@@ -139,19 +145,20 @@ inline EngineOutput Engine::evaluate(double speed_rad_s, double torque_request_n
   const double t_max = c.max_torque_nm;
   out.torque_limited = torque_request_nm > t_max;
   out.torque_nm = std::min(torque_request_nm, t_max);
-  out.cold_factor = cold_factor(speed_rad_s, out.torque_nm);
-  out.fuel_rate_g_s = fuel_rate_hot_g_s(speed_rad_s, out.torque_nm, t_max) * out.cold_factor;
+  out.cold_factor = cold_factor(state.coolant_temp_c, speed_rad_s, out.torque_nm);
+  out.fuel_rate_g_s = fuel_rate_hot_g_s(speed_rad_s, out.torque_nm, t_max, state.lookup.fuel_map_hint) * out.cold_factor;
   out.fuel_power_w = out.fuel_rate_g_s * p_.fuel_lhv_j_per_g;
   return out;
 }
 
-inline void Engine::advance(double dt_s, const EngineOutput& out, double speed_rad_s) {
+inline void Engine::advance(EngineState& state, double dt_s, const EngineOutput& out, double speed_rad_s) const {
+  double& coolant_temp_c = state.coolant_temp_c;
   const EngineThermalParams& th = p_.thermal;
   const double heat_w = th.waste_heat_to_coolant_fraction * (out.fuel_power_w - out.torque_nm * speed_rad_s);
-  const double loss_w = th.ambient_conductance_w_per_k * (coolant_temp_c_ - th.ambient_temp_c);
-  const double next = coolant_temp_c_ + dt_s * (heat_w - loss_w) * inv_thermal_mass_;
+  const double loss_w = th.ambient_conductance_w_per_k * (coolant_temp_c - th.ambient_temp_c);
+  const double next = coolant_temp_c + dt_s * (heat_w - loss_w) * inv_thermal_mass_;
   // The thermostat opens at T_tstat: warming stops there (and never exceeds a higher start value).
-  coolant_temp_c_ = std::min(next, std::max(coolant_temp_c_, th.thermostat_temp_c));
+  coolant_temp_c = std::min(next, std::max(coolant_temp_c, th.thermostat_temp_c));
 }
 
 }  // namespace hevsim::components

@@ -31,7 +31,7 @@ double Machine::max_continuous_torque_nm(double speed_rad_s) const {
 
 double Machine::min_continuous_torque_nm(double speed_rad_s) const { return -max_continuous_torque_nm(speed_rad_s); }
 
-double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric_power_w) const {
+double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric_power_w, Lookup& memo) const {
   if (speed_rad_s == 0.0) return 0.0;
   // Bracket: the limits, or (lifted) four times the torque the power asks for at this speed.
   double hi = max_torque_nm(speed_rad_s);
@@ -39,8 +39,8 @@ double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric
   double lo = -hi;
   // P_e rises with T for w > 0 and falls for w < 0: g(T) = dir * (P_e(T) - P) is increasing.
   const double dir = speed_rad_s > 0 ? 1.0 : -1.0;
-  const AtSpeed at = at_speed(speed_rad_s);
-  auto g = [&](double t) { return dir * (this->electric_power_w(at, t) - electric_power_w); };
+  const AtSpeed at = at_speed(speed_rad_s, memo);
+  auto g = [&](double t) { return dir * (this->electric_power_w(at, t, memo) - electric_power_w); };
   const double g_lo = g(lo), g_hi = g(hi);
   if (g_lo >= 0.0) return lo;
   if (g_hi <= 0.0) return hi;

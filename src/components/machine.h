@@ -3,7 +3,7 @@
 //
 // Inputs per step: shaft speed w [rad/s] (either sign), torque request T_req [N m].
 // Outputs: MachineOutput (torque, mechanical and DC electric power, loss, limited flag).
-// State: none (limits_lifted is a run-time switch).
+// State: none; a run keeps its lookup memory (Machine::Lookup) with its run state.
 //
 // Sign convention: mechanical power out of the machine into the shaft P_m = w * T; at w > 0
 // positive torque is motoring, negative generating. P_e (DC power drawn) > 0 when motoring.
@@ -70,44 +70,62 @@ class Machine {
   double max_continuous_torque_nm(double speed_rad_s) const;
   double min_continuous_torque_nm(double speed_rad_s) const;
 
-  // The loss at the last speed and torque asked for is kept: the control unit and the plant ask
-  // for the same point in the same step (an electric step, a step at rest), and the control's
-  // torque split several times at one measured speed (the map's speed segment is kept too).
-  // Same numbers as without the cache. A machine belongs to one vehicle, which runs in one
-  // simulation at a time (the components hold the run's state), so this is no less thread-safe.
-  double loss_w(double speed_rad_s, double torque_nm) const {
-    if (torque_nm == last_.torque_nm && speed_rad_s == last_.speed_rad_s) return last_.loss_w;
-    if (!(speed_rad_s == row_.speed_rad_s)) row_ = at_speed(speed_rad_s);
-    return remember_loss(row_, torque_nm);
-  }
-  double electric_power_w(double speed_rad_s, double torque_nm) const {
-    return speed_rad_s * torque_nm + loss_w(speed_rad_s, torque_nm);
-  }
-  // The same at one speed for several torques (the control's torque split iterates at the
-  // measured speeds): the loss map's speed segment found once.
+  // The loss map read at one speed, for several torques (the control's torque split iterates
+  // at the measured speeds): the map's speed segment found once.
   struct AtSpeed {
     double speed_rad_s;
     numerics::Table2D::Row map_row;
   };
-  AtSpeed at_speed(double speed_rad_s) const {
-    return {speed_rad_s, p_.map_loss_w.row(std::abs(speed_rad_s) * inv_speed_scale_, speed_hint_)};
+
+  // A run's memory of its lookups (run state, owned by the simulation): the loss at the last
+  // speed and torque asked for (the control unit and the plant ask for the same point in the same
+  // step), the map row at the last speed and the map's segments found last. The same numbers as
+  // without it; the calls without a lookup use a fresh one and are safe to share between threads.
+  struct Lookup {
+    double speed_rad_s = std::nan(""), torque_nm = std::nan(""), loss_w = 0.0;
+    AtSpeed row{std::nan(""), {0, 0.0}};
+    numerics::SegmentHint speed_hint, torque_hint;
+  };
+
+  double loss_w(double speed_rad_s, double torque_nm, Lookup& memo) const {
+    if (torque_nm == memo.torque_nm && speed_rad_s == memo.speed_rad_s) return memo.loss_w;
+    if (!(speed_rad_s == memo.row.speed_rad_s)) memo.row = at_speed(speed_rad_s, memo);
+    return remember_loss(memo.row, torque_nm, memo);
   }
-  double loss_w(const AtSpeed& at, double torque_nm) const {
-    if (torque_nm == last_.torque_nm && at.speed_rad_s == last_.speed_rad_s) return last_.loss_w;
-    return remember_loss(at, torque_nm);
+  double loss_w(double speed_rad_s, double torque_nm) const {
+    Lookup memo;
+    return loss_w(speed_rad_s, torque_nm, memo);
   }
-  double electric_power_w(const AtSpeed& at, double torque_nm) const {
-    return at.speed_rad_s * torque_nm + loss_w(at, torque_nm);
+  double electric_power_w(double speed_rad_s, double torque_nm, Lookup& memo) const {
+    return speed_rad_s * torque_nm + loss_w(speed_rad_s, torque_nm, memo);
   }
-  MachineOutput evaluate(double speed_rad_s, double torque_request_nm) const {  // (inline: twice a step)
+  double electric_power_w(double speed_rad_s, double torque_nm) const {
+    Lookup memo;
+    return electric_power_w(speed_rad_s, torque_nm, memo);
+  }
+  AtSpeed at_speed(double speed_rad_s, Lookup& memo) const {
+    return {speed_rad_s, p_.map_loss_w.row(std::abs(speed_rad_s) * inv_speed_scale_, memo.speed_hint)};
+  }
+  double loss_w(const AtSpeed& at, double torque_nm, Lookup& memo) const {
+    if (torque_nm == memo.torque_nm && at.speed_rad_s == memo.speed_rad_s) return memo.loss_w;
+    return remember_loss(at, torque_nm, memo);
+  }
+  double electric_power_w(const AtSpeed& at, double torque_nm, Lookup& memo) const {
+    return at.speed_rad_s * torque_nm + loss_w(at, torque_nm, memo);
+  }
+  MachineOutput evaluate(double speed_rad_s, double torque_request_nm, Lookup& memo) const {
     MachineOutput out;
     const double t_max = max_torque_nm(speed_rad_s);
     out.torque_nm = std::clamp(torque_request_nm, -t_max, t_max);
     out.limited = out.torque_nm != torque_request_nm;
     out.mechanical_power_w = speed_rad_s * out.torque_nm;
-    out.loss_w = loss_w(speed_rad_s, out.torque_nm);
+    out.loss_w = loss_w(speed_rad_s, out.torque_nm, memo);
     out.electric_power_w = out.mechanical_power_w + out.loss_w;
     return out;
+  }
+  MachineOutput evaluate(double speed_rad_s, double torque_request_nm) const {
+    Lookup memo;
+    return evaluate(speed_rad_s, torque_request_nm, memo);
   }
 
   // Torque (within the limits) whose DC power equals electric_power_w. P_e(T) rises with T for
@@ -117,7 +135,11 @@ class Machine {
   // linear in T (bilinear map), so a single root is found exactly on its linear piece; several
   // (near standstill) are left to a bisection. Out of reach: the nearest limit. At w = 0 no
   // torque converts power: returns 0.
-  double torque_for_electric_power_nm(double speed_rad_s, double electric_power_w) const;
+  double torque_for_electric_power_nm(double speed_rad_s, double electric_power_w, Lookup& memo) const;
+  double torque_for_electric_power_nm(double speed_rad_s, double electric_power_w) const {
+    Lookup memo;
+    return torque_for_electric_power_nm(speed_rad_s, electric_power_w, memo);
+  }
 
  private:
   // Constant torque, then constant power.
@@ -130,17 +152,13 @@ class Machine {
   // The map's scaling, as factors: loss_w() runs several times a step.
   double inv_speed_scale_ = 1, inv_torque_scale_ = 1, loss_scale_ = 1;
   std::vector<double> row_max_loss_slope_;  // per map speed row: max |dL/dT| (map units)
-  double remember_loss(const AtSpeed& at, double torque_nm) const {
+  double remember_loss(const AtSpeed& at, double torque_nm, Lookup& memo) const {
     const double sign = at.speed_rad_s < 0 ? -1.0 : 1.0;
-    last_ = {at.speed_rad_s, torque_nm, p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_, torque_hint_) * loss_scale_};
-    return last_.loss_w;
+    memo.speed_rad_s = at.speed_rad_s;
+    memo.torque_nm = torque_nm;
+    memo.loss_w = p_.map_loss_w.at(at.map_row, sign * torque_nm * inv_torque_scale_, memo.torque_hint) * loss_scale_;
+    return memo.loss_w;
   }
-  struct LastPoint {
-    double speed_rad_s, torque_nm, loss_w;
-  };
-  mutable LastPoint last_{std::nan(""), std::nan(""), 0.0};
-  mutable AtSpeed row_{std::nan(""), {0, 0.0}};
-  mutable numerics::SegmentHint speed_hint_, torque_hint_;  // the map's segments found last
 };
 
 }  // namespace hevsim::components

@@ -52,9 +52,8 @@ double ControlUnit::motor_wheel_factor(int m) const {
          k.per_wheel[generator] * k.per_engine[traction_motor] / k.per_engine[generator];
 }
 
-ControlUnit::ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
-                         const MachineMaps& maps)
-    : plant_(plant), cal_(cal), variogram_(variogram), maps_(maps), pi_(cal.engine_speed) {
+ControlUnit::ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram)
+    : plant_(plant), cal_(cal), variogram_(variogram), pi_(cal.engine_speed) {
   for (int m = 0; m < 3; ++m) compensation_[m] = derive_compensation(plant_.hybrid[m]);
 
   // Electric propulsion torque (thesis fig. 4.7): the traction-motor torque that gives, in
@@ -81,95 +80,93 @@ ControlUnit::ControlUnit(const PlantFigures& plant, const ControlCalibration& ca
   }
 }
 
-void ControlUnit::reset(bool engine_running, int transmission_mode) {
-  engine_state_ = engine_running ? EngineState::running : EngineState::off;
-  electric_mode_ = std::min(transmission_mode, 1);
-  max_performance_ = false;
-  electric_allowed_ = !engine_running;
-  steady_time_s_ = downshift_time_s_ = 0.0;
-  last_mode_ = -1;
-  split_memory_ = {};
-  pi_.reset();
+ControlState ControlUnit::initial_state(bool engine_running, int transmission_mode) const {
+  ControlState s;
+  s.engine_state = engine_running ? EngineState::running : EngineState::off;
+  s.electric_mode = std::min(transmission_mode, 1);
+  s.electric_allowed = !engine_running;
+  return s;
 }
 
-ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
+ControlOutputs ControlUnit::step(ControlState& state, const MachineMaps& maps, const ControlInputs& in,
+                                 double dt_s) const {
   ControlOutputs out;
-  const SplitMemory split_memory = split_memory_;
-  split_memory_.valid = false;  // kept only by a step that runs the hybrid split
+  const ControlState::SplitMemory split_memory = state.split_memory;
+  state.split_memory.valid = false;  // kept only by a step that runs the hybrid split
   const double r = plant_.wheel_radius_m;
   const double w = in.wheel_rad_s;
   const double v = w * r;
   const bool standstill = v < 0.1;
   const int tmode = in.transmission_mode;
-  if (tmode != last_mode_) {
-    pi_.reset();
-    steady_time_s_ = downshift_time_s_ = 0.0;
-    last_mode_ = tmode;
+  if (tmode != state.last_mode) {
+    state.engine_speed = {};
+    state.steady_time_s = state.downshift_time_s = 0.0;
+    state.last_mode = tmode;
   }
 
   // 1. Pedal interpretation.
-  if (in.pedal >= 0.999 && v < cal_.variogram.max_performance_below_m_s) max_performance_ = true;
-  if (in.pedal < 0.999) max_performance_ = false;
-  const double pedal = max_performance_ ? 1.1 : std::clamp(in.pedal, 0.0, 1.0);
+  if (in.pedal >= 0.999 && v < cal_.variogram.max_performance_below_m_s) state.max_performance = true;
+  if (in.pedal < 0.999) state.max_performance = false;
+  const double pedal = state.max_performance ? 1.1 : std::clamp(in.pedal, 0.0, 1.0);
   const bool braking = in.brake > 0.0;
   out.effective_pedal = pedal;
-  out.max_performance = max_performance_;
+  out.max_performance = state.max_performance;
 
   // 2. Electric propulsion and 3. engine start/stop.
-  if (standstill || (in.pedal <= 0.0 && v < cal_.electric.reentry_speed_m_s)) electric_allowed_ = true;
+  if (standstill || (in.pedal <= 0.0 && v < cal_.electric.reentry_speed_m_s)) state.electric_allowed = true;
   const bool soc_ok = in.soc > cal_.electric.soc_min;
-  const bool wants_engine = in.pedal >= 0.999 || !soc_ok || v > cal_.electric.max_speed_m_s(in.pedal, hints_.electric_max_speed);
-  switch (engine_state_) {
+  const bool wants_engine = in.pedal >= 0.999 || !soc_ok || v > cal_.electric.max_speed_m_s(in.pedal, state.hints.electric_max_speed);
+  switch (state.engine_state) {
     case EngineState::off:
       if (standstill && (in.pedal > 0.0 || !soc_ok))
-        electric_mode_ = (in.pedal > cal_.electric.mode_1_pedal_min || !soc_ok) ? 0 : 1;
-      if (wants_engine || !electric_allowed_) engine_state_ = EngineState::cranking;
+        state.electric_mode = (in.pedal > cal_.electric.mode_1_pedal_min || !soc_ok) ? 0 : 1;
+      if (wants_engine || !state.electric_allowed) state.engine_state = EngineState::cranking;
       break;
     case EngineState::cranking:
       if (in.engine_rad_s >= plant_.engine_firing_rad_s) {
-        engine_state_ = EngineState::running;
-        electric_allowed_ = false;
-        pi_.reset();
+        state.engine_state = EngineState::running;
+        state.electric_allowed = false;
+        state.engine_speed = {};
       }
       break;
     case EngineState::running:
       if (in.engine_rad_s < 0.5 * plant_.engine_firing_rad_s) {
         // Dragged down to (nearly) rest: it stalled; crank it again.
-        engine_state_ = EngineState::cranking;
+        state.engine_state = EngineState::cranking;
       } else if (standstill && tmode == 1) {
         // Stopped in mode 2 with the engine running: no synchronous way back to mode 1.
         // Stop the engine, shift at rest, start again in mode 1.
-        engine_state_ = EngineState::stopping;
-        electric_mode_ = 0;
-      } else if (electric_allowed_ && !wants_engine && in.soc > cal_.electric.soc_min + cal_.electric.soc_stop_margin &&
+        state.engine_state = EngineState::stopping;
+        state.electric_mode = 0;
+      } else if (state.electric_allowed && !wants_engine && in.soc > cal_.electric.soc_min + cal_.electric.soc_stop_margin &&
                  tmode != 2) {
-        engine_state_ = EngineState::stopping;
-        electric_mode_ = std::min(tmode, 1);
+        state.engine_state = EngineState::stopping;
+        state.electric_mode = std::min(tmode, 1);
       }
       break;
     case EngineState::stopping:
-      if (wants_engine) engine_state_ = in.engine_rad_s >= plant_.engine_firing_rad_s ? EngineState::running
+      if (wants_engine) state.engine_state = in.engine_rad_s >= plant_.engine_firing_rad_s ? EngineState::running
                                                                                       : EngineState::cranking;
-      else if (in.engine_held) engine_state_ = EngineState::off;
+      else if (in.engine_held) state.engine_state = EngineState::off;
       break;
   }
-  out.engine_state = engine_state_;
+  out.engine_state = state.engine_state;
 
-  const auto limits = maps_.torque_limits(in.generator_rad_s, in.traction_motor_rad_s);
+  const auto limits = maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s);
   const double gen_min = limits.generator_min_nm, gen_max = limits.generator_max_nm;
   const double tm_min = limits.traction_motor_min_nm, tm_max = limits.traction_motor_max_nm;
   const double brake_demand_nm = std::clamp(in.brake, 0.0, 1.0) * in.brake_max_torque_nm;
   const bool regen_possible = braking && v > cal_.regen_speed_min_m_s;
   // Only braking reads it (a lookup a step saved otherwise).
   const double regen_line_w =
-      regen_possible ? std::max(cal_.socogram.regen_power_w(in.soc, hints_.regen_line), in.battery_max_charge_w) : 0.0;  // both <= 0
+      regen_possible ? std::max(cal_.socogram.regen_power_w(in.soc, state.hints.regen_line), in.battery_max_charge_w) : 0.0;  // both <= 0
 
   double t_engine = 0.0, t_gen = 0.0, t_tm = 0.0, regen_wheel = 0.0;
   int wanted = tmode;
 
-  if (engine_state_ == EngineState::running) {
+  if (state.engine_state == EngineState::running) {
     // 4. Variogram and mode control with hysteresis.
-    const double raw = variogram_.engine_speed_rad_s(pedal, w, hints_.variogram);
+    const double raw = variogram_.engine_speed_rad_s(pedal, w, state.hints.variogram);
     const double i12 = plant_.itot_shift_1_2, i23 = plant_.itot_lockup;
     const double z12 = cal_.variogram.shift_zone_1_2, z23 = cal_.variogram.shift_zone_2_3;
     const double itot_raw = w / raw;
@@ -194,19 +191,19 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       } else if (itot_raw < i12) {
         sp = w / i12;
         hold = 1;
-        downshift_time_s_ += dt_s;
-        if (itot_raw < i12 * (1.0 - z12) || downshift_time_s_ > cal_.mode.downshift_delay_s) wanted = 0;
+        state.downshift_time_s += dt_s;
+        if (itot_raw < i12 * (1.0 - z12) || state.downshift_time_s > cal_.mode.downshift_delay_s) wanted = 0;
       } else {
-        downshift_time_s_ = 0.0;
+        state.downshift_time_s = 0.0;
         if (itot_raw > i23 * (1.0 - z23)) {
           sp = w / i23;
           hold = 2;
-          steady_time_s_ = (steady && !braking) ? steady_time_s_ + dt_s : 0.0;
-          if (steady_time_s_ >= cal_.mode.lockup_steady_time_s && itot_raw <= i23 * (1.0 + z23) &&
+          state.steady_time_s = (steady && !braking) ? state.steady_time_s + dt_s : 0.0;
+          if (state.steady_time_s >= cal_.mode.lockup_steady_time_s && itot_raw <= i23 * (1.0 + z23) &&
               w / i23 >= plant_.engine_idle_rad_s)
             wanted = 2;
         } else {
-          steady_time_s_ = 0.0;
+          state.steady_time_s = 0.0;
         }
       }
       sp = std::max(sp, w / i23);
@@ -223,20 +220,20 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
     out.holding_line = hold;
 
     // 5. Charge control, 7. brakes, 6. engine-speed PI.
-    const double t_full = plant_.engine_full_load_nm(in.engine_rad_s, hints_.full_load);
+    const double t_full = plant_.engine_full_load_nm(in.engine_rad_s, state.hints.full_load);
     const double t_pedal =
         braking ? 0.0
-                : std::min(cal_.pedal_peak_torque_fraction(std::min(pedal, 1.0), hints_.pedal_torque) * plant_.engine_peak_torque_nm,
+                : std::min(cal_.pedal_peak_torque_fraction(std::min(pedal, 1.0), state.hints.pedal_torque) * plant_.engine_peak_torque_nm,
                            t_full);
     double p_set = regen_possible ? regen_line_w
-                                   : cal_.socogram.power_w[tmode](braking ? 0.0 : pedal, in.soc, hints_.socogram[tmode]);
+                                   : cal_.socogram.power_w[tmode](braking ? 0.0 : pedal, in.soc, state.hints.socogram[tmode]);
     p_set = std::clamp(p_set, in.battery_max_charge_w, in.battery_max_discharge_w);
     out.battery_power_set_w = p_set;
     const double aux = in.auxiliary_power_w;
     const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
     if (tmode < 2) {
       const auto& k = plant_.hybrid[tmode];
-      const double u = pi_.step(sp, in.engine_rad_s, dt_s);
+      const double u = pi_.step(state.engine_speed, sp, in.engine_rad_s, dt_s);
       const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
       const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
       // Generator and motor torques that give the engine coordinate u and put p_mech into
@@ -247,7 +244,7 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
       const double q_floor =
           fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
-                             ev_torque_[e_mode](std::min(in.pedal, 1.0), hints_.ev_torque[e_mode])
+                             ev_torque_[e_mode](std::min(in.pedal, 1.0), state.hints.ev_torque[e_mode])
                      : 0.0;
       // The split's invariants, out of its passes.
       const double a_engine = k.per_engine[engine];
@@ -285,7 +282,7 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
           t_m = std::clamp(t_m + (q_floor - q_wheels) * inv_b8, tm_min, tm_max);
           if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
         }
-        return maps_.generator_loss_w(w6, t_g) + maps_.traction_motor_loss_w(w8, t_m);
+        return maps.generator_loss_w(w6, t_g) + maps.traction_motor_loss_w(w8, t_m);
       };
       const double regen_floor = regen_possible ? -brake_demand_nm * w : -1e300;  // no more regen than braking asks
       // Neutral split (battery power zero): the wheel torque the pedal asks for.
@@ -323,13 +320,13 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
           loss = split(t_engine, p_mech);
         }
       }
-      split_memory_ = {true, tmode, adjust, compensate, neutral_loss, loss};
+      state.split_memory = {true, tmode, adjust, compensate, neutral_loss, loss};
       out.compensation_torque_nm = t_engine - t_pedal;
       t_gen = t_g;
       t_tm = t_m;
       const double achieved = k.per_engine[engine] * t_engine + k.per_engine[generator] * t_gen +
                               k.per_engine[traction_motor] * t_tm;
-      if (std::abs(achieved - u) > 1e-6) pi_.saturated(achieved);
+      if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.engine_speed, achieved);
       if (braking) {
         // Wheel torque of the machines (the engine gives none while braking), by virtual power.
         const double q_wheels = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_gen +
@@ -338,8 +335,8 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       }
     } else {
       // Lock-up: the traction motor stands still; the generator turns with the engine and charges.
-      const double tm_standby = maps_.traction_motor_electric_power_w(0.0, 0.0);
-      t_gen = maps_.generator_torque_for_power_nm(in.generator_rad_s, p_set - tm_standby - aux);
+      const double tm_standby = maps.traction_motor_electric_power_w(0.0, 0.0);
+      t_gen = maps.generator_torque_for_power_nm(in.generator_rad_s, p_set - tm_standby - aux);
       t_gen = std::clamp(t_gen, gen_min, gen_max);
       t_engine = t_pedal;
       if (!regen_possible && p_set < 0.0) t_engine = std::min(t_pedal - in.generator_rad_s * t_gen / w_engine, t_full);
@@ -351,20 +348,20 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
     const int e = std::min(tmode, 1);
     // At rest with the engine held, the take-off mode is engaged first (all clutches are
     // synchronous at rest); only then does the generator crank the engine.
-    const bool engaging = standstill && in.engine_held && tmode != electric_mode_;
-    wanted = (engine_state_ == EngineState::off || engaging) ? electric_mode_ : e;
-    t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0), hints_.ev_torque[e]);
+    const bool engaging = standstill && in.engine_held && tmode != state.electric_mode;
+    wanted = (state.engine_state == EngineState::off || engaging) ? state.electric_mode : e;
+    t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0), state.hints.ev_torque[e]);
     if (engaging) {
       t_tm = 0.0;
-    } else if (engine_state_ == EngineState::cranking ||
-        (engine_state_ == EngineState::stopping && in.engine_rad_s >= cal_.start.stop_below_rad_s)) {
+    } else if (state.engine_state == EngineState::cranking ||
+        (state.engine_state == EngineState::stopping && in.engine_rad_s >= cal_.start.stop_below_rad_s)) {
       // The generator spins the engine up (or down) while the pair keeps the electric
       // traction: Q_engine = u from the PI, Q_wheels = the electric drive torque. When the
       // machines saturate, the engine start keeps priority and the traction dips (thesis 5.1.1).
-      const double target = engine_state_ == EngineState::cranking ? cal_.start.crank_target_rad_s : 0.0;
+      const double target = state.engine_state == EngineState::cranking ? cal_.start.crank_target_rad_s : 0.0;
       out.set_point_rad_s = target;
       const auto& k = plant_.hybrid[e];
-      const double u = pi_.step(target, in.engine_rad_s, dt_s);
+      const double u = pi_.step(state.engine_speed, target, in.engine_rad_s, dt_s);
       const double q_drive = plant_.electric[e].per_wheel[traction_motor] * t_tm;
       const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
       const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
@@ -379,9 +376,9 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       t_gen = t6;
       t_tm = t8;
       const double achieved = a6 * t_gen + a8 * t_tm;
-      if (std::abs(achieved - u) > 1e-6) pi_.saturated(achieved);
+      if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.engine_speed, achieved);
     }
-    if (regen_possible && engine_state_ == EngineState::off) {
+    if (regen_possible && state.engine_state == EngineState::off) {
       // Regenerative braking with the engine at rest: the generator and the motor share the
       // braking torque so that the engine coordinate feels none (Q_engine = 0) and the
       // one-way clutch stays engaged (in mode 2 the motor alone would spin the engine up).
@@ -409,22 +406,22 @@ ControlOutputs ControlUnit::step(const ControlInputs& in, double dt_s) {
       out.battery_power_set_w = regen_line_w;
     }
     // The battery's limits bound the motor's share of the bus.
-    const double gen_power_now = maps_.generator_electric_power_w(in.generator_rad_s, t_gen);
+    const double gen_power_now = maps.generator_electric_power_w(in.generator_rad_s, t_gen);
     const double p_max = in.battery_max_discharge_w - gen_power_now - in.auxiliary_power_w;
     // (The inverse only when the bound bites: it is the costly part of this branch.)
-    if (maps_.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max)
-      t_tm = maps_.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
+    if (maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max)
+      t_tm = maps.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
     t_tm = std::clamp(t_tm, tm_min, tm_max);
   }
 
   out.engine_torque_nm = t_engine;
-  out.fuel_on = engine_state_ == EngineState::running;
+  out.fuel_on = state.engine_state == EngineState::running;
   out.generator_torque_nm = t_gen;
   out.traction_motor_torque_nm = t_tm;
   out.regen_wheel_torque_nm = regen_wheel;
   out.friction_brake_torque_nm = braking ? std::max(0.0, brake_demand_nm - regen_wheel) : 0.0;
   out.wanted_transmission_mode = wanted;
-  const bool electric = engine_state_ != EngineState::running;
+  const bool electric = state.engine_state != EngineState::running;
   if (electric) out.mode = std::min(tmode, 1) == 0 ? OperatingMode::electric_1 : OperatingMode::electric_2;
   else out.mode = tmode == 0 ? OperatingMode::hybrid_1 : tmode == 1 ? OperatingMode::hybrid_2 : OperatingMode::lockup;
   return out;

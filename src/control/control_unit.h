@@ -96,15 +96,44 @@ struct ControlOutputs {
   bool max_performance = false;
 };
 
+// The control unit's run state: the modules' states, the PI's integrator, the torque split's
+// last losses and the calibration tables' segments found last. Copied and restored with the run.
+struct ControlState {
+  EngineState engine_state = EngineState::off;
+  int electric_mode = 1;  // 0 electric 1, 1 electric 2
+  bool max_performance = false;
+  bool electric_allowed = true;
+  double steady_time_s = 0.0;
+  double downshift_time_s = 0.0;
+  int last_mode = -1;
+  SpeedControllerState engine_speed;
+  // The hybrid torque split's last losses (the start of its fixed-point passes) and the
+  // conditions they were found in.
+  struct SplitMemory {
+    bool valid = false;
+    int transmission_mode = 0;
+    bool adjust = false, compensate = false;
+    double neutral_loss_w = 0.0, loss_w = 0.0;
+  } split_memory;
+  struct TableHints {
+    numerics::Hint2D variogram;
+    std::array<numerics::Hint2D, 3> socogram;
+    numerics::SegmentHint regen_line, pedal_torque, electric_max_speed, full_load;
+    std::array<numerics::SegmentHint, 2> ev_torque;
+  } hints;
+};
+
+// The control software with its calibration: immutable, shared by every run of a vehicle.
 class ControlUnit {
  public:
-  ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
-              const MachineMaps& maps);
+  ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
 
-  ControlOutputs step(const ControlInputs& in, double dt_s);
+  // One control cycle: reads the inputs and the run's state, updates the state. The machine
+  // maps are the run's (they keep the run's lookup memory).
+  ControlOutputs step(ControlState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
 
   // The starting state: engine at rest (electric) or running (warm start in hybrid).
-  void reset(bool engine_running, int transmission_mode);
+  ControlState initial_state(bool engine_running, int transmission_mode) const;
 
   // Electric propulsion torques matched to the hybrid traction force (thesis fig. 4.7).
   const numerics::Table1D& electric_motor_torque_nm(int electric_mode) const { return ev_torque_[electric_mode]; }
@@ -120,36 +149,9 @@ class ControlUnit {
   const PlantFigures& plant_;
   const ControlCalibration& cal_;
   const Variogram& variogram_;
-  const MachineMaps& maps_;
   EngineSpeedController pi_;
   std::array<numerics::Table1D, 2> ev_torque_;
   std::array<double, 3> compensation_{};
-
-  // State
-  EngineState engine_state_ = EngineState::off;
-  int electric_mode_ = 1;  // 0 electric 1, 1 electric 2
-  bool max_performance_ = false;
-  bool electric_allowed_ = true;
-  double steady_time_s_ = 0.0;
-  double downshift_time_s_ = 0.0;
-  int last_mode_ = -1;
-  // The hybrid torque split's last losses (the start of its fixed-point passes) and the
-  // conditions they were found in.
-  struct SplitMemory {
-    bool valid = false;
-    int transmission_mode = 0;
-    bool adjust = false, compensate = false;
-    double neutral_loss_w = 0.0, loss_w = 0.0;
-  };
-  SplitMemory split_memory_;
-  // The calibration tables' segments found last (looked up step after step).
-  struct TableHints {
-    numerics::Hint2D variogram;
-    std::array<numerics::Hint2D, 3> socogram;
-    numerics::SegmentHint regen_line, pedal_torque, electric_max_speed, full_load;
-    std::array<numerics::SegmentHint, 2> ev_torque;
-  };
-  TableHints hints_;
 };
 
 }  // namespace hevsim::control

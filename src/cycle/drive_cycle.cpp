@@ -52,17 +52,17 @@ double DriveCycle::accel_at(double t_s) const { return slope(time_s, speed_m_s, 
 
 TraceLookup::TraceLookup(const DriveCycle& cycle) : c_(cycle), inv_step_(numerics::inv_mean_step(cycle.time_s)) {}
 
-double TraceLookup::speed_at(double t_s) const {
+double TraceLookup::speed_at(double t_s) {
   return interpolate(c_.time_s, c_.speed_m_s, inv_step_, t_s, speed_hint_);
 }
 
-double TraceLookup::grade_at(double t_s) const {
+double TraceLookup::grade_at(double t_s) {
   return c_.grade.empty() ? 0.0 : interpolate(c_.time_s, c_.grade, inv_step_, t_s, grade_hint_);
 }
 
 double TraceLookup::accel_at(double t_s) const { return slope(c_.time_s, c_.speed_m_s, inv_step_, t_s); }
 
-TraceLookup::Point TraceLookup::point_at(double t_s) const {
+TraceLookup::Point TraceLookup::point_at(double t_s) {
   const auto& t = c_.time_s;
   const auto& v = c_.speed_m_s;
   const auto& g = c_.grade;

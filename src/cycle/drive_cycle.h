@@ -39,21 +39,21 @@ struct DriveCycle {
 class TraceLookup {
  public:
   explicit TraceLookup(const DriveCycle& cycle);
-  double speed_at(double t_s) const;
+  // (Not const: each lookup remembers the segment it found, a run's times advance by a step.)
+  double speed_at(double t_s);
   double accel_at(double t_s) const;
-  double grade_at(double t_s) const;
+  double grade_at(double t_s);
   // speed_at, accel_at and grade_at at one time, with one search (the driver's look ahead).
   struct Point {
     double speed_m_s, accel_m_s2, grade;
   };
-  Point point_at(double t_s) const;
+  Point point_at(double t_s);
 
  private:
   const DriveCycle& c_;
   double inv_step_;
-  // The segments found last by each kind of lookup (a run asks for times that advance by a step):
-  // a lookup belongs to one run.
-  mutable numerics::SegmentHint speed_hint_, grade_hint_, point_hint_;
+  // The segments found last by each kind of lookup: a lookup belongs to one run.
+  numerics::SegmentHint speed_hint_, grade_hint_, point_hint_;
 };
 
 // What a cycle file may hold: times up to 7 days (longer drives are a --repeat), speeds up to

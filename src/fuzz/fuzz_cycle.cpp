@@ -10,7 +10,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
     const auto c = hevsim::cycle::parse_cycle(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.csv");
-    const hevsim::cycle::TraceLookup lookup(c);
+    hevsim::cycle::TraceLookup lookup(c);
     for (double t = 0; t <= c.duration_s() && t < 100; t += 0.7) (void)lookup.speed_at(t);
   } catch (const hevsim::io::DataError&) {
   }

@@ -25,7 +25,7 @@ void ConventionalControl::reset(int gear, ClutchPhase phase) {
   launch_ = phase == ClutchPhase::open;
 }
 
-int ConventionalControl::scheduled_gear(double t) const {
+int ConventionalControl::scheduled_gear(double t) {
   const auto& iv = regulated_->intervals;
   const double tc = std::fmod(t, regulated_->duration_s);  // multicycles repeat the table
   if (cursor_ >= iv.size() || tc < iv[cursor_].from_s) cursor_ = 0;

@@ -76,7 +76,7 @@ class ConventionalControl {
   int gear_for_speed(double wheel_rad_s, double pedal) const;
 
  private:
-  int scheduled_gear(double t) const;
+  int scheduled_gear(double t);
   int engine_speed_gear(const ConventionalInputs& in) const;  // the schedule's choice from the present gear
   double engine_speed_in(int gear, double wheel_rad_s) const { return v_.overall_ratio[static_cast<std::size_t>(gear)] * wheel_rad_s; }
   double idle_governor_nm(double w_engine, double alternator_nm) const;
@@ -90,7 +90,7 @@ class ConventionalControl {
   double time_in_gear_s_ = 0, shift_timer_s_ = 0;
   int shifts_ = 0;
   bool launch_ = false;  // the present engagement began with the input shaft below idle
-  mutable std::size_t cursor_ = 0;  // last interval found in the regulated table (monotone time)
+  std::size_t cursor_ = 0;  // last interval found in the regulated table (monotone time)
 };
 
 }  // namespace hevsim::sim

@@ -11,13 +11,13 @@ namespace hevsim::sim {
 using units::m_s_to_kmh;
 using units::rad_s_to_rpm;
 
-ConventionalSimulation::ConventionalSimulation(ConventionalVehicle& v, const InitialState& init)
+ConventionalSimulation::ConventionalSimulation(const ConventionalVehicle& v, const InitialState& init)
     : v_(v), control_(v), soc_(init.soc) {
   const auto& tx = v_.transmission;
   ie_ = static_cast<Eigen::Index>(v_.m_engine);
   iin_ = static_cast<Eigen::Index>(v_.m_input);
   iw_ = static_cast<Eigen::Index>(v_.m_wheels);
-  v_.engine.set_coolant_temp_c(init.engine_temp_c);
+  engine_ = v_.engine.initial_state(init.engine_temp_c);
   const double w_wheels = init.speed_m_s / v_.body().wheel_radius_m;
   const double idle = v_.engine.params().idle_speed_rad_s;
   if (w_wheels > 0.0) {
@@ -108,7 +108,7 @@ void ConventionalSimulation::step(const driver::DriverCommand& cmd, double grade
   }
 
   // 5. Engine limits.
-  eng_ = v_.engine.evaluate(w_engine, out_.engine_torque_nm, out_.fuel_on);
+  eng_ = v_.engine.evaluate(engine_, w_engine, out_.engine_torque_nm, out_.fuel_on);
   const bool slipping = out_.phase == ClutchPhase::engaging && !v_.clutch_engaged_in(state_.mode);
   const double slip0 = state_.speed_rad_s(ie_) - state_.speed_rad_s(iin_);
   clutch_nm_ = slipping ? (slip0 > 0 ? out_.clutch_torque_nm : slip0 < 0 ? -out_.clutch_torque_nm : 0.0) : 0.0;
@@ -125,7 +125,7 @@ void ConventionalSimulation::step(const driver::DriverCommand& cmd, double grade
   tx.advance(state_, applied_, h, brake_nm_, res_, transmission::StepDetail::powers);
 
   // 7. Integrate; energy audit at mid-step speeds (before a lock-up impulse).
-  v_.engine.advance(h, eng_, w_engine);
+  v_.engine.advance(engine_, h, eng_, w_engine);
   auto mid = [&](Eigen::Index i) { return 0.5 * (old_speeds(i) + state_.speed_rad_s(i)); };
   const double v_mid = mid(iw_) * r;
   const double alternator_j = alternator_nm_ * mid(ie_) * h;
@@ -179,7 +179,7 @@ Sample ConventionalSimulation::sample(double target_speed_m_s) const {
   x.engine_raw_set_point_rpm = state_.speed_rad_s(iin_) * rad_s_to_rpm;  // clutch input shaft
   x.engine_torque_nm = eng_.torque_nm;
   x.fuel_rate_g_s = eng_.fuel_rate_g_s;
-  x.coolant_temp_c = v_.engine.coolant_temp_c();
+  x.coolant_temp_c = engine_.coolant_temp_c;
   x.cold_factor = eng_.cold_factor;
   x.soc = soc_;
   x.compensation_torque_nm = clutch_nm_;  // clutch friction torque while slipping
@@ -201,7 +201,7 @@ nlohmann::json ConventionalSimulation::details_json() const {
           {"regulated_gear_table", regulated_ ? nlohmann::json(regulated_->cycle) : nlohmann::json(nullptr)}};
 }
 
-RunResult run_cycle(ConventionalVehicle& v, const cycle::DriveCycle& cycle, const RunOptions& options) {
+RunResult run_cycle(const ConventionalVehicle& v, const cycle::DriveCycle& cycle, const RunOptions& options) {
   return run_cycle_with<ConventionalSimulation>(v, cycle, options);
 }
 

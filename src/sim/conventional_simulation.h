@@ -30,7 +30,7 @@ namespace hevsim::sim {
 
 class ConventionalSimulation {
  public:
-  ConventionalSimulation(ConventionalVehicle& vehicle, const InitialState& initial);
+  ConventionalSimulation(const ConventionalVehicle& vehicle, const InitialState& initial);
 
   // The regulated gear table of a cycle of this name applies, if the calibration has one.
   void set_cycle(const cycle::DriveCycle& cycle);
@@ -40,10 +40,11 @@ class ConventionalSimulation {
   double speed_m_s() const;
   double acceleration_m_s2() const { return accel_; }
   double soc() const { return soc_; }
+  double engine_temp_c() const { return engine_.coolant_temp_c; }
   const RunTotals& totals() const { return totals_; }
   EnergyAudit audit() const;
   Sample sample(double target_speed_m_s) const;
-  ConventionalVehicle& vehicle() { return v_; }
+  const ConventionalVehicle& vehicle() const { return v_; }
   ConventionalControl& control() { return control_; }
 
   int gear() const { return v_.gear_of(state_.mode); }
@@ -60,13 +61,14 @@ class ConventionalSimulation {
  private:
   double project(std::size_t mode);  // returns the kinetic-energy loss
 
-  ConventionalVehicle& v_;
+  const ConventionalVehicle& v_;
   ConventionalControl control_;
   const RegulatedGears* regulated_ = nullptr;
   transmission::TransmissionState state_;
   transmission::MemberVector applied_;
   transmission::StepResult res_;
   ConventionalOutputs out_;
+  components::EngineState engine_;
   components::EngineOutput eng_;
   driver::DriverCommand cmd_;
   Eigen::Index ie_, iin_, iw_;
@@ -79,6 +81,6 @@ class ConventionalSimulation {
 
 // A drive cycle on a conventional car: the same driver, trace following, summary and time
 // series as the hybrid's run_cycle (one shared template, simulation.h).
-RunResult run_cycle(ConventionalVehicle& vehicle, const cycle::DriveCycle& cycle, const RunOptions& options);
+RunResult run_cycle(const ConventionalVehicle& vehicle, const cycle::DriveCycle& cycle, const RunOptions& options);
 
 }  // namespace hevsim::sim

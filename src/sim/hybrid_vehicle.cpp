@@ -126,8 +126,7 @@ HybridVehicle::HybridVehicle(vehicle::VehicleSpec spec, const BuildOptions& opti
   } catch (const std::invalid_argument& e) {
     throw io::DataError(e.what());
   }
-  maps_ = std::make_unique<ComponentMaps>(generator, traction_motor);
-  control_unit_ = std::make_unique<control::ControlUnit>(plant, calibration, variogram, *maps_);
+  control_unit_ = std::make_unique<control::ControlUnit>(plant, calibration, variogram);
 }
 
 std::unique_ptr<HybridVehicle> HybridVehicle::build(const vehicle::VehicleSpec& spec, const BuildOptions& options) {

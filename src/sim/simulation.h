@@ -61,45 +61,70 @@ struct RunTotals {
   EnergyAudit audit;
 };
 
+// Everything that changes during a hybrid run, apart from the vehicle: the transmission's
+// state, the components' states, the control unit's state, the last step's readings and the
+// running totals. Copying it takes a snapshot; assigning it back resumes the run bit for bit.
+struct HybridRunState {
+  transmission::TransmissionState transmission;
+  components::EngineState engine;
+  components::BatteryState battery;
+  components::Machine::Lookup generator, traction_motor;
+  control::ControlState control;
+  // The last step: what the recorded sample shows, and what the next step measures.
+  transmission::MemberVector applied_nm;
+  transmission::StepResult step;
+  control::ControlOutputs control_out;
+  components::EngineOutput engine_out;
+  components::MachineOutput generator_out, traction_motor_out;
+  components::BatteryOutput battery_out;
+  driver::DriverCommand command;
+  double acceleration_m_s2 = 0, grade = 0;
+  control::EngineState last_engine_state = control::EngineState::off;
+  // The last transmission step stood still (speeds zero before and after, the same mode and
+  // holds): its inputs, to repeat it without solving.
+  struct Rest {
+    bool at_rest = false, engine_held = false;
+    std::size_t mode = 0;
+    double step_s = 0, brake_nm = 0;
+  } rest;
+  RunTotals totals;
+  double kinetic_energy_start_j = 0;
+};
+
+// One run of a hybrid vehicle. The vehicle is read only (many simulations may share it, in any
+// threads); the run's state is this object's.
 class Simulation {
  public:
-  Simulation(HybridVehicle& vehicle, const InitialState& initial);
+  Simulation(const HybridVehicle& vehicle, const InitialState& initial);
+  Simulation(const Simulation&) = delete;  // the machine maps refer to this run's state
+  Simulation& operator=(const Simulation&) = delete;
 
   // One step of length dt_s with the driver's pedals, on a road of the given grade.
   void step(const driver::DriverCommand& command, double grade, double dt_s);
 
-  double time_s() const { return totals_.time_s; }
+  double time_s() const { return run_.totals.time_s; }
   double speed_m_s() const;
-  double acceleration_m_s2() const { return accel_; }
-  double soc() const { return v_.battery.soc(); }
-  const RunTotals& totals() const { return totals_; }
-  const control::ControlOutputs& control_outputs() const { return out_; }
+  double acceleration_m_s2() const { return run_.acceleration_m_s2; }
+  double soc() const { return run_.battery.soc; }
+  double engine_temp_c() const { return run_.engine.coolant_temp_c; }
+  const RunTotals& totals() const { return run_.totals; }
+  const control::ControlOutputs& control_outputs() const { return run_.control_out; }
   int transmission_mode() const;  // 1, 2, 3
   // Closes the audit (kinetic energy change) up to now.
   EnergyAudit audit() const;
   // The last step as a time-series sample (target speed is the caller's).
   Sample sample(double target_speed_m_s) const;
-  HybridVehicle& vehicle() { return v_; }
+  const HybridVehicle& vehicle() const { return v_; }
+
+  // The run's state, to copy (a snapshot) and to restore (resume from the snapshot).
+  const HybridRunState& state() const { return run_; }
+  void restore(const HybridRunState& snapshot) { run_ = snapshot; }
 
  private:
-  HybridVehicle& v_;
-  transmission::TransmissionState state_;
-  transmission::MemberVector applied_;
-  transmission::StepResult res_;
-  control::ControlOutputs out_;
-  components::EngineOutput eng_;
-  components::MachineOutput gen_, tm_;
-  components::BatteryOutput batt_;
-  driver::DriverCommand cmd_;
+  const HybridVehicle& v_;
+  HybridRunState run_;
+  ComponentMaps maps_;  // the machines with this run's lookup memory
   Eigen::Index ie_, ig_, it_, iw_;
-  double ke_start_ = 0, accel_ = 0, grade_ = 0;
-  control::EngineState last_engine_state_ = control::EngineState::off;
-  // The last transmission step stood still (speeds zero before and after, the same mode and
-  // holds): its inputs, to repeat it without solving.
-  bool at_rest_ = false, rest_engine_held_ = false;
-  std::size_t rest_mode_ = 0;
-  double rest_h_ = 0, rest_brake_nm_ = 0;
-  RunTotals totals_;
 };
 
 struct RunOptions {
@@ -177,14 +202,14 @@ void check_run(const RunSummary& s);
 // The cycle `repeat` times back to back (the shared standstill sample once).
 cycle::DriveCycle repeated(const cycle::DriveCycle& c, int repeat);
 
-RunResult run_cycle(HybridVehicle& vehicle, const cycle::DriveCycle& cycle, const RunOptions& options);
+RunResult run_cycle(const HybridVehicle& vehicle, const cycle::DriveCycle& cycle, const RunOptions& options);
 
 // The cycle loop shared by the hybrid and the conventional car (Sim: Simulation or
 // ConventionalSimulation, constructed from (Vehicle&, InitialState); Vehicle offers
 // driver_params, driver_feel(), engine, spec(), mass_kg()). A Sim with set_cycle() is told
 // the cycle (regulated gear tables); one with details_json() adds its own figures.
 template <class Sim, class Vehicle>
-RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const RunOptions& o) {
+RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, const RunOptions& o) {
   using units::m_s_to_kmh;
   const cycle::DriveCycle trace = repeated(cycle_once, o.repeat);
   check_step(o.dt_s);
@@ -219,7 +244,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   double rep_fuel0 = 0, rep_dist0 = 0;
   int rep_index = 0;
 
-  const cycle::TraceLookup lookup(trace);
+  cycle::TraceLookup lookup(trace);
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const double h = std::min(dt, duration - t);
@@ -249,7 +274,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
       rep.distance_m = tot.distance_m - rep_dist0;
       rep.soc_end = sim.soc();
       rep.fuel_l_per_100km = rep.distance_m > 0 ? rep.fuel_g / fuel_density / (rep.distance_m / 1e5) : 0.0;
-      rep.engine_temp_end_c = v.engine.coolant_temp_c();
+      rep.engine_temp_end_c = sim.engine_temp_c();
       s.repetitions.push_back(rep);
       rep = RepetitionSummary{0, 0, sim.soc(), 0, 0, 0};
       rep_fuel0 = tot.fuel_g;
@@ -271,7 +296,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   s.co2_g_per_km = s.distance_m > 0 ? s.fuel_l * co2_per_l_g / (s.distance_m / 1000.0) : 0.0;
   s.soc_end = sim.soc();
   s.battery_energy_change_kj = s.audit.battery_stored_change_j / 1000.0;
-  s.engine_temp_end_c = v.engine.coolant_temp_c();
+  s.engine_temp_end_c = sim.engine_temp_c();
   s.trace_error_rms_kmh = duration > 0 ? std::sqrt(err_sq / duration) : 0.0;
   s.mode_time_s = tot.mode_time_s;
   s.engine_starts = tot.engine_starts;

@@ -118,17 +118,17 @@ nlohmann::json key_figures(const VehicleSpec& v) {
   if (v.generator) j["generator"] = machine_figures(*v.generator);
   if (v.traction_motor) j["traction_motor"] = machine_figures(*v.traction_motor);
   if (v.battery) {
-    components::Battery b(*v.battery);
-    b.set_soc(0.5);
+    const components::Battery b(*v.battery);
+    const auto at_50 = b.state_at(0.5);
     j["battery"] = {{"name", v.battery->name},
                     {"modules_in_series", v.battery->modules_in_series},
                     {"parallel_strings", v.battery->parallel_strings},
                     {"nominal_voltage_v", round_to(b.nominal_voltage_v(), 1)},
                     {"capacity_ah", round_to(b.capacity_ah(), 2)},
                     {"energy_kwh", round_to(b.energy_nominal_j() / units::kwh_to_j, 3)},
-                    {"max_discharge_power_kw_at_soc_50", round_to(b.max_discharge_power_w() / 1e3, 2)},
-                    {"max_discharge_limit_at_soc_50", to_string(b.evaluate(1e12).limit)},
-                    {"max_charge_power_kw_at_soc_50", round_to(b.max_charge_power_w() / 1e3, 2)},
+                    {"max_discharge_power_kw_at_soc_50", round_to(b.max_discharge_power_w(at_50) / 1e3, 2)},
+                    {"max_discharge_limit_at_soc_50", to_string(b.evaluate(at_50, 1e12).limit)},
+                    {"max_charge_power_kw_at_soc_50", round_to(b.max_charge_power_w(at_50) / 1e3, 2)},
                     {"soc_window", {v.battery->soc_min, v.battery->soc_max}}};
   }
   nlohmann::json road = nlohmann::json::array();

@@ -17,10 +17,27 @@ namespace {
 components::BatteryParams reference_params() {
   return components::load_battery(ht::data_path("vehicles/reference-hev/battery.toml"));
 }
-Battery at_soc(const components::BatteryParams& p, double soc) {
+// A battery with its run state at a SOC, read as the tests read it.
+struct PackAt {
+  Battery battery;
+  components::BatteryState state;
+  components::BatteryOutput evaluate(double p) const { return battery.evaluate(state, p); }
+  double allowed_power_w(double p) const { return battery.allowed_power_w(state, p); }
+  double max_discharge_power_w() const { return battery.max_discharge_power_w(state); }
+  double max_charge_power_w() const { return battery.max_charge_power_w(state); }
+  double open_circuit_voltage_v() const { return state.voc_v; }
+  double discharge_resistance_ohm() const { return state.r_discharge_ohm; }
+  double charge_resistance_ohm() const { return state.r_charge_ohm; }
+  double nominal_voltage_v() const { return battery.nominal_voltage_v(); }
+  double capacity_ah() const { return battery.capacity_ah(); }
+  double energy_nominal_j() const { return battery.energy_nominal_j(); }
+  void advance(double dt_s, const components::BatteryOutput& out) { battery.advance(state, dt_s, out); }
+  double soc() const { return state.soc; }
+};
+PackAt at_soc(const components::BatteryParams& p, double soc) {
   Battery b(p);
-  b.set_soc(soc);
-  return b;
+  const auto state = b.state_at(soc);
+  return {std::move(b), state};
 }
 void expect_energy_identity(const components::BatteryOutput& o) {
   EXPECT_NEAR(o.terminal_power_w, -o.stored_power_w - o.resistive_loss_w - o.coulombic_loss_w, 1e-9);
@@ -28,7 +45,7 @@ void expect_energy_identity(const components::BatteryOutput& o) {
 }  // namespace
 
 TEST(Battery, PackFiguresFromTheModules) {
-  const Battery b = at_soc(reference_params(), 0.5);
+  const PackAt b = at_soc(reference_params(), 0.5);
   EXPECT_NEAR(b.discharge_resistance_ohm(), 40.0 / 2.0 * 0.0268, 1e-12);  // 0.536 ohm
   EXPECT_NEAR(b.charge_resistance_ohm(), 40.0 / 2.0 * 0.0196, 1e-12);
   EXPECT_NEAR(b.open_circuit_voltage_v(), 40 * 7.6909, 1e-9);
@@ -38,7 +55,7 @@ TEST(Battery, PackFiguresFromTheModules) {
 }
 
 TEST(Battery, ThirtyFiveKilowattsDrawAbout156Amperes) {
-  const Battery b = at_soc(reference_params(), 0.5);
+  const PackAt b = at_soc(reference_params(), 0.5);
   const auto o = b.evaluate(35000.0);
   const double voc = 40 * 7.6909, r = 0.536;
   const double by_hand = (voc - std::sqrt(voc * voc - 4 * r * 35000.0)) / (2 * r);  // smaller root
@@ -51,7 +68,7 @@ TEST(Battery, ThirtyFiveKilowattsDrawAbout156Amperes) {
 }
 
 TEST(Battery, FeasibleRequestsAreMetExactly) {
-  const Battery b = at_soc(reference_params(), 0.6);
+  const PackAt b = at_soc(reference_params(), 0.6);
   for (double p : {-35000.0, -12000.0, -1.0, 0.0, 1.0, 9000.0, 35000.0}) {
     const auto o = b.evaluate(p);
     EXPECT_NEAR(o.terminal_power_w, p, 1e-9);
@@ -101,13 +118,13 @@ TEST(Battery, ASingleStringOfFiftyCannotDeliver35Kilowatts) {
   auto p = reference_params();
   p.modules_in_series = 50;
   p.parallel_strings = 1;
-  const Battery b = at_soc(p, 0.5);
+  const PackAt b = at_soc(p, 0.5);
   EXPECT_LT(b.max_discharge_power_w(), 35000.0);
   EXPECT_LT(b.evaluate(35000.0).terminal_power_w, 35000.0);
   // Without voltage and current limits the matched load (V = V_oc / 2) bounds it: V_oc^2 / 4R.
   p.module_min_voltage_v = 0.0;
   p.max_discharge_current_per_string_a = 1e6;
-  const Battery m = at_soc(p, 0.5);
+  const PackAt m = at_soc(p, 0.5);
   const double voc = 50 * 7.6909, r = 50 * 0.0268;
   EXPECT_NEAR(m.max_discharge_power_w(), voc * voc / (4 * r), 1e-6);
   EXPECT_NEAR(m.max_discharge_power_w(), 27600.0, 300.0);
@@ -119,11 +136,11 @@ TEST(Battery, ASingleStringOfFiftyCannotDeliver35Kilowatts) {
 
 TEST(Battery, SocIntegratesTheCurrentWithCoulombicEfficiencyOnCharge) {
   const auto p = reference_params();
-  Battery b = at_soc(p, 0.5);
+  PackAt b = at_soc(p, 0.5);
   const auto charge = b.evaluate(-10000.0);
   b.advance(100.0, charge);
   EXPECT_NEAR(b.soc(), 0.5 + 0.905 * -charge.current_a * 100.0 / (12.0 * 3600.0), 1e-12);
-  Battery d = at_soc(p, 0.5);
+  PackAt d = at_soc(p, 0.5);
   const auto dis = d.evaluate(10000.0);
   d.advance(100.0, dis);
   EXPECT_NEAR(d.soc(), 0.5 - dis.current_a * 100.0 / (12.0 * 3600.0), 1e-12);
@@ -161,7 +178,7 @@ TEST(BatteryLoad, BadFilesGiveThePreciseMessage) {
 TEST(Battery, AllowedPowerIsWhatEvaluateDelivers) {
   const auto p = reference_params();
   for (double soc : {p.soc_min, 0.3, 0.6, 0.75, p.soc_max}) {
-    const Battery b = at_soc(p, soc);
+    const PackAt b = at_soc(p, soc);
     for (double w = -80e3; w <= 80e3; w += 1234.5) {
       const auto out = b.evaluate(w);
       ASSERT_EQ(b.allowed_power_w(w), out.terminal_power_w) << soc << " " << w;
@@ -176,7 +193,7 @@ TEST(Battery, SocFiguresAreTheModuleTablesOnOrOffACommonAxis) {
   auto p = reference_params();
   const auto check = [](const components::BatteryParams& q) {
     for (double soc = 0.0; soc <= 1.0; soc += 0.0137) {
-      const Battery b = at_soc(q, soc);
+      const PackAt b = at_soc(q, soc);
       ASSERT_EQ(b.open_circuit_voltage_v(), q.modules_in_series * q.module_ocv_v(soc)) << soc;
       ASSERT_EQ(b.discharge_resistance_ohm(), q.module_r_discharge_ohm(soc) * q.modules_in_series / q.parallel_strings);
       ASSERT_EQ(b.charge_resistance_ohm(), q.module_r_charge_ohm(soc) * q.modules_in_series / q.parallel_strings);

@@ -21,9 +21,10 @@ constexpr double rpm = units::rpm_to_rad_s;
 
 TEST(Engine, HotFuelAtAMapNodeEqualsTheTable) {
   Engine e = reference_engine();
-  e.set_coolant_temp_c(95.0);  // at the thermostat: factor 1
+  components::EngineState s = e.initial_state(e.params().thermal.ambient_temp_c);
+  s.coolant_temp_c = 95.0;  // at the thermostat: factor 1
   // FC_CI92_emis_fuel_gps.csv row 1999.62 rpm, column 100 Nm: 1.342 g/s.
-  const auto out = e.evaluate(1999.62 * rpm, 100.0, true);
+  const auto out = e.evaluate(s, 1999.62 * rpm, 100.0, true);
   EXPECT_DOUBLE_EQ(out.cold_factor, 1.0);
   EXPECT_NEAR(out.fuel_rate_g_s, 1.342, 1e-12);
   EXPECT_NEAR(out.fuel_power_w, 1.342 * 42900.0, 1e-8);
@@ -34,14 +35,15 @@ TEST(Engine, HotFuelAtAMapNodeEqualsTheTable) {
 
 TEST(Engine, ColdFactorFollowsAdvisorsEquation) {
   Engine e = reference_engine();
-  e.set_coolant_temp_c(20.0);
-  EXPECT_NEAR(e.cold_factor(2000 * rpm, 100), 1.10, 1e-12);
-  e.set_coolant_temp_c(57.5);  // lambda = (95 - 57.5) / 75 = 0.5
-  EXPECT_NEAR(e.cold_factor(2000 * rpm, 100), 1.0 + 0.10 * std::pow(0.5, 0.65), 1e-12);
-  e.set_coolant_temp_c(-10.0);  // lambda clipped to 1
-  EXPECT_NEAR(e.cold_factor(2000 * rpm, 100), 1.10, 1e-12);
-  e.set_coolant_temp_c(20.0);
-  const auto out = e.evaluate(1999.62 * rpm, 100.0, true);
+  components::EngineState s = e.initial_state(e.params().thermal.ambient_temp_c);
+  s.coolant_temp_c = 20.0;
+  EXPECT_NEAR(e.cold_factor(s.coolant_temp_c, 2000 * rpm, 100), 1.10, 1e-12);
+  s.coolant_temp_c = 57.5;  // lambda = (95 - 57.5) / 75 = 0.5
+  EXPECT_NEAR(e.cold_factor(s.coolant_temp_c, 2000 * rpm, 100), 1.0 + 0.10 * std::pow(0.5, 0.65), 1e-12);
+  s.coolant_temp_c = -10.0;  // lambda clipped to 1
+  EXPECT_NEAR(e.cold_factor(s.coolant_temp_c, 2000 * rpm, 100), 1.10, 1e-12);
+  s.coolant_temp_c = 20.0;
+  const auto out = e.evaluate(s, 1999.62 * rpm, 100.0, true);
   EXPECT_NEAR(out.fuel_rate_g_s, 1.342 * 1.10, 1e-12);
 }
 
@@ -49,37 +51,40 @@ TEST(Engine, ColdFactorInMapModeReadsTheMeasuredRatio) {
   auto p = components::load_engine(ht::data_path("vehicles/reference-hev/engine.toml"));
   p.cold_start.model = components::ColdStartModel::map;
   Engine e(p);
-  e.set_coolant_temp_c(21.1);  // the measured map's temperature: full ratio
+  components::EngineState s = e.initial_state(e.params().thermal.ambient_temp_c);
+  s.coolant_temp_c = 21.1;  // the measured map's temperature: full ratio
   // FC_CI67_emis_fuel_cold_to_hot_ratio.csv row 900 rpm, column 47.4513 Nm (VW): 0.977273.
-  EXPECT_NEAR(e.cold_factor(900 * rpm, 47.4513 / 0.705), 0.977273, 1e-9);
-  e.set_coolant_temp_c(58.05);  // halfway between 21.1 C and 95 C: half the deviation
-  EXPECT_NEAR(e.cold_factor(800 * rpm, 0.0), 1.0 + 0.5 * (1.26667 - 1.0), 1e-9);
+  EXPECT_NEAR(e.cold_factor(s.coolant_temp_c, 900 * rpm, 47.4513 / 0.705), 0.977273, 1e-9);
+  s.coolant_temp_c = 58.05;  // halfway between 21.1 C and 95 C: half the deviation
+  EXPECT_NEAR(e.cold_factor(s.coolant_temp_c, 800 * rpm, 0.0), 1.0 + 0.5 * (1.26667 - 1.0), 1e-9);
 }
 
 TEST(Engine, TorqueIsClippedToTheFullLoadCurve) {
   Engine e = reference_engine();
-  const auto out = e.evaluate(1999.62 * rpm, 400.0, true);
+  components::EngineState s = e.initial_state(e.params().thermal.ambient_temp_c);
+  const auto out = e.evaluate(s, 1999.62 * rpm, 400.0, true);
   EXPECT_NEAR(out.torque_nm, 307.875, 1e-9);
   EXPECT_TRUE(out.torque_limited);
   // Between the map's last column (300 Nm) and the full-load peak (307.875 Nm): the line
   // through the last two columns (3.623 g/s at 290 Nm, 3.765 g/s at 300 Nm), not the edge value.
-  e.set_coolant_temp_c(95.0);
-  EXPECT_NEAR(e.evaluate(1999.62 * rpm, 400.0, true).fuel_rate_g_s, 3.765 + (3.765 - 3.623) * 7.875 / 10.0, 1e-12);
+  s.coolant_temp_c = 95.0;
+  EXPECT_NEAR(e.evaluate(s, 1999.62 * rpm, 400.0, true).fuel_rate_g_s, 3.765 + (3.765 - 3.623) * 7.875 / 10.0, 1e-12);
   // A torque above full load is clipped before the map is read.
   EXPECT_NEAR(e.fuel_rate_hot_g_s(1250 * rpm, 300.0), e.fuel_rate_hot_g_s(1250 * rpm, e.max_torque_nm(1250 * rpm)), 1e-12);
 }
 
 TEST(Engine, FuelIsCutWhenDraggedOrOff) {
   Engine e = reference_engine();
+  components::EngineState s = e.initial_state(e.params().thermal.ambient_temp_c);
   const double w = 2500.01 * rpm;
-  for (const auto& out : {e.evaluate(w, -100.0, true), e.evaluate(w, -86.0535, true), e.evaluate(w, 50.0, false),
-                          e.evaluate(400 * rpm, 50.0, true)}) {
+  for (const auto& out : {e.evaluate(s, w, -100.0, true), e.evaluate(s, w, -86.0535, true), e.evaluate(s, w, 50.0, false),
+                          e.evaluate(s, 400 * rpm, 50.0, true)}) {
     EXPECT_TRUE(out.fuel_cut);
     EXPECT_EQ(out.fuel_rate_g_s, 0.0);
     EXPECT_EQ(out.fuel_power_w, 0.0);
   }
-  EXPECT_NEAR(e.evaluate(w, -100.0, true).torque_nm, -86.0535, 1e-9);  // _limits.csv closed throttle
-  EXPECT_FALSE(e.evaluate(w, -80.0, true).fuel_cut);                  // above the drag: fuelled
+  EXPECT_NEAR(e.evaluate(s, w, -100.0, true).torque_nm, -86.0535, 1e-9);  // _limits.csv closed throttle
+  EXPECT_FALSE(e.evaluate(s, w, -80.0, true).fuel_cut);                  // above the drag: fuelled
 }
 
 TEST(Engine, MapsAreExtendedToIdleAndMaxSpeedByTheDocumentedRules) {
@@ -107,6 +112,7 @@ TEST(Engine, MapsAreExtendedToIdleAndMaxSpeedByTheDocumentedRules) {
 // from the CSV. Its value at 0 N m is what the engine burns with no brake torque.
 TEST(Engine, FuelBelowTheFirstTorqueRowFollowsTheWillansLine) {
   Engine e = reference_engine();
+  components::EngineState s = e.initial_state(e.params().thermal.ambient_temp_c);
   const auto grid = hevsim::io::read_grid_csv(hevsim::testing::data_path("components/FC_CI92_emis_fuel_gps.csv"));
   const std::size_t nc = grid.column_axis.size();
   auto line = [&](std::size_t row) {  // intercept and slope, least squares over the first 6 columns
@@ -130,8 +136,8 @@ TEST(Engine, FuelBelowTheFirstTorqueRowFollowsTheWillansLine) {
   }
   // At idle (800 rpm): the 1250 rpm line at constant fuel per revolution.
   EXPECT_NEAR(e.fuel_rate_hot_g_s(800 * rpm, 0.0), line(0).first * 800 / 1250, 1e-12);
-  EXPECT_NEAR(e.evaluate(800 * rpm, 0.001, true).fuel_rate_g_s,
-              e.cold_factor(800 * rpm, 0.001) * e.fuel_rate_hot_g_s(800 * rpm, 0.001), 1e-15);
+  EXPECT_NEAR(e.evaluate(s, 800 * rpm, 0.001, true).fuel_rate_g_s,
+              e.cold_factor(s.coolant_temp_c, 800 * rpm, 0.001) * e.fuel_rate_hot_g_s(800 * rpm, 0.001), 1e-15);
 }
 
 TEST(Engine, AWillansLineBelowZeroFuelIsRefused) {
@@ -159,29 +165,31 @@ TEST(Engine, DerivedFiguresComeFromTheFullLoadCurve) {
 
 TEST(Engine, WarmsUpInTenToFifteenMinutesThenHoldsTheThermostat) {
   Engine e = reference_engine();
-  e.set_coolant_temp_c(20.0);
+  components::EngineState s = e.initial_state(e.params().thermal.ambient_temp_c);
+  s.coolant_temp_c = 20.0;
   // A hybrid's engine on the NEDC: mean fuel power 15 kW, brake power 4.5 kW.
   const double w = 2000 * rpm;
   components::EngineOutput out;
   out.fuel_power_w = 15000.0;
   out.torque_nm = 4500.0 / w;
   double t = 0;
-  while (e.coolant_temp_c() < 95.0 && t < 3600) {
-    e.advance(1.0, out, w);
+  while (s.coolant_temp_c < 95.0 && t < 3600) {
+    e.advance(s, 1.0, out, w);
     t += 1.0;
   }
   EXPECT_GT(t, 600.0);
   EXPECT_LT(t, 900.0);
   // Hand check of the first step: (0.45 * 10.5 kW - 0) / 40 kJ/K.
   Engine first = reference_engine();
-  first.set_coolant_temp_c(20.0);
-  first.advance(1.0, out, w);
-  EXPECT_NEAR(first.coolant_temp_c(), 20.0 + 0.45 * 10500.0 / 40000.0, 1e-12);
-  for (int k = 0; k < 600; ++k) e.advance(1.0, out, w);
-  EXPECT_DOUBLE_EQ(e.coolant_temp_c(), 95.0);
+  components::EngineState first_state = first.initial_state(first.params().thermal.ambient_temp_c);
+  first_state.coolant_temp_c = 20.0;
+  first.advance(first_state, 1.0, out, w);
+  EXPECT_NEAR(first_state.coolant_temp_c, 20.0 + 0.45 * 10500.0 / 40000.0, 1e-12);
+  for (int k = 0; k < 600; ++k) e.advance(s, 1.0, out, w);
+  EXPECT_DOUBLE_EQ(s.coolant_temp_c, 95.0);
   // Stopped: cools towards ambient, by G (T - T_amb) / C per second.
-  e.advance(1.0, components::EngineOutput{}, 0.0);
-  EXPECT_NEAR(e.coolant_temp_c(), 95.0 - 15.0 * 75.0 / 40000.0, 1e-12);
+  e.advance(s, 1.0, components::EngineOutput{}, 0.0);
+  EXPECT_NEAR(s.coolant_temp_c, 95.0 - 15.0 * 75.0 / 40000.0, 1e-12);
 }
 
 TEST(EngineLoad, UnknownKeyIsAnError) {

@@ -110,9 +110,22 @@ TEST(Variogram, MaximumPerformanceLineRespectsTheGeneratorsContinuousPowerInMode
   EXPECT_LT(shift_kmh, 115.0);
 }
 
+// One run of the control unit: its state and the machine maps with the run's lookup memory.
+struct EcuRun {
+  explicit EcuRun(const sim::HybridVehicle& vehicle) : v(vehicle) {}
+  const sim::HybridVehicle& v;
+  components::Machine::Lookup generator_lookup, traction_motor_lookup;
+  sim::ComponentMaps maps{v.generator, generator_lookup, v.traction_motor, traction_motor_lookup};
+  control::ControlState state;
+  void reset(bool engine_running, int mode) { state = v.control_unit().initial_state(engine_running, mode); }
+  control::ControlOutputs step(const control::ControlInputs& in, double dt_s) {
+    return v.control_unit().step(state, maps, in, dt_s);
+  }
+};
+
 TEST(ControlUnit, NoElectricPropulsionBelowTheSocLimit) {
   auto v = reference();
-  auto& cu = v->control_unit();
+  EcuRun cu(*v);
   cu.reset(false, 1);
   control::ControlInputs in;
   in.pedal = 0.3;
@@ -136,7 +149,7 @@ TEST(ControlUnit, NoElectricPropulsionBelowTheSocLimit) {
 
 TEST(ControlUnit, FullPedalFromStandstillLatchesMaximumPerformanceAndStartsTheEngine) {
   auto v = reference();
-  auto& cu = v->control_unit();
+  EcuRun cu(*v);
   cu.reset(false, 1);
   control::ControlInputs in;
   in.pedal = 1.0;
@@ -158,7 +171,7 @@ TEST(ControlUnit, TorqueCompensationKeepsTheWheelTorqueWhenTheChargePowerSteps) 
   // three torques give (by virtual power, with the engine-speed balance held).
   auto v = reference();
   for (const auto& [mode, kmh] : {std::pair{0, 40.0}, std::pair{1, 70.0}}) {
-    auto& cu = v->control_unit();
+    EcuRun cu(*v);
     const double pedal = 0.4;
     const double w = kmh / 3.6 / v->body().wheel_radius_m;
     const double rpm = v->variogram.engine_speed_rad_s(pedal, w) * 60.0 / (2.0 * M_PI);
@@ -182,14 +195,15 @@ TEST(ControlUnit, TorqueCompensationKeepsTheWheelTorqueWhenTheChargePowerSteps) 
 }
 
 TEST(EngineSpeedController, BackCalculationStopsWindUp) {
-  control::EngineSpeedController pi({2.0, 6.0});
+  const control::EngineSpeedController pi({2.0, 6.0});
+  control::SpeedControllerState s;
   for (int i = 0; i < 1000; ++i) {
-    pi.step(100.0, 0.0, 0.01);
-    pi.saturated(50.0);  // the machines can only give 50 N m
+    pi.step(s, 100.0, 0.0, 0.01);
+    pi.saturated(s, 50.0);  // the machines can only give 50 N m
   }
   // The integral stays where the saturated torque puts it instead of growing to 1000 rad.
-  EXPECT_NEAR(2.0 * 100.0 + 6.0 * pi.integral(), 50.0, 1e-9);
-  const double u = pi.step(0.0, 0.0, 0.01);  // set point reached: the output falls at once
+  EXPECT_NEAR(2.0 * 100.0 + 6.0 * s.integral_rad, 50.0, 1e-9);
+  const double u = pi.step(s, 0.0, 0.0, 0.01);  // set point reached: the output falls at once
   EXPECT_LT(u, 50.0);
 }
 

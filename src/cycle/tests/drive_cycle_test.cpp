@@ -98,7 +98,7 @@ TEST(TraceLookup, SameValuesAsTheCycle) {
   graded.grade.resize(graded.time_s.size());
   for (std::size_t i = 0; i < graded.grade.size(); ++i) graded.grade[i] = 0.01 * std::sin(0.01 * static_cast<double>(i));
   for (const cycle::DriveCycle* c : std::initializer_list<const cycle::DriveCycle*>{&level, &graded}) {
-    const cycle::TraceLookup lookup(*c);
+    cycle::TraceLookup lookup(*c);
     for (double t = -3.0; t <= c->duration_s() + 3.0; t += 0.0173) {
       ASSERT_EQ(lookup.speed_at(t), c->speed_at(t)) << t;
       ASSERT_EQ(lookup.accel_at(t), c->accel_at(t)) << t;

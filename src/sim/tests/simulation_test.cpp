@@ -188,12 +188,14 @@ TEST(Simulation, TimeSeriesRecordsEveryModulesState) {
   EXPECT_TRUE(seen[1] && seen[3] && seen[4]);
 }
 
-// The machines keep the last point's loss and the last speed's map segment (the control unit
-// and the plant ask for the same points): whatever the order of speeds and torques asked, the
-// answers are those of a machine that has just been built (nothing kept), bit for bit.
+// A run's lookup memory keeps the machines' last point's loss and the last speed's map segment
+// (the control unit and the plant ask for the same points): whatever the order of speeds and
+// torques asked, the answers are those of a machine that has just been built (nothing kept),
+// bit for bit.
 TEST(ComponentMaps, KeptLossAndSpeedSegmentGiveTheMapsOwnValues) {
   auto car = sim::HybridVehicle::build(spec());
-  const sim::ComponentMaps maps(car->generator, car->traction_motor);
+  components::Machine::Lookup gen_lookup, tm_lookup;
+  const sim::ComponentMaps maps(car->generator, gen_lookup, car->traction_motor, tm_lookup);
   auto fresh_gen = [&](double w, double t) { return components::Machine(car->generator.params()).electric_power_w(w, t); };
   auto fresh_tm = [&](double w, double t) { return components::Machine(car->traction_motor.params()).electric_power_w(w, t); };
   const double speeds[] = {300.0, 300.0, -150.0, 0.0, -0.0, 1200.0, 300.0, 42.5, 42.5, 1e-3};
@@ -206,7 +208,8 @@ TEST(ComponentMaps, KeptLossAndSpeedSegmentGiveTheMapsOwnValues) {
       // Interleaved with another speed on the other machine and on the same one.
       ASSERT_EQ(maps.generator_electric_power_w(-w + 7.0, t), fresh_gen(-w + 7.0, t));
       ASSERT_EQ(maps.generator_electric_power_w(w, -t), fresh_gen(w, -t));
-      ASSERT_EQ(car->generator.evaluate(w, t).loss_w, components::Machine(car->generator.params()).evaluate(w, t).loss_w);
+      ASSERT_EQ(car->generator.evaluate(w, t, gen_lookup).loss_w,
+                components::Machine(car->generator.params()).evaluate(w, t).loss_w);
     }
 }
 

@@ -1,4 +1,6 @@
 hevsim_add_tests(sim_tests SOURCES simulation_test.cpp LIBS hevsim_sim)
+find_package(Threads REQUIRED)
+hevsim_add_tests(sim_run_state_tests SOURCES run_state_test.cpp LIBS hevsim_sim Threads::Threads)
 hevsim_add_tests(sim_conventional_tests SOURCES conventional_test.cpp LIBS hevsim_sim)
 hevsim_add_tests(sim_perturbation_tests SOURCES perturbation_test.cpp LIBS hevsim_sim)
 # GCC 12 reports a false -Wmaybe-uninitialized inside std::regex's std::function when this test

@@ -51,12 +51,24 @@ numerics::Table2D socogram_table(TomlReader& t, const char* key) {
 
 }  // namespace
 
+const char* to_string(StrategyKind kind) {
+  switch (kind) {
+    case StrategyKind::rule_based: return "rule-based";
+  }
+  return "?";
+}
+
 ControlCalibration load_control_calibration(const std::filesystem::path& file) {
   using units::kmh_to_m_s;
   using units::rpm_to_rad_s;
   auto root = TomlReader::open(file);
   ControlCalibration c;
   c.file = file;
+  // The strategy; the calibration below is the rule-based strategy's (the default).
+  if (root.has("strategy")) {
+    const std::string kind = root.choice("strategy", {to_string(StrategyKind::rule_based)});
+    if (kind == to_string(StrategyKind::rule_based)) c.strategy = StrategyKind::rule_based;
+  }
 
   {
     auto t = root.table("pedal_map");

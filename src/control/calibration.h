@@ -55,8 +55,13 @@ struct Socogram {
   numerics::Table1D regen_power_w;  // against SOC, <= 0: the regenerative-braking line
 };
 
+// The control strategies a control.toml can choose (`strategy`).
+enum class StrategyKind { rule_based };
+const char* to_string(StrategyKind kind);
+
 struct ControlCalibration {
   std::filesystem::path file;
+  StrategyKind strategy = StrategyKind::rule_based;
   // Engine torque request in hybrid modes = min(f(pedal) * peak torque, full load at the speed):
   // a torque-demand pedal map, so that a steady pedal levels the car in lock-up.
   numerics::Table1D pedal_peak_torque_fraction;

@@ -79,6 +79,7 @@ ConventionalCalibration load_conventional_calibration(const std::filesystem::pat
   c.full_load_pedal = sh.number("full_load_pedal", io::Range{0.0, 1.0, true, false});
   c.min_time_in_gear_s = sh.number("min_time_in_gear_s", io::non_negative);
   c.upshift_margin = sh.number("upshift_margin", io::between(1.0, 3.0));
+  c.kickdown_release_pedal = sh.number("kickdown_release_pedal", io::Range{0.0, c.full_load_pedal, true, false});
   sh.finish();
 
   for (auto& r : t.tables("regulated_gears")) {

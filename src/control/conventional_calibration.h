@@ -46,6 +46,7 @@ struct ConventionalCalibration {
   double full_load_pedal = 1;
   double min_time_in_gear_s = 0;
   double upshift_margin = 1;
+  double kickdown_release_pedal = 0;  // after a kickdown, part-load upshifts wait for the pedal below this
   std::vector<RegulatedGears> regulated;
 };
 

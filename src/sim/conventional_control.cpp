@@ -23,6 +23,7 @@ void ConventionalControl::reset(int gear, ClutchPhase phase) {
   shifts_ = 0;
   cursor_ = 0;
   launch_ = phase == ClutchPhase::open;
+  kicked_down_ = false;
 }
 
 int ConventionalControl::scheduled_gear(double t) const {
@@ -60,7 +61,7 @@ int ConventionalControl::engine_speed_gear(const ConventionalInputs& in) const {
   }
   if (time_in_gear_s_ < c_.min_time_in_gear_s) return k;
   const double up = c_.upshift_rad_s(in.pedal), down = c_.downshift_rad_s(in.pedal);
-  if (k < n && wk > up && engine_speed_in(k + 1, w) >= down * c_.upshift_margin) return k + 1;
+  if (k < n && !kicked_down_ && wk > up && engine_speed_in(k + 1, w) >= down * c_.upshift_margin) return k + 1;
   if (k > 1 && wk < down && engine_speed_in(k - 1, w) < up) return k - 1;
   return k;
 }
@@ -72,6 +73,7 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
   const int sched = regulated_ ? scheduled_gear(in.cycle_time_s) : -1;
   time_in_gear_s_ += h;
   if (phase_ == ClutchPhase::engaging && in.clutch_engaged) phase_ = ClutchPhase::locked;
+  if (in.pedal < c_.kickdown_release_pedal) kicked_down_ = false;
 
   switch (phase_) {
     case ClutchPhase::locked: {
@@ -81,6 +83,7 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
       if (w_e < c_.declutch_below_rad_s || sched == 0 || braking_down) {
         phase_ = ClutchPhase::open;
       } else if (want != gear_) {
+        if (want < gear_ && in.pedal >= c_.full_load_pedal) kicked_down_ = true;
         gear_ = want;
         ++shifts_;
         time_in_gear_s_ = 0;
@@ -96,7 +99,10 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
         gear_ = want;
         time_in_gear_s_ = 0;
       }
-      if (sched != 0 && in.pedal > c_.engage_pedal && in.brake <= 0.0) {
+      // The accelerator starts the engagement, with the brake still held or not: a start on a
+      // grade lets the clutch bite before the brake is released (a hill start), else the car
+      // rolls back while the engine revs up.
+      if (sched != 0 && in.pedal > c_.engage_pedal) {
         phase_ = ClutchPhase::engaging;
         launch_ = w_in < ep.idle_speed_rad_s;
       }
@@ -112,7 +118,9 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
       break;
     case ClutchPhase::engaging: {
       const bool light = in.pedal <= c_.engage_pedal;
-      if (sched == 0 || (w_in < c_.declutch_below_rad_s && (light || in.brake > 0.0))) phase_ = ClutchPhase::open;
+      // Declutch near standstill when the pedal lifts, or on the brake unless launching (a hill
+      // start holds the brake while the clutch bites).
+      if (sched == 0 || (w_in < c_.declutch_below_rad_s && (light || (in.brake > 0.0 && !launch_)))) phase_ = ClutchPhase::open;
       break;
     }
   }

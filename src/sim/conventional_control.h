@@ -11,7 +11,8 @@
 //
 // Clutch phases:
 //   open      clutch disengaged (standstill, declutched coasting, gear 0 of a regulated
-//             table): the idle governor holds the engine at idle;
+//             table): the idle governor holds the engine at idle; the accelerator above
+//             engage_pedal starts engaging, also with the brake held (a hill start);
 //   shifting  a gear change while moving: clutch open and throttle closed for
 //             shift_open_time_s (the lever moves and the synchroniser matches the input shaft
 //             at its start), then engaging;
@@ -33,7 +34,9 @@
 // lands above upshift_margin x downshift(pedal)), down below downshift(pedal), at full pedal
 // up at the power peak and kickdown to the most powerful gear (the lowest whose engine speed
 // is below the power peak); braking below the downshift speed declutches instead. Shifts
-// except the power-peak upshift wait min_time_in_gear_s after the last one (no hunting).
+// except the power-peak upshift wait min_time_in_gear_s after the last one (no hunting); after
+// a kickdown the part-load upshifts wait until the pedal falls below kickdown_release_pedal
+// (a speed held on a steep grade keeps its gear).
 // An engine speed above the maximum always forces an upshift. No allocation, no I/O.
 #include "components/engine.h"
 #include "sim/conventional_vehicle.h"
@@ -90,6 +93,7 @@ class ConventionalControl {
   double time_in_gear_s_ = 0, shift_timer_s_ = 0;
   int shifts_ = 0;
   bool launch_ = false;  // the present engagement began with the input shaft below idle
+  bool kicked_down_ = false;  // since the last kickdown the pedal has stayed at or above kickdown_release_pedal
   mutable std::size_t cursor_ = 0;  // last interval found in the regulated table (monotone time)
 };
 

@@ -318,6 +318,7 @@ downshift_rpm = [1000.0, 1800.0]
 full_load_pedal = 0.95
 min_time_in_gear_s = 2.0
 upshift_margin = 1.1
+kickdown_release_pedal = 0.5
 [[regulated_gears]]
 cycle = "x"
 parts = ["g.csv"]

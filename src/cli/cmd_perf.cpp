@@ -1,6 +1,7 @@
 // hevsim perf VEHICLE {accel|top-speed|grade|takeoff|traction|summary}: the performance
-// tests of thesis section 5.1 on the simulated car (scenarios/performance.h). The test
-// definitions are data/tests/performance.toml (--tests for another file).
+// tests of thesis section 5.1 on the simulated car (scenarios/performance.h), a hybrid or a
+// conventional car (traction: the hybrid only). The test definitions are
+// data/tests/performance.toml (--tests for another file).
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -88,6 +89,15 @@ void run(const PerfArgs& a, CLI::App& perf) {
     c.record_interval_s = std::max(c.record_interval_s, c.dt_s);
   }
   const bool want_report = !a.report_file.empty();
+  // The conventional car runs the same tests (not the traction diagrams, which end at the
+  // hybrid's lock-up); the reports draw a hybrid's machines and battery.
+  const bool conventional = spec.architecture == vehicle::Architecture::conventional;
+  if (conventional && want_report)
+    throw io::DataError(fmt::format("perf: --report: {} is a conventional car; the reports draw a hybrid's machines "
+                                    "and battery (use --out or --json for the results)", spec.name));
+  if (conventional && perf.got_subcommand("traction"))
+    throw io::DataError(fmt::format("perf traction: {} is a conventional car; the traction diagrams run a power-split "
+                                    "hybrid (they end at its lock-up)", spec.name));
   if (want_report) io::check_output_file(a.report_file);  // before the runs: not onto a folder or an input
   if (want_report) report::load_plotly_js();  // a missing Plotly.js is an error before the runs, not after
   const std::string head = fmt::format("{}, {:.0f} kg, SOC start {:.2f}, engine {:.0f} C, dt {:.3f} s{}", spec.name,
@@ -117,15 +127,19 @@ void run(const PerfArgs& a, CLI::App& perf) {
     if (a.json) return print_json(j);
     std::cout << fmt::format("acceleration {:.0f}-{:.0f} km/h: {}\n", from, to, head);
     if (from > 0)
-      std::cout << fmt::format("  levelled at {:.0f} km/h for {:.1f} s, lock-up at the kickdown: {}\n", from,
-                               r.level_time_s, r.lockup_at_kickdown ? "yes" : "no");
+      std::cout << fmt::format("  levelled at {:.0f} km/h for {:.1f} s, {} at the kickdown: {}\n", from,
+                               r.level_time_s, conventional ? "clutch locked" : "lock-up", r.lockup_at_kickdown ? "yes" : "no");
     if (r.reached)
       std::cout << fmt::format("  time {:.2f} s, distance {:.1f} m\n", r.time_s, r.distance_m);
     else
       std::cout << fmt::format("  NOT REACHED within {:.0f} s ({:.1f} m)\n", r.time_s, r.distance_m);
-    std::cout << fmt::format("  transmission modes during the test: {} ... {} (mode 1 {:.2f} s, 2 {:.2f} s, 3 {:.2f} s); SOC end {:.3f}\n",
-                             r.min_transmission_mode, r.max_transmission_mode, r.transmission_mode_time_s[0],
-                             r.transmission_mode_time_s[1], r.transmission_mode_time_s[2], r.soc_end);
+    std::string mode_times;
+    for (std::size_t m = 0; m < r.transmission_mode_time_s.size(); ++m)
+      mode_times += fmt::format("{}{} {:.2f} s", m == 0 ? (conventional ? "gear " : "mode ") : ", ", m + 1,
+                                r.transmission_mode_time_s[m]);
+    std::cout << fmt::format("  {} during the test: {} ... {} ({}); SOC end {:.3f}\n",
+                             conventional ? "gears" : "transmission modes", r.min_transmission_mode,
+                             r.max_transmission_mode, mode_times, r.soc_end);
   } else if (perf.got_subcommand("top-speed")) {
     const auto r = scenarios::run_top_speed(spec, def, c);
     const auto j = r.to_json();

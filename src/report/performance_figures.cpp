@@ -64,7 +64,7 @@ void add_acceleration(Report& r, const scenarios::AccelerationResult& a, const V
     k.add("lock-up at the kickdown", a.lockup_at_kickdown ? "yes" : "no");
   }
   k.add("transmission modes during the test", modes(a.min_transmission_mode, a.max_transmission_mode));
-  for (std::size_t m = 0; m < 3; ++m) k.add(fmt::format("time in transmission mode {}, s", m + 1), num(a.transmission_mode_time_s[m], 2));
+  for (std::size_t m = 0; m < a.transmission_mode_time_s.size(); ++m) k.add(fmt::format("time in transmission mode {}, s", m + 1), num(a.transmission_mode_time_s[m], 2));
   Section sec{fmt::format("Acceleration {:.0f}-{:.0f} km/h", a.from_kmh, a.to_kmh),
               "Time 0 is the first full-pedal step (a rolling start levels at the start speed before it).", {k.t}, {}};
   SeriesPlots o;

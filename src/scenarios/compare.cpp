@@ -1,11 +1,9 @@
 #include "scenarios/compare.h"
 
 #include <cmath>
-#include <limits>
 
 #include <fmt/format.h>
 
-#include "components/body.h"
 #include "cycle/drive_cycle.h"
 #include "io/data_paths.h"
 #include "io/error.h"
@@ -64,116 +62,18 @@ CycleFigures hybrid_cycle(const vehicle::VehicleSpec& spec, const MatrixEntry& e
   return f;
 }
 
-// Full-load acceleration of the car locked in gear k at a speed on a grade, through the
-// gearbox solver (its drag included); -inf where the engine cannot run.
-double full_load_accel_m_s2(sim::ConventionalVehicle& v, int k, double speed_m_s, double grade) {
-  const auto& tx = v.transmission;
-  const auto& body = v.body();
-  const double r = body.wheel_radius_m, w_wheels = speed_m_s / r;
-  const double w_engine = v.overall_ratio[static_cast<std::size_t>(k)] * w_wheels;
-  const auto& ep = v.engine.params();
-  if (w_engine > ep.max_speed_rad_s || w_engine < ep.idle_speed_rad_s) return -std::numeric_limits<double>::infinity();
-  auto state = tx.state_at(v.closed_mode[static_cast<std::size_t>(k)], w_wheels, w_engine);
-  transmission::MemberVector tau = transmission::MemberVector::Zero(static_cast<Eigen::Index>(tx.member_count()));
-  tau(static_cast<Eigen::Index>(v.m_engine)) =
-      v.engine.max_torque_nm(w_engine) - body.auxiliary_load_w / (v.calibration.alternator_efficiency * w_engine);
-  tau(static_cast<Eigen::Index>(v.m_wheels)) = -components::road_load_force_n(body, speed_m_s, grade, v.mass_kg()) * r;
-  const auto res = tx.advance(state, tau, 1e-4);
-  return res.acceleration_rad_s2(static_cast<Eigen::Index>(v.m_wheels)) * r;
-}
-
-// Time from the first full-pedal step until the speed reaches to_m_s (interpolated in the step).
-std::optional<double> full_pedal_time_s(sim::ConventionalSimulation& sim, double to_m_s, double grade, double limit_s,
-                                        double dt) {
-  driver::DriverCommand cmd;
-  cmd.pedal = 1.0;
-  double t = 0.0, v0 = sim.speed_m_s();
-  while (t < limit_s) {
-    sim.step(cmd, grade, dt);
-    t += dt;
-    const double v1 = sim.speed_m_s();
-    if (v1 >= to_m_s) return t - dt * (v1 - to_m_s) / (v1 - v0);
-    v0 = v1;
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
-PerformanceFigures conventional_performance(const vehicle::VehicleSpec& spec, const CompareSettings& s) {
-  using units::kmh;
-  PerformanceFigures p;
-  p.source = "conventional: simulated 0-100, 80-120 and take-off; quasi-steady full-load balance for top speed and grade";
-  auto car = build_conventional(spec);
-  p.mass_kg = car->mass_kg();
-  {
-    sim::ConventionalSimulation sim(*car, {0.6, s.engine_temp_c, 0.0});
-    p.accel_0_100_s = full_pedal_time_s(sim, kmh(100.0), 0.0, s.accel_time_limit_s, s.dt_s);
-  }
-  {
-    auto c2 = build_conventional(spec);
-    sim::ConventionalSimulation sim(*c2, {0.6, s.engine_temp_c, kmh(80.0)});
-    driver::Driver driver(c2->driver_params, c2->driver_feel());
-    for (double t = 0; t < s.level_time_s; t += s.dt_s)
-      sim.step(driver.step(kmh(80.0), kmh(80.0), 0.0, sim.speed_m_s(), 0.0, s.dt_s), 0.0, s.dt_s);
-    p.accel_80_120_s = full_pedal_time_s(sim, kmh(120.0), 0.0, s.accel_time_limit_s, s.dt_s);
-  }
-  // Top speed: in each gear the highest speed up to which full load still accelerates.
-  double top = 0.0;
-  for (int k = 1; k <= car->gear_count; ++k) {
-    double lo = -1.0;
-    for (double v = kmh(10.0); v < kmh(400.0); v += kmh(0.5)) {
-      if (full_load_accel_m_s2(*car, k, v, 0.0) >= 0.0) lo = v;
-      else if (lo > 0.0) break;
-    }
-    if (lo <= 0.0) continue;
-    double hi = lo + kmh(0.5);
-    for (int i = 0; i < 30; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (full_load_accel_m_s2(*car, k, mid, 0.0) >= 0.0 ? lo : hi) = mid;
-    }
-    top = std::max(top, lo);
-  }
-  if (top > 0.0) p.top_speed_kmh = top * units::m_s_to_kmh;
-  // Grade held at the speed: the best gear's largest grade with no deceleration at full load.
-  double best = -1.0;
-  for (int k = 1; k <= car->gear_count; ++k) {
-    const double v = kmh(s.grade_speed_kmh);
-    if (full_load_accel_m_s2(*car, k, v, 0.0) < 0.0) continue;
-    double lo = 0.0, hi = 1.0;
-    for (int i = 0; i < 40; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (full_load_accel_m_s2(*car, k, v, mid) >= 0.0 ? lo : hi) = mid;
-    }
-    best = std::max(best, lo);
-  }
-  if (best >= 0.0) p.grade_at_90_percent = 100.0 * best;
-  // Take-off grade: full pedal from rest must reach the target speed in time.
-  auto takeoff = [&](double grade) {
-    auto c3 = build_conventional(spec);
-    sim::ConventionalSimulation sim(*c3, {0.6, s.engine_temp_c, 0.0});
-    return full_pedal_time_s(sim, kmh(s.takeoff_target_kmh), grade, s.takeoff_within_s, s.dt_s).has_value();
-  };
-  if (takeoff(0.0)) {
-    double lo = 0.0, hi = 1.0;  // up to 100 % (45 degrees): no tyre adhesion limit is modelled
-    while (hi - lo > 0.001) {
-      const double mid = 0.5 * (lo + hi);
-      (takeoff(mid) ? lo : hi) = mid;
-    }
-    p.takeoff_grade_percent = 100.0 * lo;
-  }
-  return p;
-}
-
-PerformanceFigures hybrid_performance(const vehicle::VehicleSpec& spec, const CompareSettings& s) {
-  // The hybrid's own tests (scenarios/performance.h, hevsim perf) with its data file's
-  // definitions and default conditions (test mass, its start SOC and engine temperature).
+PerformanceFigures vehicle_performance(const vehicle::VehicleSpec& spec, const CompareSettings& s) {
+  // The tests of scenarios/performance.h (hevsim perf), the same for every architecture, with
+  // the data file's definitions and default conditions (test mass, its start SOC and engine
+  // temperature).
   const auto def = load_performance_definition(default_performance_file());
   auto c = default_conditions(spec, def);
   c.dt_s = s.dt_s;
   PerformanceFigures p;
   p.mass_kg = c.mass_kg > 0 ? c.mass_kg : spec.body.test_mass_kg;
-  p.source = "hybrid: scenarios/performance.h (" + def.file.filename().string() + ")";
+  p.source = "scenarios/performance.h (hevsim perf, " + def.file.filename().string() + ")";
   auto accel = [&](double from, double to) -> std::optional<double> {
     const auto r = run_acceleration(spec, def, c, from, to);
     return r.reached ? std::optional<double>(r.time_s) : std::nullopt;
@@ -182,7 +82,7 @@ PerformanceFigures hybrid_performance(const vehicle::VehicleSpec& spec, const Co
   p.accel_80_120_s = accel(def.acceleration.rolling_from_kmh, def.acceleration.rolling_to_kmh);
   const auto top = run_top_speed(spec, def, c);
   if (top.sustained) p.top_speed_kmh = top.top_speed_kmh;
-  p.grade_at_90_percent = run_grade_at_speed(spec, def, c, s.grade_speed_kmh).grade_percent;
+  p.grade_at_90_percent = run_grade_at_speed(spec, def, c, def.grade.speed_kmh).grade_percent;
   p.takeoff_grade_percent = run_takeoff(spec, def, c).grade_percent;
   return p;
 }
@@ -240,7 +140,7 @@ VehicleComparison compare_vehicle(const vehicle::VehicleSpec& spec, const Compar
       throw io::DataError(matrix.file.string() + ": no cycle entry or combination named \"" + name + "\"");
     }
   }
-  out.performance = conventional ? conventional_performance(spec, s) : hybrid_performance(spec, s);
+  out.performance = vehicle_performance(spec, s);
   return out;
 }
 

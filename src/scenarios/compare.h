@@ -7,17 +7,10 @@
 // balance to correct: one run. A hybrid: the run from the matrix's multicycle start SOC, and
 // the battery-corrected value from the regression to delta SOC = 0 (scenarios/fuel.h).
 //
-// Performance, at the vehicle's test mass:
-//  - conventional car (here): 0-100 km/h with full pedal from rest (a driver's launch: the
-//    engine held at the launch speed while the clutch slips with the engine's full-load torque
-//    there, sim/conventional_control.h; upshifts at the power peak), 80-120 km/h after levelling at 80 km/h in the schedule's
-//    gear (kickdown to the most powerful gear), both simulated; top speed and the gradient
-//    held at 90 km/h as the highest speed / grade at which the full-load wheel force, through
-//    the gearbox solver with its drag, still does not decelerate the car in the best gear
-//    (sustained by construction); take-off grade: bisection on simulated full-pedal starts
-//    that must reach takeoff_target_kmh within takeoff_within_s.
-//  - hybrid: hybrid_performance(), the tests of scenarios/performance.h (hevsim perf) with
-//    data/tests/performance.toml; a figure not reached is absent (null / "n/a").
+// Performance: the tests of scenarios/performance.h (hevsim perf) with
+// data/tests/performance.toml at the vehicle's test mass, the same for every architecture
+// (0-100 and 80-120 km/h, sustained top speed, the grade held at the file's grade speed, the
+// take-off grade); a figure not reached is absent (null / "n/a").
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,12 +26,6 @@ struct CompareSettings {
   std::vector<std::string> cycles{"ec-city", "ec-highway", "ec-combined", "us-city", "us-highway", "us-combined"};
   double dt_s = 0.01;
   bool hybrid_correction = true;  // run the SOC regression for hybrids
-  // Conventional performance tests (same definitions as the hybrid's data/tests/performance.toml).
-  double engine_temp_c = 90.0;
-  double accel_time_limit_s = 60.0;
-  double level_time_s = 10.0;        // 80-120: hold 80 km/h this long before the kickdown
-  double takeoff_target_kmh = 15.0, takeoff_within_s = 10.0;
-  double grade_speed_kmh = 90.0;
 };
 
 struct CycleFigures {
@@ -67,8 +54,8 @@ struct VehicleComparison {
 };
 
 VehicleComparison compare_vehicle(const vehicle::VehicleSpec& spec, const CompareSettings& settings);
-PerformanceFigures conventional_performance(const vehicle::VehicleSpec& spec, const CompareSettings& settings);
-PerformanceFigures hybrid_performance(const vehicle::VehicleSpec& spec, const CompareSettings& settings);
+// The performance tests of hevsim perf on the vehicle (either architecture), at the settings' step.
+PerformanceFigures vehicle_performance(const vehicle::VehicleSpec& spec, const CompareSettings& settings);
 
 // The table: one row per figure, one column per vehicle, then the difference of each
 // vehicle against the first in percent.

@@ -14,7 +14,9 @@
 #include "io/error.h"
 #include "io/toml_reader.h"
 #include "numerics/units.h"
+#include "sim/conventional_simulation.h"
 #include "sim/hybrid_vehicle.h"
+#include "sim/run_loop.h"
 #include "sim/simulation.h"
 
 namespace hevsim::scenarios {
@@ -154,44 +156,77 @@ PerformanceConditions default_conditions(const vehicle::VehicleSpec& spec, const
 }
 
 // ---------------------------------------------------------------------------------------------
-// A fresh car: vehicle, simulation and driver.
+// A fresh car of either architecture: vehicle, simulation and driver.
 
 namespace {
 
+// The vehicle and simulation types of an architecture.
+template <class V, class S>
+struct Architecture {
+  using Vehicle = V;
+  using Sim = S;
+};
+using HybridCar = Architecture<sim::HybridVehicle, sim::Simulation>;
+using ConventionalCar = Architecture<sim::ConventionalVehicle, sim::ConventionalSimulation>;
+
+// The one place where the tests tell the architectures apart: what they call the transmission
+// mode (the hybrid's mode 1-3, the conventional car's gear), how many there are, and when the
+// driveline runs at a fixed ratio (the hybrid's lock-up, the conventional car's clutch locked).
+int transmission_mode(const sim::Simulation& s) { return s.transmission_mode(); }
+int transmission_mode(const sim::ConventionalSimulation& s) { return s.gear(); }
+std::size_t transmission_mode_count(const sim::HybridVehicle&) { return 3; }
+std::size_t transmission_mode_count(const sim::ConventionalVehicle& v) { return static_cast<std::size_t>(v.gear_count); }
+bool fixed_ratio(const sim::Simulation& s) { return s.transmission_mode() == 3; }
+bool fixed_ratio(const sim::ConventionalSimulation& s) { return s.clutch_engaged(); }
+
+vehicle::Architecture architecture_of(HybridCar) { return vehicle::Architecture::power_split; }
+vehicle::Architecture architecture_of(ConventionalCar) { return vehicle::Architecture::conventional; }
+
+// Calls f(HybridCar{}) or f(ConventionalCar{}) by the vehicle's architecture.
+template <class F>
+decltype(auto) on_architecture(const vehicle::VehicleSpec& spec, F&& f) {
+  if (spec.architecture == vehicle::Architecture::conventional) return f(ConventionalCar{});
+  return f(HybridCar{});
+}
+
+template <class A>
 struct Car {
-  std::unique_ptr<sim::HybridVehicle> vehicle;
-  std::unique_ptr<sim::Simulation> sim;
+  std::unique_ptr<typename A::Vehicle> vehicle;
+  std::unique_ptr<typename A::Sim> sim;
   std::unique_ptr<driver::Driver> driver;
   double mass_kg = 0;
 };
 
-Car make_car(const vehicle::VehicleSpec& spec, const PerformanceConditions& c, double start_speed_m_s) {
-  if (spec.architecture != vehicle::Architecture::power_split)
-    throw io::DataError(fmt::format("{}: the performance tests run power-split hybrids (this vehicle is {})",
-                                    spec.file.string(), vehicle::to_string(spec.architecture)));
-  Car car;
+template <class A>
+Car<A> make_car(const vehicle::VehicleSpec& spec, const PerformanceConditions& c, double start_speed_m_s) {
+  if (spec.architecture != architecture_of(A{}))
+    throw io::DataError(fmt::format("{}: this test runs {} cars (this vehicle is {})", spec.file.string(),
+                                    vehicle::to_string(architecture_of(A{})), vehicle::to_string(spec.architecture)));
+  Car<A> car;
   sim::BuildOptions b;
   if (c.mass_kg > 0) b.mass_kg = c.mass_kg;
-  car.vehicle = sim::HybridVehicle::build(spec, b);
+  car.vehicle = A::Vehicle::build(spec, b);
   car.mass_kg = car.vehicle->mass_kg();
-  car.sim = std::make_unique<sim::Simulation>(*car.vehicle, sim::InitialState{c.soc_start, c.engine_temp_c, start_speed_m_s});
+  car.sim = std::make_unique<typename A::Sim>(*car.vehicle, sim::InitialState{c.soc_start, c.engine_temp_c, start_speed_m_s});
   car.driver = std::make_unique<driver::Driver>(car.vehicle->driver_params, car.vehicle->driver_feel());
   return car;
 }
 
 long record_every(const PerformanceConditions& c) { return std::max(1L, std::lround(c.record_interval_s / c.dt_s)); }
 
-std::size_t steps_for(double duration_s, double dt_s) {
-  return static_cast<std::size_t>(std::ceil(duration_s / dt_s - 1e-9));
-}
-
 void reserve(sim::TimeSeries& s, double duration_s, const PerformanceConditions& c) {
-  s.samples.reserve(steps_for(duration_s, c.dt_s) / static_cast<std::size_t>(record_every(c)) + 4);
+  s.samples.reserve(static_cast<std::size_t>(sim::StepPlan::covering(duration_s, c.dt_s).steps) /
+                        static_cast<std::size_t>(record_every(c)) +
+                    4);
 }
 
-// The driver holding a constant speed (or, with an override, pressing a pedal).
-driver::DriverCommand hold(Car& car, double target_m_s, double grade, double h) {
-  return car.driver->step(target_m_s, target_m_s, 0.0, car.sim->speed_m_s(), grade, h);
+// Targets: the driver holding a constant speed on a grade (or, with its pedal overridden,
+// pressing that pedal).
+template <class A>
+auto holding(Car<A>& car, double target_m_s, double grade) {
+  return [&driver = *car.driver, target_m_s, grade](const typename A::Sim& s, const sim::StepTime& st) {
+    return sim::RoadInput{driver.step(target_m_s, target_m_s, 0.0, s.speed_m_s(), grade, st.h_s), grade};
+  };
 }
 
 // A standing start's pedal programme (a hill start): the foot presses the accelerator at
@@ -212,14 +247,34 @@ class StandingStart {
     return {pedal_, brake_, 0.0};
   }
   bool released() const { return brake_ <= 0.0; }
+  // As a target: the programme's pedals on a road of this grade.
+  auto on_grade(double grade) {
+    return [this, grade](const auto&, const sim::StepTime& st) { return sim::RoadInput{step(st.h_s), grade}; };
+  }
 
  private:
   double rate_, brake_, target_, pedal_ = 0.0;
 };
 
+// Observer part: records every `every`-th step of a run (the step count runs on over several
+// loops on the same car).
+struct Recorder {
+  sim::TimeSeries& series;
+  long every;
+  long k = 0;
+  bool just_recorded = false;
+  template <class Sim>
+  void operator()(const Sim& s, double target_m_s) {
+    just_recorded = k % every == 0;
+    if (just_recorded) series.samples.push_back(s.sample(target_m_s));
+    ++k;
+  }
+};
+
 // The last `window_s` of recorded samples of a run on a grade.
-SustainedState evaluate_window(const sim::HybridVehicle& v, const std::vector<sim::Sample>& s, double window_s,
-                               double grade, const PerformanceDefinition& def) {
+template <class Vehicle>
+SustainedState evaluate_window(const Vehicle& v, const std::vector<sim::Sample>& s, double window_s, double grade,
+                               const PerformanceDefinition& def) {
   SustainedState st;
   if (s.empty()) return st;
   const double t_end = s.back().time_s;
@@ -282,69 +337,71 @@ nlohmann::json optional_json(const std::optional<double>& x) { return x ? nlohma
 // ---------------------------------------------------------------------------------------------
 // Acceleration
 
-AccelerationResult run_acceleration(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
-                                    const PerformanceConditions& c, double from_kmh, double to_kmh) {
-  if (!(from_kmh >= 0.0) || !(to_kmh > from_kmh))
-    throw io::DataError(fmt::format("acceleration: expected 0 <= from < to, found from {} km/h to {} km/h", from_kmh, to_kmh));
+namespace {
+
+template <class A>
+AccelerationResult acceleration_on(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
+                                   const PerformanceConditions& c, double from_kmh, double to_kmh) {
   const auto& a = def.acceleration;
   const double v0 = from_kmh * kmh_to_m_s, v1 = to_kmh * kmh_to_m_s;
   const bool rolling = v0 > 0.0;
-  Car car = make_car(spec, c, v0);
+  Car<A> car = make_car<A>(spec, c, v0);
   auto& sim = *car.sim;
   AccelerationResult r;
   r.mass_kg = car.mass_kg;
   r.soc_start = c.soc_start;
   r.from_kmh = from_kmh;
   r.to_kmh = to_kmh;
+  r.transmission_mode_time_s.assign(transmission_mode_count(*car.vehicle), 0.0);
   const double h = c.dt_s;
-  const long every = record_every(c);
   reserve(r.series, (rolling ? a.level_time_limit_s : 0.0) + a.time_limit_s, c);
-  long k = 0;
-  bool just_recorded = false;
-  auto record = [&] {
-    just_recorded = k % every == 0;
-    if (just_recorded) r.series.samples.push_back(sim.sample(sim.speed_m_s()));
-    ++k;
-  };
+  Recorder record{r.series, record_every(c)};
 
-  // Levelling (rolling start): the driver holds the start speed until lock-up has been held.
-  double lockup_time = 0.0;
+  // Levelling (rolling start): the driver holds the start speed until the fixed ratio has been held.
   if (rolling) {
-    const auto n = steps_for(a.level_time_limit_s, h);
-    for (std::size_t i = 0; i < n && lockup_time < a.level_lockup_hold_s; ++i) {
-      sim.step(hold(car, v0, 0.0, h), 0.0, h);
-      lockup_time = sim.transmission_mode() == 3 ? lockup_time + h : 0.0;
-      record();
-    }
+    double fixed_time = 0.0;
+    const auto plan = a.level_lockup_hold_s > 0.0 ? sim::StepPlan::covering(a.level_time_limit_s, h) : sim::StepPlan{};
+    sim::run_loop(sim, holding(car, v0, 0.0), [&](const auto& s, const sim::StepTime& st) {
+      fixed_time = fixed_ratio(s) ? fixed_time + st.h_s : 0.0;
+      record(s, s.speed_m_s());
+      return fixed_time < a.level_lockup_hold_s ? sim::LoopControl::proceed : sim::LoopControl::stop;
+    }, plan);
     r.level_time_s = sim.time_s();
-    r.lockup_at_kickdown = sim.transmission_mode() == 3;
+    r.lockup_at_kickdown = fixed_ratio(sim);
   }
 
   // The test: full pedal (from rest it latches maximum performance; rolling, kickdown).
   const double t0 = sim.time_s(), d0 = sim.totals().distance_m;
   car.driver->override_pedal(a.full_pedal);
   StandingStart feet(car.vehicle->driver_params, a.full_pedal);
-  r.min_transmission_mode = 3;
+  auto kickdown = holding(car, v0, 0.0);
+  auto full_pedal = feet.on_grade(0.0);
+  auto pedals = [&](const typename A::Sim& s, const sim::StepTime& st) {
+    return rolling ? kickdown(s, st) : full_pedal(s, st);
+  };
+  r.min_transmission_mode = static_cast<int>(r.transmission_mode_time_s.size());
   r.max_transmission_mode = 1;
-  const auto n = steps_for(a.time_limit_s, h);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double v_before = sim.speed_m_s(), d_before = sim.totals().distance_m;
-    sim.step(rolling ? hold(car, v0, 0.0, h) : feet.step(h), 0.0, h);
-    const int mode = sim.transmission_mode();
+  double v_before = sim.speed_m_s(), d_before = sim.totals().distance_m;
+  sim::run_loop(sim, pedals, [&](const auto& s, const sim::StepTime& st) {
+    const int mode = transmission_mode(s);
     r.min_transmission_mode = std::min(r.min_transmission_mode, mode);
     r.max_transmission_mode = std::max(r.max_transmission_mode, mode);
-    r.transmission_mode_time_s[static_cast<std::size_t>(mode - 1)] += h;
-    record();
-    const double v = sim.speed_m_s();
+    r.transmission_mode_time_s[static_cast<std::size_t>(mode - 1)] += st.h_s;
+    record(s, s.speed_m_s());
+    const double v = s.speed_m_s();
     if (v >= v1) {
+      // The end speed, interpolated within the step.
       const double f = v > v_before ? (v1 - v_before) / (v - v_before) : 1.0;
       r.reached = true;
-      r.time_s = sim.time_s() - h + f * h - t0;
-      r.distance_m = d_before + f * (sim.totals().distance_m - d_before) - d0;
-      if (!just_recorded) r.series.samples.push_back(sim.sample(v));
-      break;
+      r.time_s = s.time_s() - h + f * h - t0;
+      r.distance_m = d_before + f * (s.totals().distance_m - d_before) - d0;
+      if (!record.just_recorded) r.series.samples.push_back(s.sample(v));
+      return sim::LoopControl::stop;
     }
-  }
+    v_before = v;
+    d_before = s.totals().distance_m;
+    return sim::LoopControl::proceed;
+  }, sim::StepPlan::covering(a.time_limit_s, h));
   if (!r.reached) {
     r.time_s = sim.time_s() - t0;
     r.distance_m = sim.totals().distance_m - d0;
@@ -357,9 +414,19 @@ AccelerationResult run_acceleration(const vehicle::VehicleSpec& spec, const Perf
   return r;
 }
 
+}  // namespace
+
+AccelerationResult run_acceleration(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
+                                    const PerformanceConditions& c, double from_kmh, double to_kmh) {
+  if (!(from_kmh >= 0.0) || !(to_kmh > from_kmh))
+    throw io::DataError(fmt::format("acceleration: expected 0 <= from < to, found from {} km/h to {} km/h", from_kmh, to_kmh));
+  return on_architecture(spec, [&](auto arch) { return acceleration_on<decltype(arch)>(spec, def, c, from_kmh, to_kmh); });
+}
+
 nlohmann::json AccelerationResult::to_json() const {
-  nlohmann::json modes;
-  for (std::size_t m = 0; m < 3; ++m) modes[fmt::format("mode_{}", m + 1)] = transmission_mode_time_s[m];
+  nlohmann::json modes = nlohmann::json::object();
+  for (std::size_t m = 0; m < transmission_mode_time_s.size(); ++m)
+    modes[fmt::format("mode_{}", m + 1)] = transmission_mode_time_s[m];
   return {{"test", "acceleration"},
           {"mass_kg", mass_kg},
           {"soc_start", soc_start},
@@ -390,10 +457,13 @@ nlohmann::json SustainedState::to_json() const {
           {"speed_steady", speed_steady},         {"battery_not_source", battery_not_source}};
 }
 
-TopSpeedResult run_top_speed(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
-                             const PerformanceConditions& c) {
+namespace {
+
+template <class A>
+TopSpeedResult top_speed_on(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
+                            const PerformanceConditions& c) {
   const auto& ts = def.top_speed;
-  Car car = make_car(spec, c, ts.start_kmh * kmh_to_m_s);
+  Car<A> car = make_car<A>(spec, c, ts.start_kmh * kmh_to_m_s);
   auto& sim = *car.sim;
   TopSpeedResult r;
   r.mass_kg = car.mass_kg;
@@ -403,31 +473,35 @@ TopSpeedResult run_top_speed(const vehicle::VehicleSpec& spec, const Performance
       "battery is neither source nor sink (|mean terminal power| <= {:.0f} W: the SOCogram's charge-sustaining state); "
       "the top speed is the window's mean speed",
       def.sustained.window_s, def.sustained.speed_band_kmh, def.sustained.battery_neutral_w);
-  const double h = c.dt_s;
   const long every = record_every(c);
   const long check_every = std::max(1L, std::lround(1.0 / c.dt_s));  // once a second
   reserve(r.series, ts.time_limit_s, c);
   car.driver->override_pedal(def.acceleration.full_pedal);
-  const auto n = steps_for(ts.time_limit_s, h);
-  for (std::size_t i = 0; i < n; ++i) {
-    sim.step(hold(car, 0.0, 0.0, h), 0.0, h);
-    const auto k = static_cast<long>(i);
-    if (k % every == 0) r.series.samples.push_back(sim.sample(sim.speed_m_s()));
-    r.peak_speed_kmh = std::max(r.peak_speed_kmh, sim.speed_m_s() * m_s_to_kmh);
-    if (k % check_every == 0 && sim.time_s() >= def.sustained.window_s) {
+  sim::run_loop(sim, holding(car, 0.0, 0.0), [&](const auto& s, const sim::StepTime& st) {
+    if (st.k % every == 0) r.series.samples.push_back(s.sample(s.speed_m_s()));
+    r.peak_speed_kmh = std::max(r.peak_speed_kmh, s.speed_m_s() * m_s_to_kmh);
+    if (st.k % check_every == 0 && s.time_s() >= def.sustained.window_s) {
       r.state = evaluate_window(*car.vehicle, r.series.samples, def.sustained.window_s, 0.0, def);
       // Top speed: the battery neither the source nor the sink (charging would lower the speed).
       if (r.state.speed_steady && std::abs(r.state.battery_mean_w) <= def.sustained.battery_neutral_w) {
         r.sustained = true;
-        break;
+        return sim::LoopControl::stop;
       }
     }
-  }
+    return sim::LoopControl::proceed;
+  }, sim::StepPlan::covering(ts.time_limit_s, c.dt_s));
   if (!r.sustained) r.state = evaluate_window(*car.vehicle, r.series.samples, def.sustained.window_s, 0.0, def);
   r.state.battery_not_source = std::abs(r.state.battery_mean_w) <= def.sustained.battery_neutral_w;
   r.top_speed_kmh = r.state.mean_speed_kmh;
   r.time_to_steady_s = sim.time_s();
   return r;
+}
+
+}  // namespace
+
+TopSpeedResult run_top_speed(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
+                             const PerformanceConditions& c) {
+  return on_architecture(spec, [&](auto arch) { return top_speed_on<decltype(arch)>(spec, def, c); });
 }
 
 nlohmann::json TopSpeedResult::to_json() const {
@@ -442,29 +516,41 @@ nlohmann::json TopSpeedResult::to_json() const {
           {"criterion", criterion}};
 }
 
-GradeTrial run_grade_trial(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
-                           const PerformanceConditions& c, double speed_kmh, double grade_percent,
-                           sim::TimeSeries* series) {
+namespace {
+
+template <class A>
+GradeTrial grade_trial_on(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
+                          const PerformanceConditions& c, double speed_kmh, double grade_percent,
+                          sim::TimeSeries* series) {
   const auto& g = def.grade;
   const double v0 = speed_kmh * kmh_to_m_s, grade = grade_percent / 100.0;
-  Car car = make_car(spec, c, v0);
-  auto& sim = *car.sim;
+  Car<A> car = make_car<A>(spec, c, v0);
   sim::TimeSeries local;
-  sim::TimeSeries& s = series ? *series : local;
-  s.samples.clear();
-  reserve(s, g.settle_s, c);
+  sim::TimeSeries& rec = series ? *series : local;
+  rec.samples.clear();
+  reserve(rec, g.settle_s, c);
   const long every = record_every(c);
-  const auto n = steps_for(g.settle_s, c.dt_s);
-  for (std::size_t i = 0; i < n; ++i) {
-    sim.step(hold(car, v0, grade, c.dt_s), grade, c.dt_s);
-    if (static_cast<long>(i) % every == 0 || i + 1 == n) s.samples.push_back(sim.sample(v0));
-  }
+  const auto plan = sim::StepPlan::covering(g.settle_s, c.dt_s);
+  sim::run_loop(*car.sim, holding(car, v0, grade), [&](const auto& s, const sim::StepTime& st) {
+    if (st.k % every == 0 || st.k + 1 == plan.steps) rec.samples.push_back(s.sample(v0));
+    return sim::LoopControl::proceed;
+  }, plan);
   GradeTrial t;
   t.grade_percent = grade_percent;
-  t.state = evaluate_window(*car.vehicle, s.samples, def.sustained.window_s, grade, def);
+  t.state = evaluate_window(*car.vehicle, rec.samples, def.sustained.window_s, grade, def);
   t.held = t.state.speed_min_kmh >= speed_kmh - g.speed_tolerance_kmh &&
            t.state.speed_change_kmh >= -def.sustained.speed_band_kmh && t.state.battery_not_source;
   return t;
+}
+
+}  // namespace
+
+GradeTrial run_grade_trial(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
+                           const PerformanceConditions& c, double speed_kmh, double grade_percent,
+                           sim::TimeSeries* series) {
+  return on_architecture(spec, [&](auto arch) {
+    return grade_trial_on<decltype(arch)>(spec, def, c, speed_kmh, grade_percent, series);
+  });
 }
 
 GradeResult run_grade_at_speed(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
@@ -506,33 +592,41 @@ nlohmann::json GradeResult::to_json() const {
 // ---------------------------------------------------------------------------------------------
 // Take-off
 
-TakeoffTrial run_takeoff_trial(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
-                               const PerformanceConditions& c, double grade_percent, sim::TimeSeries* series) {
+namespace {
+
+template <class A>
+TakeoffTrial takeoff_trial_on(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
+                              const PerformanceConditions& c, double grade_percent, sim::TimeSeries* series) {
   const auto& to = def.takeoff;
   const double grade = grade_percent / 100.0, target = to.target_kmh * kmh_to_m_s;
-  Car car = make_car(spec, c, 0.0);
+  Car<A> car = make_car<A>(spec, c, 0.0);
   auto& sim = *car.sim;
   StandingStart feet(car.vehicle->driver_params, def.acceleration.full_pedal);
   TakeoffTrial t;
   t.grade_percent = grade_percent;
-  const auto n = steps_for(to.within_s, c.dt_s);
   const long every = record_every(c);
   if (series) {
     series->samples.clear();
     reserve(*series, to.within_s, c);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    sim.step(feet.step(c.dt_s), grade, c.dt_s);
-    if (series && static_cast<long>(i) % every == 0) series->samples.push_back(sim.sample(target));
-    if (sim.speed_m_s() >= target) {
+  sim::run_loop(sim, feet.on_grade(grade), [&](const auto& s, const sim::StepTime& st) {
+    if (series && st.k % every == 0) series->samples.push_back(s.sample(target));
+    if (s.speed_m_s() >= target) {
       t.reached = true;
-      break;
+      return sim::LoopControl::stop;
     }
     // Rolling back against full pedal is a failed take-off, whatever speed it reaches later.
-    if (sim.speed_m_s() < -sim::max_rollback_m_s) break;
-  }
+    return s.speed_m_s() < -sim::max_rollback_m_s ? sim::LoopControl::stop : sim::LoopControl::proceed;
+  }, sim::StepPlan::covering(to.within_s, c.dt_s));
   t.time_s = sim.time_s();
   return t;
+}
+
+}  // namespace
+
+TakeoffTrial run_takeoff_trial(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
+                               const PerformanceConditions& c, double grade_percent, sim::TimeSeries* series) {
+  return on_architecture(spec, [&](auto arch) { return takeoff_trial_on<decltype(arch)>(spec, def, c, grade_percent, series); });
 }
 
 TakeoffResult run_takeoff(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
@@ -579,8 +673,10 @@ nlohmann::json TakeoffResult::to_json() const {
 
 TractionCurve run_traction_curve(const vehicle::VehicleSpec& spec, const PerformanceDefinition& def,
                                  const PerformanceConditions& c, double pedal) {
+  // The curves end at the hybrid's lock-up and kick down above its maximum-performance latch:
+  // a power-split test.
   const auto& tr = def.traction;
-  Car car = make_car(spec, c, 0.0);
+  Car<HybridCar> car = make_car<HybridCar>(spec, c, 0.0);
   auto& sim = *car.sim;
   TractionCurve curve;
   curve.pedal = pedal;
@@ -594,33 +690,32 @@ TractionCurve run_traction_curve(const vehicle::VehicleSpec& spec, const Perform
                      full_from_rest ? def.acceleration.full_pedal : (kickdown ? tr.kickdown_hold_pedal : pedal));
   bool pressed = !kickdown;
   double next_kmh = tr.speed_step_kmh, level_time = 0.0;
-  const auto n = steps_for(tr.time_limit_s, c.dt_s);
-  for (std::size_t i = 0; i < n; ++i) {
-    sim.step(feet.step(c.dt_s), 0.0, c.dt_s);
-    const double v_kmh = sim.speed_m_s() * m_s_to_kmh;
-    if (!pressed && sim.speed_m_s() > latch_m_s) {
+  sim::run_loop(sim, feet.on_grade(0.0), [&](const sim::Simulation& s, const sim::StepTime& st) {
+    const double v_kmh = s.speed_m_s() * m_s_to_kmh;
+    if (!pressed && s.speed_m_s() > latch_m_s) {
       feet.press(1.0);  // kickdown above the maximum-performance latch speed
       pressed = true;
     }
     if (v_kmh >= next_kmh) {
-      const auto x = sim.sample(0.0);
+      const auto x = s.sample(0.0);
       curve.points.push_back({x.speed_kmh, x.traction_force_n, static_cast<int>(x.transmission_mode)});
       while (next_kmh <= v_kmh) next_kmh += tr.speed_step_kmh;
     }
     if (v_kmh >= tr.to_kmh) {
       curve.end = "to_kmh";
-      break;
+      return sim::LoopControl::stop;
     }
-    if (sim.transmission_mode() == 3) {
+    if (s.transmission_mode() == 3) {
       curve.end = "lock-up";
-      break;
+      return sim::LoopControl::stop;
     }
-    level_time = (v_kmh > 1.0 && sim.acceleration_m_s2() < tr.level_accel_m_s2) ? level_time + c.dt_s : 0.0;
+    level_time = (v_kmh > 1.0 && s.acceleration_m_s2() < tr.level_accel_m_s2) ? level_time + st.h_s : 0.0;
     if (level_time >= tr.level_time_s) {
       curve.end = "levelled";
-      break;
+      return sim::LoopControl::stop;
     }
-  }
+    return sim::LoopControl::proceed;
+  }, sim::StepPlan::covering(tr.time_limit_s, c.dt_s));
   return curve;
 }
 

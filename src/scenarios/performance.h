@@ -1,11 +1,15 @@
 #pragma once
-// Performance tests of a hybrid (thesis section 5.1): 0-100 and 80-120 km/h acceleration,
-// sustained top speed, the largest grade held at a speed, the largest take-off grade,
-// and the traction-force diagrams (figs. 5.1-5.3).
+// Performance tests (thesis section 5.1): 0-100 and 80-120 km/h acceleration, sustained top
+// speed, the largest grade held at a speed, the largest take-off grade, and the traction-force
+// diagrams (figs. 5.1-5.3), on either architecture (the power-split hybrid or the conventional
+// car, by the vehicle's architecture; the traction diagrams on the hybrid only).
 //
-// Every figure is measured on the simulated car: each run builds a fresh vehicle and
-// drives sim::Simulation::step() (the same driver, control unit and physics as the cycle
-// runs) with a pedal programme; nothing is computed from a formula for the result. The
+// Every figure is measured on the simulated car: each run builds a fresh vehicle and steps
+// its simulation (sim::Simulation or sim::ConventionalSimulation: the same driver, control and
+// physics as the cycle runs) through the one run loop, sim/run_loop.h, with a pedal programme
+// as the target and an observer for what the test records and when it stops; nothing is
+// computed from a formula for the result. For the conventional car "transmission mode" is the
+// gear and the fixed ratio that ends a rolling start's levelling is the clutch locked. The
 // test definitions (speeds, time limits, settling times, tolerances, pedals, grades,
 // masses, SOCs) are data: data/tests/performance.toml, read strictly.
 //
@@ -121,9 +125,12 @@ struct AccelerationResult {
   bool reached = false;
   double time_s = 0, distance_m = 0;  // from the first full-pedal step
   double level_time_s = 0;            // rolling start: levelling before the kickdown
-  bool lockup_at_kickdown = false;    // rolling start: transmission mode 3 when the test started
-  int min_transmission_mode = 0, max_transmission_mode = 0;  // during the test (after the kickdown)
-  std::array<double, 3> transmission_mode_time_s{};          // during the test
+  bool lockup_at_kickdown = false;    // rolling start: fixed ratio when the test started (hybrid: lock-up,
+                                      // mode 3; conventional car: clutch locked in gear)
+  // Transmission modes during the test (after the kickdown): the hybrid's modes 1-3, the
+  // conventional car's gears 1-n; the time in each (index mode - 1).
+  int min_transmission_mode = 0, max_transmission_mode = 0;
+  std::vector<double> transmission_mode_time_s;
   double soc_end = 0;
   sim::TimeSeries series;  // the whole run, time 0 and distance 0 at the test start
   nlohmann::json to_json() const;

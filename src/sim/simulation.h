@@ -12,8 +12,9 @@
 //      balances exactly;
 //   6. transmission dynamics with engine, machine, road-load and brake torques;
 //   7. integrate the engine's thermal state and the battery's SOC; energy audit.
-// Scenarios drive it: run_cycle() with the driver model on a speed trace, the
-// performance manoeuvres with their own pedal programmes. The step allocates nothing.
+// Scenarios drive it through one loop (sim/run_loop.h): run_cycle() with the driver model on
+// a speed trace, the performance manoeuvres with their own pedal programmes, each with an
+// observer for what it records. The step allocates nothing.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -29,6 +30,7 @@
 #include "sim/energy_audit.h"
 #include "sim/hybrid_vehicle.h"
 #include "numerics/units.h"
+#include "sim/run_loop.h"
 #include "sim/time_series.h"
 
 namespace hevsim::sim {
@@ -191,7 +193,7 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   const double dt = o.dt_s;
   const double duration = trace.duration_s();
   check_recording(trace.name, duration, o);
-  const auto steps = static_cast<long>(std::ceil(duration / dt - 1e-9));
+  const long steps = StepPlan::exactly(duration, dt).steps;
   const double look = v.driver_params.look_ahead_s;
   const double fuel_density = v.engine.params().fuel_density_g_per_l;
   const double co2_per_l_g = v.engine.params().co2_kg_per_l * 1000.0;
@@ -220,18 +222,20 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
   int rep_index = 0;
 
   const cycle::TraceLookup lookup(trace);
-  for (long k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const double h = std::min(dt, duration - t);
-    // 2. Driver: feedback on the trace at the end of this step, feed-forward from ahead.
-    const double target = lookup.speed_at(t + h);
-    const auto ahead = lookup.point_at(t + look);
-    const auto cmd = driver.step(target, ahead.speed_m_s, ahead.accel_m_s2, sim.speed_m_s(), ahead.grade, h);
-    sim.step(cmd, lookup.grade_at(t), h);
-
-    if (sim.speed_m_s() < min_speed) min_speed = sim.speed_m_s(), min_speed_t = t + h;
+  // 2. Driver: feedback on the trace at the end of the step, feed-forward from ahead.
+  double target = 0.0;
+  auto follow_trace = [&](const Sim& car, const StepTime& st) {
+    target = lookup.speed_at(st.end_s());
+    const auto ahead = lookup.point_at(st.t_s + look);
+    return RoadInput{driver.step(target, ahead.speed_m_s, ahead.accel_m_s2, car.speed_m_s(), ahead.grade, st.h_s),
+                     lookup.grade_at(st.t_s)};
+  };
+  auto observe = [&](const Sim& car, const StepTime& st) {
+    const long k = st.k;
+    const double t = st.t_s, h = st.h_s;
+    if (car.speed_m_s() < min_speed) min_speed = car.speed_m_s(), min_speed_t = t + h;
     // Trace following.
-    const double err_kmh = (sim.speed_m_s() - target) * m_s_to_kmh;
+    const double err_kmh = (car.speed_m_s() - target) * m_s_to_kmh;
     err_sq += err_kmh * err_kmh * h;
     s.trace_error_max_kmh = std::max(s.trace_error_max_kmh, std::abs(err_kmh));
     const bool miss = std::abs(err_kmh) > o.trace_tolerance_kmh;
@@ -243,23 +247,25 @@ RunResult run_cycle_with(Vehicle& v, const cycle::DriveCycle& cycle_once, const 
     in_miss = miss;
 
     // Repetition boundaries (multicycle).
-    const auto& tot = sim.totals();
+    const auto& tot = car.totals();
     if (o.repeat > 1 && (t + h >= (rep_index + 1) * rep_T - 1e-9 || k == steps - 1)) {
       rep.fuel_g = tot.fuel_g - rep_fuel0;
       rep.distance_m = tot.distance_m - rep_dist0;
-      rep.soc_end = sim.soc();
+      rep.soc_end = car.soc();
       rep.fuel_l_per_100km = rep.distance_m > 0 ? rep.fuel_g / fuel_density / (rep.distance_m / 1e5) : 0.0;
       rep.engine_temp_end_c = v.engine.coolant_temp_c();
       s.repetitions.push_back(rep);
-      rep = RepetitionSummary{0, 0, sim.soc(), 0, 0, 0};
+      rep = RepetitionSummary{0, 0, car.soc(), 0, 0, 0};
       rep_fuel0 = tot.fuel_g;
       rep_dist0 = tot.distance_m;
       ++rep_index;
     }
 
     // 8. Record.
-    if (o.record && (k % record_every == 0 || k == steps - 1)) result.series.samples.push_back(sim.sample(target));
-  }
+    if (o.record && (k % record_every == 0 || k == steps - 1)) result.series.samples.push_back(car.sample(target));
+    return LoopControl::proceed;
+  };
+  run_loop(sim, follow_trace, observe, StepPlan::exactly(duration, dt));
 
   const auto& tot = sim.totals();
   s.audit = sim.audit();

@@ -58,3 +58,34 @@ if(HEVSIM_BUILD_TESTS)
     set_tests_properties(bad_input_${case_name} PROPERTIES TIMEOUT 60)
   endforeach()
 endif()
+
+if(HEVSIM_BUILD_TESTS)
+  # hevsim perf on the conventional car: every test but the traction diagrams runs and prints its
+  # figure (the figures themselves: scenarios/tests/conventional_performance_test.cpp).
+  foreach(case
+      "accel|accel@--from@0@--to@100|time [0-9.]+ s, distance"
+      "top_speed|top-speed|top speed [0-9.]+ km/h"
+      "grade|grade|largest grade held: [0-9.]+ %"
+      "takeoff|takeoff|largest take-off grade: [0-9.]+ %")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 args)
+    list(GET parts 2 expect)
+    string(REPLACE "@" ";" args "${args}")
+    add_test(NAME cli_perf_conventional_${name} COMMAND hevsim perf conventional-120kw ${args})
+    set_tests_properties(cli_perf_conventional_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}" TIMEOUT 60)
+  endforeach()
+  # What the conventional car cannot do is refused by name, with a data error (exit code 2).
+  foreach(case
+      "traction|perf@conventional-120kw@traction|is a conventional car. the traction diagrams run a power-split hybrid"
+      "report|perf@conventional-120kw@takeoff@--report@never.html|--report: conventional-120kw is a conventional car")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 args)
+    list(GET parts 2 expect)
+    add_test(NAME cli_perf_conventional_refuses_${name}
+      COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=${args}" -DARGS_SEP=@ "-DEXPECT=${expect}"
+              -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
+    set_tests_properties(cli_perf_conventional_refuses_${name} PROPERTIES TIMEOUT 10)
+  endforeach()
+endif()

@@ -1,6 +1,7 @@
 hevsim_add_tests(sim_tests SOURCES simulation_test.cpp LIBS hevsim_sim)
 hevsim_add_tests(sim_conventional_tests SOURCES conventional_test.cpp LIBS hevsim_sim)
 hevsim_add_tests(sim_perturbation_tests SOURCES perturbation_test.cpp LIBS hevsim_sim)
+hevsim_add_tests(sim_run_loop_tests SOURCES run_loop_test.cpp LIBS hevsim_sim)
 # GCC 12 reports a false -Wmaybe-uninitialized inside std::regex's std::function when this test
 # is built at -O2 with the sanitizers (RelWithDebInfo + ASan/UBSan); the warning is the
 # library's, not the test's.

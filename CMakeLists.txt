@@ -15,6 +15,7 @@ option(HEVSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HEVSIM_FUZZ "Build the libFuzzer targets (clang++ only; every library with fuzzer coverage, ASan and UBSan)" OFF)
 
 include(cmake/warnings.cmake)
+include(cmake/python.cmake)
 
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -9,6 +9,8 @@ packages=(build-essential cmake ninja-build pkg-config
           libfmt-dev nlohmann-json3-dev libeigen3-dev libtomlplusplus-dev libcli11-dev
           libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev zlib1g-dev bc time
           chromium
+          python3-dev pybind11-dev python3-pybind11 python3-numpy  # the Python module (cmake/python.cmake)
+          python3-distributed python3-pytest python3-pandas        # its sweeps on Dask and its tests
           clang libclang-rt-14-dev)  # clang and libFuzzer for scripts/fuzz.sh
 missing=()
 for p in "${packages[@]}"; do

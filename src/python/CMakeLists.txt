@@ -12,8 +12,8 @@ foreach(lib hevsim_numerics hevsim_io hevsim_transmission hevsim_control hevsim_
 endforeach()
 
 set(HEVSIM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
-# NO_EXTRAS: no link-time optimisation of the module (it would recompile the libraries at every link,
-# serially, for a binding that only calls into them).
+# NO_EXTRAS: no link-time optimisation of the module (pybind11 default; a serial LTO link at every
+# build, for a binding that only calls into the libraries).
 pybind11_add_module(hevsim_python MODULE NO_EXTRAS module.cpp)
 set_target_properties(hevsim_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HEVSIM_PYTHON_DIR}/hevsim)
 target_link_libraries(hevsim_python PRIVATE hevsim_scenarios hevsim_sim hevsim_vehicle hevsim_transmission hevsim_io

@@ -192,3 +192,13 @@ def test_data_error_pickles_with_its_place():
     e = hevsim.DataError("a.toml:3: k: bad", "a.toml", 3, "k")
     f = pickle.loads(pickle.dumps(e))
     assert (str(f), f.file, f.line, f.key) == ("a.toml:3: k: bad", "a.toml", 3, "k")
+
+
+def test_stub_and_docstrings_cover_the_public_api():
+    import ast
+    stub = pathlib.Path(hevsim.__file__).with_name("__init__.pyi")
+    tree = ast.parse(stub.read_text())
+    typed = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    assert set(hevsim.__all__) <= typed, set(hevsim.__all__) - typed
+    for name in hevsim.__all__:
+        assert getattr(hevsim, name).__doc__, f"hevsim.{name} has no docstring"

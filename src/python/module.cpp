@@ -551,7 +551,7 @@ PYBIND11_MODULE(_core, m) {
            "Masses, engine, machine and battery ratings, road load at 50/90/120 km/h (as `hevsim check`).")
       .def("__repr__", [](const Vehicle& v) {
         return fmt::format("<hevsim.Vehicle {} ({}), {}{}>", v.spec->name, hevsim::vehicle::to_string(v.spec->architecture),
-                           v.vehicle_toml.string(), v.given.empty() ? "" : fmt::format(", {} overrides", v.given.size()));
+                           v.vehicle_toml.string(), v.given.empty() ? "" : fmt::format(", overrides: {}", v.given.size()));
       })
       .def(py::pickle([](const Vehicle& v) { return py::make_tuple(v.vehicle_toml.string(), v.given); },
                       [](const py::tuple& t) {

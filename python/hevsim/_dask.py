@@ -127,8 +127,9 @@ def sweep(spec: Union[str, os.PathLike], client=None, *, workers: Optional[int] 
         from distributed import as_completed
         tag = uuid.uuid4().hex[:12]  # keys unique to this sweep: a rerun is never served old results
         start = time.perf_counter()
-        futures = [client.submit(run_job, spec_path, digest, j, key=f"hevsim-sweep-{tag}-{j}", pure=False,
-                                 retries=0) for j in range(total)]
+        # One map call (submitting a task at a time costs a round trip each on a big sweep).
+        futures = client.map(run_job, [spec_path] * total, [digest] * total, range(total),
+                             key=[f"hevsim-sweep-{tag}-{j}" for j in range(total)], pure=False)
         index = {f.key: j for j, f in enumerate(futures)}
         rows: List[Any] = [None] * total
         done = 0

@@ -26,7 +26,8 @@ __all__ = ["DataError", "Vehicle", "CycleRun", "SweepRow", "SweepSpec", "SweepRe
            "fuel", "perf", "transmission", "sweep", "load_sweep", "shipped_vehicles", "shipped_cycles", "data_dir"]
 
 
-def load_vehicle(name_or_path, overrides: _Optional[_Mapping[str, _Any]] = None) -> Vehicle:
+def load_vehicle(name_or_path, overrides: _Optional[_Mapping[str, _Any]] = None, *, lift_limits: bool = False,
+                 dimensioning=None) -> Vehicle:
     """Loads a vehicle: a shipped name (``"reference-hev"``), a ``vehicle.toml`` or a folder holding one.
 
     ``overrides`` maps data paths ``"ROLE.KEY"`` to values, as the ``[variants]`` of a sweep
@@ -36,6 +37,10 @@ def load_vehicle(name_or_path, overrides: _Optional[_Mapping[str, _Any]] = None)
     into an array of tables (``"transmission.drag.0.constant_nm"``). The vehicle is loaded whole
     with the values in place, so a value changes results exactly as the same value written into
     a copy of the file would; the loaders' checks see it.
+
+    ``lift_limits=True``: the vehicle of a dimensioning run, as the CLI's ``--lift-limits``
+    (the machines' and the battery's limits lifted as data/tests/dimensioning.toml says, or the
+    definition file ``dimensioning``); not together with ``overrides``.
 
     Returns an immutable :class:`Vehicle`. Raises :class:`DataError`: an unknown path (its
     ``key`` the path), a value or file the loaders refuse (``file``, ``line``, ``key``).
@@ -49,7 +54,8 @@ def load_vehicle(name_or_path, overrides: _Optional[_Mapping[str, _Any]] = None)
                 items.append((str(path), float(value)))
             except (TypeError, ValueError):
                 raise DataError(f"{path}: expected a number or true/false, found {value!r}", key=str(path)) from None
-    return _core.load_vehicle(name_or_path, items)
+    return _core.load_vehicle(name_or_path, items, bool(lift_limits),
+                              None if dimensioning is None else _os.fspath(dimensioning))
 
 
 def _vehicle(v) -> Vehicle:

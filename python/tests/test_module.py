@@ -119,6 +119,19 @@ def test_transmission_equals_cli(hev):
     assert hevsim.transmission(other) != hevsim.transmission(hev)
 
 
+def test_lifted_limits_equal_cli():
+    lifted = hevsim.load_vehicle("reference-hev", lift_limits=True)
+    assert lifted.dimensioning is not None
+    assert hevsim.run_cycle(lifted, "ece15x4", record=False).summary == \
+        cli_json("cycle", "reference-hev", "ece15x4", "--lift-limits")
+    accel = hevsim.perf(lifted, "accel")
+    assert accel == cli_json("perf", "reference-hev", "--lift-limits", "accel")
+    assert accel["time_s"] < hevsim.perf(hevsim.load_vehicle("reference-hev"), "accel")["time_s"]
+    assert pickle.loads(pickle.dumps(lifted)).dimensioning == lifted.dimensioning
+    e = _data_error(hevsim.load_vehicle, "reference-hev", {"battery.parallel_strings": 1}, lift_limits=True)
+    assert e.key == "lift_limits"
+
+
 def test_vehicle_is_immutable_and_pickles(hev):
     with pytest.raises(AttributeError):
         hev.name = "other"

@@ -31,6 +31,7 @@
 #include "io/output.h"
 #include "io/toml_reader.h"
 #include "numerics/units.h"
+#include "scenarios/dimensioning.h"
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
 #include "scenarios/sweep.h"
@@ -137,6 +138,7 @@ struct Vehicle {
   fs::path vehicle_toml;
   std::vector<std::pair<std::string, OverrideValue>> given;  // the overrides as given
   std::vector<io::TomlOverride> overrides;                   // resolved to their files
+  std::optional<fs::path> dimensioning;                      // lifted limits: the definition used
 };
 
 // "ROLE.KEY" -> the override of KEY in ROLE's file, as a sweep spec's path (scenarios/sweep.cpp).
@@ -153,13 +155,28 @@ io::TomlOverride resolve_override(const fs::path& vehicle_toml, const std::strin
   return {target, inner, std::get<double>(value), std::nullopt};
 }
 
-Vehicle load_vehicle(const std::string& name_or_path, const std::vector<std::pair<std::string, OverrideValue>>& given) {
+// With lift_limits, the vehicle of a dimensioning run (`--lift-limits [--dimensioning FILE]` of
+// the CLI): loaded with the definition's overrides (scenarios::load_lifted_vehicle), so not
+// with overrides of the caller's as well.
+Vehicle load_vehicle(const std::string& name_or_path, const std::vector<std::pair<std::string, OverrideValue>>& given,
+                     bool lift_limits = false, const std::optional<std::string>& dimensioning = std::nullopt) {
+  if (dimensioning && !lift_limits) bad_argument("dimensioning", "needs lift_limits=True");
+  if (lift_limits && !given.empty())
+    bad_argument("lift_limits", "not with overrides (the dimensioning definition's overrides make the lifted vehicle)");
   Vehicle v;
   v.vehicle_toml = io::resolve_vehicle(name_or_path);
   v.given = given;
   for (const auto& [path, value] : given) v.overrides.push_back(resolve_override(v.vehicle_toml, path, value));
   py::gil_scoped_release release;  // reading and checking every file of a vehicle
-  v.spec = std::make_shared<const vehicle::VehicleSpec>(vehicle::load_vehicle(v.vehicle_toml, v.overrides));
+  if (lift_limits) {
+    v.dimensioning = dimensioning ? fs::path(*dimensioning) : scenarios::default_dimensioning_file();
+    auto lifted = scenarios::load_lifted_vehicle(scenarios::load_dimensioning(*v.dimensioning), v.vehicle_toml);
+    if (lifted.architecture != vehicle::Architecture::power_split)
+      throw io::DataError(fmt::format("lift_limits: {} is not a hybrid (no machines or battery to lift)", lifted.name));
+    v.spec = std::make_shared<const vehicle::VehicleSpec>(std::move(lifted));
+  } else {
+    v.spec = std::make_shared<const vehicle::VehicleSpec>(vehicle::load_vehicle(v.vehicle_toml, v.overrides));
+  }
   return v;
 }
 
@@ -550,19 +567,28 @@ PYBIND11_MODULE(_core, m) {
       .def("key_figures", [](const Vehicle& v) { return to_py(hevsim::vehicle::key_figures(*v.spec)); },
            "Masses, engine, machine and battery ratings, road load at 50/90/120 km/h (as `hevsim check`).")
       .def("__repr__", [](const Vehicle& v) {
-        return fmt::format("<hevsim.Vehicle {} ({}), {}{}>", v.spec->name, hevsim::vehicle::to_string(v.spec->architecture),
-                           v.vehicle_toml.string(), v.given.empty() ? "" : fmt::format(", overrides: {}", v.given.size()));
+        return fmt::format("<hevsim.Vehicle {} ({}), {}{}{}>", v.spec->name, hevsim::vehicle::to_string(v.spec->architecture),
+                           v.vehicle_toml.string(), v.given.empty() ? "" : fmt::format(", overrides: {}", v.given.size()),
+                           v.dimensioning ? ", limits lifted" : "");
       })
-      .def(py::pickle([](const Vehicle& v) { return py::make_tuple(v.vehicle_toml.string(), v.given); },
+      .def_property_readonly("dimensioning", [](const Vehicle& v) { return v.dimensioning; },
+                             "The dimensioning definition whose lifted limits the vehicle has (None: its own limits).")
+      .def(py::pickle([](const Vehicle& v) {
+                        std::optional<std::string> dim;
+                        if (v.dimensioning) dim = v.dimensioning->string();
+                        return py::make_tuple(v.vehicle_toml.string(), v.given, dim);
+                      },
                       [](const py::tuple& t) {
                         // Loaded again from its files: a pickled vehicle is its source, not a copy of its data.
+                        const auto dim = t[2].cast<std::optional<std::string>>();
                         return load_vehicle(t[0].cast<std::string>(),
-                                            t[1].cast<std::vector<std::pair<std::string, OverrideValue>>>());
+                                            t[1].cast<std::vector<std::pair<std::string, OverrideValue>>>(), dim.has_value(), dim);
                       }));
 
-  m.def("load_vehicle", [](const py::object& name_or_path, const std::vector<std::pair<std::string, OverrideValue>>& overrides) {
-    return load_vehicle(path_text(name_or_path), overrides);
-  }, py::arg("name_or_path"), py::arg("overrides"));
+  m.def("load_vehicle", [](const py::object& name_or_path, const std::vector<std::pair<std::string, OverrideValue>>& overrides,
+                           bool lift_limits, const std::optional<std::string>& dimensioning) {
+    return load_vehicle(path_text(name_or_path), overrides, lift_limits, dimensioning);
+  }, py::arg("name_or_path"), py::arg("overrides"), py::arg("lift_limits"), py::arg("dimensioning"));
 
   m.def("run_cycle", &run_cycle, py::arg("vehicle"), py::arg("cycle"), py::arg("csv_text"), py::arg("soc_start"),
         py::arg("engine_temp_c"), py::arg("dt_s"), py::arg("repeat"), py::arg("mass_kg"), py::arg("record"));

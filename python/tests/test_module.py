@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import hevsim
-from conftest import DATA, cli, cli_json, copy_vehicle
+from conftest import DATA, HERE, cli, cli_json, copy_vehicle
 
 
 @pytest.fixture(scope="module")
@@ -100,6 +100,15 @@ def test_fuel_equals_cli(hev):
         cli_json("fuel", "reference-hev", "us-combined", "--method", "regression", "--soc", "0.55,0.65")
     assert hevsim.fuel(hev, "nedc", soc=[0.5, 0.6, 0.7], engine_temp_c=90) == \
         cli_json("fuel", "reference-hev", "nedc", "--soc", "0.5,0.6,0.7", "--engine-temp-c", 90)
+
+
+def test_fuel_matrix_equals_cli(hev):
+    matrix = HERE / "fuel_matrix_small.toml"
+    result = hevsim.fuel(hev, matrix=True, matrix_file=matrix)
+    assert result == cli_json("fuel", "reference-hev", "--matrix", "--matrix-file", matrix)
+    assert [e["name"] for e in result["entries"]] == ["city", "highway"] and len(result["combined"]) == 1
+    assert hevsim.fuel(hev, "both", matrix_file=matrix, engine_temp_c=40) == \
+        cli_json("fuel", "reference-hev", "both", "--matrix-file", matrix, "--engine-temp-c", 40)
 
 
 def test_perf_equals_cli(hev):

@@ -119,6 +119,16 @@ def test_perf_equals_cli(hev):
     assert r["reached"] is True and 5 < r["time_s"] < 15
 
 
+@pytest.mark.parametrize("test", ["top-speed", "grade", "takeoff", "traction", "summary"])
+def test_every_perf_test_equals_cli(hev, test):
+    assert hevsim.perf(hev, test) == cli_json("perf", "reference-hev", test)
+
+
+def test_perf_options_equal_cli(hev):
+    assert hevsim.perf(hev, "grade", speed_kmh=60, mass_kg=1900, engine_temp_c=60, dt_s=0.02) == \
+        cli_json("perf", "reference-hev", "--mass-kg", 1900, "--engine-temp-c", 60, "--dt-s", 0.02, "grade", "--speed", 60)
+
+
 def test_transmission_equals_cli(hev):
     assert hevsim.transmission(hev) == cli_json("transmission", "reference-hev")
     assert hevsim.transmission(hev, diagram=True, engine_rpm=3000) == \

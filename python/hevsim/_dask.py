@@ -109,8 +109,10 @@ def sweep(spec: Union[str, os.PathLike], client=None, *, workers: Optional[int] 
     Returns a :class:`SweepResult` whose ``csv`` is ``hevsim sweep``'s table byte for byte.
     Raises :class:`hevsim.DataError` for a spec the loader refuses (its file, line and key).
     """
+    # The table names the spec as given (sweep.json's "spec", as `hevsim sweep SPEC` does); the
+    # workers get its absolute path (their working folder may be another).
+    spec_obj = _core.load_sweep(os.fspath(spec))  # refused here, on the client, before any task
     spec_path = os.path.abspath(os.fspath(spec))
-    spec_obj = _core.load_sweep(spec_path)  # refused here, on the client, before any task
     digest = _digest(spec_path)
     total = spec_obj.runs
     show = _progress_printer() if progress is True else (progress or None)

@@ -10,7 +10,7 @@ import pytest
 from distributed import Client, LocalCluster
 
 import hevsim
-from conftest import DATA, HERE, cli
+from conftest import DATA, HERE, REPO, cli, executable
 
 
 def _cluster():
@@ -91,14 +91,19 @@ def test_worker_killed_mid_sweep_gives_the_whole_table(tmp_path):
 
 
 def test_command_line(tmp_path):
-    spec = DATA / "sweeps" / "example.toml"
-    csv, _ = cli_sweep(spec, tmp_path / "cli")
+    # The spec as a relative path, as both commands are given it: sweep.json names it so.
+    spec = os.path.relpath(DATA / "sweeps" / "example.toml", REPO)
+    p = subprocess.run([executable(), "sweep", spec, "--threads", "2", "--out", str(tmp_path / "cli")], cwd=REPO,
+                       capture_output=True, timeout=300)
+    assert p.returncode == 0
+    csv, json_text = (tmp_path / "cli" / "sweep.csv").read_bytes(), (tmp_path / "cli" / "sweep.json").read_bytes()
     env = dict(os.environ)
-    p = subprocess.run([sys.executable, "-m", "hevsim.sweep", str(spec), "--workers", "2", "--out", str(tmp_path / "py")],
-                       capture_output=True, text=True, timeout=300, env=env)
+    p = subprocess.run([sys.executable, "-m", "hevsim.sweep", spec, "--workers", "2", "--out", str(tmp_path / "py")],
+                       capture_output=True, text=True, timeout=300, env=env, cwd=REPO)
     assert p.returncode == 0, p.stderr
     assert p.stdout.encode() == csv
     assert (tmp_path / "py" / "sweep.csv").read_bytes() == csv
+    assert (tmp_path / "py" / "sweep.json").read_bytes() == json_text
     assert "sweep: 8/8 runs" in p.stderr  # progress (not a terminal: a line per tenth)
     bad = tmp_path / "bad.toml"
     bad.write_text('vehicle = "reference-hev"\ncycles = ["nowhere"]\n')

@@ -40,7 +40,14 @@ if(HEVSIM_BUILD_TESTS)
     add_test(NAME python_${name}
       COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${f}
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(python_${name} PROPERTIES TIMEOUT 300 LABELS python
+    # The sweep tests run two worker processes and the thread tests two threads: they count as
+    # two processors, so that `ctest -j2` runs nothing beside them (a browser test starved of
+    # the CPU beside a Dask cluster ran past its 120 s render wait on a busy machine).
+    set(processors 1)
+    if(name MATCHES "dask|threads")
+      set(processors 2)
+    endif()
+    set_tests_properties(python_${name} PROPERTIES TIMEOUT 300 LABELS python PROCESSORS ${processors}
       ENVIRONMENT "PYTHONPATH=${HEVSIM_PYTHON_DIR};HEVSIM_EXECUTABLE=$<TARGET_FILE:hevsim>;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()

@@ -209,10 +209,16 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
   // The temporary file is created exclusively under an unpredictable name (mkstemp: O_EXCL, so
   // no planted file or link is followed or reused) in the target's folder, then renamed over
   // the target (rename replaces a link itself, never its target). Removed when anything fails.
+  // Registered while it exists: an interrupt removes it (install_interrupt_cleanup).
   std::string name = (dir / ("." + path.filename().string() + ".tmpXXXXXX")).string();
   const int fd = ::mkstemp(name.data());
   if (fd < 0)
     throw DataError(path.string() + ": cannot create a file in " + dir.string() + ": " + std::strerror(errno));
+  register_temporary(name);
+  struct Unregister {
+    const std::string& name;
+    ~Unregister() { unregister_temporary(name); }
+  } unregister{name};
   auto give_up = [&](const std::string& why) {
     ::close(fd);
     ::unlink(name.c_str());

@@ -1,5 +1,7 @@
 #include "io/output.h"
 
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -8,6 +10,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "io/error.h"
@@ -22,7 +25,55 @@ std::set<std::pair<dev_t, ino_t>>& inputs() {
   static std::set<std::pair<dev_t, ino_t>> s;
   return s;
 }
+// The temporary outputs that exist now (for the interrupt's cleanup).
+std::mutex temporaries_mutex;
+std::set<std::string>& temporaries() {
+  static std::set<std::string> s;
+  return s;
+}
+
+[[noreturn]] void clean_up_and_die(int sig) {
+  {
+    // Held to the end: no output moves into place or registers meanwhile.
+    const std::lock_guard lock(temporaries_mutex);
+    std::error_code ec;
+    for (const auto& p : temporaries()) fs::remove_all(p, ec);
+    // Die of the signal itself: its default action, unblocked on this thread.
+    ::signal(sig, SIG_DFL);
+    sigset_t one;
+    sigemptyset(&one);
+    sigaddset(&one, sig);
+    ::pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+    ::raise(sig);
+  }
+  std::_Exit(128 + sig);
+}
 }  // namespace
+
+void install_interrupt_cleanup() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  if (::pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;  // then the signals keep their default action
+  std::thread([set] {
+    int sig = 0;
+    while (::sigwait(&set, &sig) != 0) {
+    }
+    clean_up_and_die(sig);
+  }).detach();
+}
+
+void register_temporary(const fs::path& path) {
+  const std::lock_guard lock(temporaries_mutex);
+  temporaries().insert(path.string());
+}
+
+void unregister_temporary(const fs::path& path) {
+  const std::lock_guard lock(temporaries_mutex);
+  temporaries().erase(path.string());
+}
 
 void note_input_file(const fs::path& file) {
   struct stat st {};
@@ -54,18 +105,25 @@ StagedFolder::StagedFolder(fs::path target, fs::path marker) : target_(std::move
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   fs::create_directories(parent, ec);
   std::string name = (parent / ("." + target_.filename().string() + ".tmpXXXXXX")).string();
-  if (!::mkdtemp(name.data()))
-    throw DataError(target_.string() + ": cannot create a folder beside it: " + std::strerror(errno));
-  staging_ = name;
+  {
+    const std::lock_guard lock(temporaries_mutex);  // made and registered at once
+    if (!::mkdtemp(name.data()))
+      throw DataError(target_.string() + ": cannot create a folder beside it: " + std::strerror(errno));
+    staging_ = name;
+    temporaries().insert(staging_.string());
+  }
 }
 
 StagedFolder::~StagedFolder() {
   if (committed_) return;
   std::error_code ec;
   fs::remove_all(staging_, ec);
+  unregister_temporary(staging_);
 }
 
 void StagedFolder::commit() {
+  // An interrupt waits until the new run is in place (the earlier run is never left aside).
+  std::unique_lock lock(temporaries_mutex);
   std::error_code ec;
   fs::path old;
   if (fs::exists(target_, ec)) {
@@ -77,9 +135,18 @@ void StagedFolder::commit() {
     if (ec) throw DataError(target_.string() + ": cannot move the earlier run aside: " + ec.message());
   }
   fs::rename(staging_, target_, ec);
-  if (ec) throw DataError(target_.string() + ": cannot move the new run into place: " + ec.message());
+  if (ec) {
+    if (!old.empty()) fs::rename(old, target_, ec);  // the earlier run back in its place
+    throw DataError(target_.string() + ": cannot move the new run into place: " + ec.message());
+  }
   committed_ = true;
-  if (!old.empty()) fs::remove_all(old.parent_path(), ec);
+  temporaries().erase(staging_.string());
+  if (!old.empty()) temporaries().insert(old.parent_path().string());
+  lock.unlock();
+  if (!old.empty()) {
+    fs::remove_all(old.parent_path(), ec);
+    unregister_temporary(old.parent_path());
+  }
 }
 
 }  // namespace hevsim::io

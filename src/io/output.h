@@ -13,6 +13,15 @@ void note_input_file(const std::filesystem::path& file);
 // as input (the same file by device and inode, so links and other spellings count too).
 void check_output_file(const std::filesystem::path& file);
 
+// Temporary outputs (staging folders, temporary files) are registered while they exist so that
+// an interrupt removes them. install_interrupt_cleanup() (once, first thing in main, before any
+// thread starts) blocks SIGINT, SIGTERM and SIGHUP in every thread and waits for them on a
+// thread of its own; there, outside any signal handler, it removes every registered path and
+// then dies of the signal (exit status 128 + signal, as without the handler).
+void install_interrupt_cleanup();
+void register_temporary(const std::filesystem::path& path);
+void unregister_temporary(const std::filesystem::path& path);
+
 // A folder written as a whole: files go to staging() (a new hidden folder beside the target,
 // made by mkdtemp), commit() puts it in the target's place. A target that exists must be an
 // earlier run's folder (holding `marker`): it is replaced whole, so that an interrupted run

@@ -4,6 +4,7 @@
 #include <matio.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include "io/error.h"
+#include "io/output.h"
 
 #ifndef HEVSIM_MATIO_LIBRARY
 #define HEVSIM_MATIO_LIBRARY "libmatio.so.11"
@@ -200,7 +202,23 @@ void MatFile::add_struct(const std::string& name, const nlohmann::json& value) {
 void MatFile::write(const std::filesystem::path& file) const {
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   const auto dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-  const auto tmp = dir / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
+  io::check_output_file(file);  // not onto a folder, not onto an input of the run
+  // matio opens by name: the file is written in a fresh private folder beside the target
+  // (mkdtemp, 0700: nothing can be planted in it), then renamed into place. The folder is
+  // registered while it exists, so that an interrupt removes it.
+  std::string private_dir = (dir / ("." + file.filename().string() + ".tmpXXXXXX")).string();
+  if (!::mkdtemp(private_dir.data()))
+    throw io::DataError(fmt::format("{}: cannot create a folder in {}: {}", file.string(), dir.string(), std::strerror(errno)));
+  io::register_temporary(private_dir);
+  struct RemoveFolder {
+    const std::string& dir;
+    ~RemoveFolder() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+      io::unregister_temporary(dir);
+    }
+  } remove_folder{private_dir};
+  const auto tmp = std::filesystem::path(private_dir) / file.filename();
   mat_t* mat = matio().CreateVer(tmp.c_str(), nullptr, MAT_FT_MAT5);
   if (!mat) throw io::DataError(fmt::format("{}: cannot create the .mat file", tmp.string()));
   try {
@@ -217,7 +235,9 @@ void MatFile::write(const std::filesystem::path& file) const {
     throw;
   }
   matio().Close(mat);
-  std::filesystem::rename(tmp, file);
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) throw io::DataError(fmt::format("{}: cannot replace the file: {}", file.string(), ec.message()));
 }
 
 }  // namespace hevsim::report

@@ -88,4 +88,10 @@ if(HEVSIM_BUILD_TESTS)
               -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
     set_tests_properties(cli_perf_conventional_refuses_${name} PROPERTIES TIMEOUT 10)
   endforeach()
+  # An interrupted study (SIGINT, SIGTERM mid-run) removes its staging folder and temporary
+  # files and leaves the earlier study in its folder untouched.
+  add_test(NAME cli_interrupted_study
+    COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/interrupted_study.sh $<TARGET_FILE:hevsim>
+            ${CMAKE_CURRENT_BINARY_DIR}/interrupted_study)
+  set_tests_properties(cli_interrupted_study PROPERTIES TIMEOUT 180 LABELS study)
 endif()

@@ -37,22 +37,22 @@ ConventionalCalibration load_conventional_calibration(const std::filesystem::pat
   auto t = io::TomlReader::open(file);
   ConventionalCalibration c;
   auto cl = t.table("clutch");
-  c.clutch_capacity_nm = cl.number("capacity_nm", io::positive);
+  c.clutch_capacity_nm = cl.number("capacity_nm", io::Range{0.0, 1e5, true, false});
   c.shift_open_time_s = cl.number("shift_open_time_s", io::between(0.0, 5.0));
-  c.declutch_below_rad_s = units::rpm(cl.number("declutch_below_rpm", io::positive));
+  c.declutch_below_rad_s = units::rpm(cl.number("declutch_below_rpm", io::Range{0.0, 20000.0, true, false}));
   c.reengage_torque_fraction = cl.number("reengage_torque_fraction", io::Range{0.0, 1.0, true, false});
   cl.finish();
 
   auto la = t.table("launch");
-  c.launch_speed_rad_s = units::rpm(la.number("engine_speed_rpm", io::positive));
+  c.launch_speed_rad_s = units::rpm(la.number("engine_speed_rpm", io::Range{0.0, 20000.0, true, false}));
   c.launch_full_pedal_speed_rad_s =
-      units::rpm(la.number("full_pedal_engine_speed_rpm", io::Range{c.launch_speed_rad_s * units::rad_s_to_rpm, 1e5}));
-  c.speed_gain_per_s = la.number("speed_gain_per_s", io::positive);
+      units::rpm(la.number("full_pedal_engine_speed_rpm", io::Range{c.launch_speed_rad_s * units::rad_s_to_rpm, 20000.0}));
+  c.speed_gain_per_s = la.number("speed_gain_per_s", io::Range{0.0, 1000.0, true, false});
   c.engage_pedal = la.number("engage_pedal", io::Range{0.0, 1.0, false, true});
   la.finish();
 
   auto id = t.table("idle");
-  c.idle_gain_nm_per_rad_s = id.number("governor_gain_nm_per_rad_s", io::positive);
+  c.idle_gain_nm_per_rad_s = id.number("governor_gain_nm_per_rad_s", io::Range{0.0, 1000.0, true, false});
   id.finish();
 
   auto al = t.table("alternator");
@@ -65,8 +65,8 @@ ConventionalCalibration load_conventional_calibration(const std::filesystem::pat
     for (double& v : rpm) v = units::rpm(v);
     return rpm;
   };
-  const auto up = sh.numbers("upshift_rpm", io::positive);
-  const auto down = sh.numbers("downshift_rpm", io::positive);
+  const auto up = sh.numbers("upshift_rpm", io::Range{0.0, 20000.0, true, false});
+  const auto down = sh.numbers("downshift_rpm", io::Range{0.0, 20000.0, true, false});
   for (std::size_t i = 1; i < pedal.size(); ++i)
     if (!(pedal[i] > pedal[i - 1])) sh.fail("pedal", "expected strictly increasing pedals");
   if (up.size() != pedal.size()) sh.fail("upshift_rpm", "expected one value per pedal, found " + std::to_string(up.size()));
@@ -77,7 +77,7 @@ ConventionalCalibration load_conventional_calibration(const std::filesystem::pat
   c.upshift_rad_s = numerics::Table1D(pedal, to_rad_s(up), numerics::Extrapolation::clamp, "upshift speed");
   c.downshift_rad_s = numerics::Table1D(pedal, to_rad_s(down), numerics::Extrapolation::clamp, "downshift speed");
   c.full_load_pedal = sh.number("full_load_pedal", io::Range{0.0, 1.0, true, false});
-  c.min_time_in_gear_s = sh.number("min_time_in_gear_s", io::non_negative);
+  c.min_time_in_gear_s = sh.number("min_time_in_gear_s", io::between(0.0, 60.0));
   c.upshift_margin = sh.number("upshift_margin", io::between(1.0, 3.0));
   c.kickdown_release_pedal = sh.number("kickdown_release_pedal", io::Range{0.0, c.full_load_pedal, true, false});
   sh.finish();

@@ -2,8 +2,9 @@
 // The rule-based strategy's brakes: the brake pedal asks for a fraction of the friction
 // brakes' maximum torque at the wheels; above a low speed the machines brake regeneratively
 // first (within the regenerative line and their and the battery's limits: the torque split),
-// and the friction brakes take the rest.
+// and the friction brakes take the rest; standing uphill, the hill hold keeps them on.
 #include <algorithm>
+#include <cmath>
 
 namespace hevsim::control {
 
@@ -20,6 +21,33 @@ inline BrakeDemand brake_demand(double brake_pedal, double brake_max_torque_nm, 
   b.wheel_torque_nm = std::clamp(brake_pedal, 0.0, 1.0) * brake_max_torque_nm;
   b.regen_possible = b.braking && speed_m_s > regen_speed_min_m_s;
   return b;
+}
+
+// The hill hold: armed whenever the car stands uphill; released once the drive torque at the
+// wheels holds the car against gravity and rolling resistance and the driver is off the brake,
+// or when the car moves. Meanwhile the friction brakes hold the car at rest, where the take-off
+// mode engages and the generator cranks the engine: a car whose drive cannot hold it stays
+// held rather than rolling back.
+struct HillHoldState {
+  bool armed = false;
+};
+
+// The friction-brake torque the hill hold asks for (0: released). `drive_wheel_torque_nm`: the
+// wheel torque of the torques the control unit commands; `hold_wheel_torque_nm`: what holds the
+// car on the grade.
+inline double hill_hold_torque_nm(HillHoldState& s, double grade, bool standstill, bool braking,
+                                  double drive_wheel_torque_nm, double hold_wheel_torque_nm) {
+  if (!(grade > 0.0)) {
+    s.armed = false;
+    return 0.0;
+  }
+  if (standstill) s.armed = true;
+  if (!s.armed) return 0.0;
+  if (!standstill || (!braking && drive_wheel_torque_nm >= hold_wheel_torque_nm)) {
+    s.armed = false;
+    return 0.0;
+  }
+  return hold_wheel_torque_nm + std::abs(drive_wheel_torque_nm);
 }
 
 // The friction brakes' torque: what the regenerative braking leaves of the demand.

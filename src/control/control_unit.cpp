@@ -47,7 +47,7 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
   ControlOutputs out;
   const double w = in.wheel_rad_s;
   const double v = w * plant_.wheel_radius_m;
-  const bool standstill = v < 0.1;
+  const bool standstill = std::abs(v) < 0.1;  // (rolling back is not standing)
   const int tmode = in.transmission_mode;
   if (tmode != state.last_transmission_mode) {
     state.split.engine_speed = {};
@@ -105,13 +105,28 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
     out.battery_power_set_w = torques.battery_power_set_w;  // the regen line (0: none)
   }
 
-  // 4. Friction brakes.
+  // 4. Friction brakes, and the hill hold: the drive's wheel torque by virtual power.
+  double hold_brake_nm = 0.0;
+  if (in.grade > 0.0) {
+    const double theta = std::atan(in.grade);
+    const double hold_nm = plant_.mass_kg * plant_.gravity_m_s2 *
+                           (std::sin(theta) + plant_.rolling_coefficient * std::cos(theta)) * plant_.wheel_radius_m;
+    const bool held_engine = in.engine_held && engine_state != EngineState::running;
+    const auto& per_wheel = held_engine ? plant_.electric[std::min(tmode, 1)].per_wheel : plant_.hybrid[tmode].per_wheel;
+    const double q_drive = per_wheel[engine] * torques.engine_nm + per_wheel[generator] * torques.generator_nm +
+                           per_wheel[traction_motor] * torques.traction_motor_nm;
+    hold_brake_nm = hill_hold_torque_nm(state.hill_hold, in.grade, standstill, brake.braking, q_drive, hold_nm);
+  } else {
+    state.hill_hold.armed = false;
+  }
+  out.hill_hold = state.hill_hold.armed;
   out.engine_torque_nm = torques.engine_nm;
   out.fuel_on = engine_state == EngineState::running;
   out.generator_torque_nm = torques.generator_nm;
   out.traction_motor_torque_nm = torques.traction_motor_nm;
   out.regen_wheel_torque_nm = torques.regen_wheel_nm;
-  out.friction_brake_torque_nm = friction_brake_torque_nm(brake, torques.regen_wheel_nm);
+  out.friction_brake_torque_nm =
+      std::max(friction_brake_torque_nm(brake, torques.regen_wheel_nm), std::min(hold_brake_nm, in.brake_max_torque_nm));
   out.wanted_transmission_mode = wanted;
   const bool electric = engine_state != EngineState::running;
   if (electric) out.mode = std::min(tmode, 1) == 0 ? OperatingMode::electric_1 : OperatingMode::electric_2;

@@ -15,7 +15,9 @@
 //      energy management (energy_management.h: SOCogram set point, pedal torque) and the
 //      hybrid or lock-up torque split (torque_split.h: engine-speed PI, compensation);
 //      otherwise the electric torque split (electric drive, cranking, regenerative braking);
-//   4. brakes: friction brakes for what the regenerative braking leaves.
+//   4. brakes: friction brakes for what the regenerative braking leaves; standing uphill, the
+//      hill hold keeps them on until the drive torque holds the car (a car that cannot take off
+//      stays held instead of rolling back).
 //
 // Sign convention: machine torque positive = motoring; battery power positive = discharge.
 #include <variant>
@@ -46,6 +48,7 @@ struct ControlInputs {
   double brake_max_torque_nm = 0.0;  // friction brakes' maximum torque at the wheels
   int transmission_mode = 0;         // 0 mode 1, 1 mode 2, 2 mode 3 (actual)
   bool engine_held = true;           // the one-way clutch holds the engine at rest
+  double grade = 0.0;                // road grade from the inclination sensor (rise over run)
 };
 
 struct ControlOutputs {
@@ -67,6 +70,7 @@ struct ControlOutputs {
   double compensation_torque_nm = 0.0;
   double regen_wheel_torque_nm = 0.0;
   bool max_performance = false;
+  bool hill_hold = false;  // the hill hold keeps the friction brakes on
 };
 
 // The rule-based strategy's run state: its parts' states.
@@ -76,6 +80,7 @@ struct RuleBasedState {
   ModeControlState mode_control;
   EnergyManagementState energy;
   TorqueSplitState split;
+  HillHoldState hill_hold;
 };
 
 // The thesis' rule-based strategy (variogram, mode hysteresis, electric propulsion, SOCogram

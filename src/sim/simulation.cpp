@@ -80,6 +80,7 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   in.brake_max_torque_nm = body.friction_brake_max_torque_nm;
   in.transmission_mode = v_.control_mode_of(run_.transmission.mode);
   in.engine_held = run_.transmission.engine_held;
+  in.grade = grade;
   run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
 
   // 4. Mode shift on synchronous clutches.
@@ -181,6 +182,11 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   if (run_.control_out.engine_state == control::EngineState::running && run_.last_engine_state == control::EngineState::cranking)
     ++run_.totals.engine_starts;
   run_.last_engine_state = run_.control_out.engine_state;
+  run_.takeoff_stall_s = run_.control_out.hill_hold && cmd.pedal >= 0.999 ? run_.takeoff_stall_s + h : 0.0;
+  if (run_.takeoff_stall_s > run_.totals.takeoff_stall_s) {
+    run_.totals.takeoff_stall_s = run_.takeoff_stall_s;
+    run_.totals.takeoff_stall_at_s = run_.totals.time_s;
+  }
 }
 
 Sample driveline_sample(const DrivelineReading& d) {
@@ -261,6 +267,14 @@ void check_rollback(const std::string& cycle, double min_speed_m_s, double at_s)
                                     cycle, min_speed_m_s * 3.6, at_s));
 }
 
+void check_takeoff(const std::string& cycle, double stall_s, double at_s) {
+  if (stall_s > max_takeoff_stall_s)
+    throw io::DataError(fmt::format("{}: the car could not take off: the hill hold held it at rest against full pedal "
+                                    "for {:.1f} s (until {:.1f} s; the powertrain cannot move it up the grade): not a "
+                                    "valid run",
+                                    cycle, stall_s, at_s));
+}
+
 void check_recording(const std::string& cycle, double duration_s, const RunOptions& o) {
   if (!o.record) return;
   const double samples = duration_s / std::max(o.record_interval_s, o.dt_s);
@@ -335,6 +349,8 @@ nlohmann::json RunSummary::to_json() const {
       {"max_shift_slip_relative", max_shift_slip_relative},
       {"max_shift_slip_rad_s", max_shift_slip_rad_s},
       {"battery_limited_steps", battery_limited_steps},
+      {"min_speed_kmh", min_speed_m_s * m_s_to_kmh},
+      {"takeoff_stall_s", takeoff_stall_s},
       {"repetitions", reps},
   };
   if (!details.is_null()) j["details"] = details;

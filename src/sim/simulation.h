@@ -60,6 +60,9 @@ struct RunTotals {
   std::array<double, control::operating_mode_count> mode_time_s{};
   int engine_starts = 0, mode_shifts = 0, battery_limited_steps = 0;
   double max_shift_slip_relative = 0, max_shift_slip_rad_s = 0;  // at engagement
+  // The longest time the hill hold kept the car at rest against full pedal, and when it ended
+  // (a take-off the powertrain cannot make; zero for a car without a hill hold).
+  double takeoff_stall_s = 0, takeoff_stall_at_s = 0;
   EnergyAudit audit;
 };
 
@@ -89,6 +92,7 @@ struct HybridRunState {
     std::size_t mode = 0;
     double step_s = 0, brake_nm = 0;
   } rest;
+  double takeoff_stall_s = 0;  // the hill hold's present time against full pedal
   RunTotals totals;
   double kinetic_energy_start_j = 0;
 };
@@ -137,6 +141,9 @@ struct RunOptions {
   bool record = true;
   double record_interval_s = 0.1;
   double trace_tolerance_kmh = 2.0;  // |speed - trace| beyond this counts as a missed second
+  // A run whose car rolled back or could not take off is an error (check_rollback,
+  // check_takeoff); a caller that studies the take-off reads them from the summary instead.
+  bool refuse_failed_takeoff = true;
 };
 
 struct RepetitionSummary {
@@ -157,6 +164,8 @@ struct RunSummary {
   int engine_starts = 0, mode_shifts = 0;
   double max_shift_slip_relative = 0, max_shift_slip_rad_s = 0;  // at clutch engagement
   int battery_limited_steps = 0;
+  double min_speed_m_s = 0, min_speed_at_s = 0;        // rolling back when negative
+  double takeoff_stall_s = 0, takeoff_stall_at_s = 0;  // RunTotals
   EnergyAudit audit;
   std::vector<RepetitionSummary> repetitions;
   nlohmann::json details;  // architecture-specific figures (conventional car: gears, clutch); null for the hybrid
@@ -192,6 +201,12 @@ inline constexpr double max_recorded_samples = 1e6;
 inline constexpr double max_rollback_m_s = 0.5 / 3.6;
 // Refuses (io::DataError) a run whose car rolled back beyond max_rollback_m_s.
 void check_rollback(const std::string& cycle, double min_speed_m_s, double at_s);
+// A car held at rest by its hill hold against full pedal this long cannot take off: the
+// powertrain cannot hold it on the grade (an engine start and a mode engagement at rest take
+// about a second).
+inline constexpr double max_takeoff_stall_s = 5.0;
+// Refuses (io::DataError) a run whose car stalled on its hill hold beyond max_takeoff_stall_s.
+void check_takeoff(const std::string& cycle, double stall_s, double at_s);
 
 // Refuses (io::DataError) a recording run beyond max_recorded_samples.
 void check_recording(const std::string& cycle, double duration_s, const RunOptions& o);
@@ -312,7 +327,14 @@ RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, 
   s.battery_limited_steps = tot.battery_limited_steps;
   if constexpr (requires { sim.details_json(); }) s.details = sim.details_json();
   check_run(s);
-  check_rollback(trace.name, min_speed, min_speed_t);
+  s.min_speed_m_s = min_speed;
+  s.min_speed_at_s = min_speed_t;
+  s.takeoff_stall_s = tot.takeoff_stall_s;
+  s.takeoff_stall_at_s = tot.takeoff_stall_at_s;
+  if (o.refuse_failed_takeoff) {
+    check_rollback(trace.name, min_speed, min_speed_t);
+    check_takeoff(trace.name, s.takeoff_stall_s, s.takeoff_stall_at_s);
+  }
   return result;
 }
 

@@ -8,8 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <new>
+#include <string>
+#include <tuple>
 
 #include "cycle/drive_cycle.h"
+#include "io/error.h"
 #include "sim/simulation.h"
 #include "vehicle/vehicle.h"
 
@@ -214,24 +217,102 @@ TEST(ComponentMaps, KeptLossAndSpeedSegmentGiveTheMapsOwnValues) {
 }
 
 // A step standing still with the last step's torques is not solved again: standing stays
-// exactly at rest with the SOC draining, and a change of input (the brake released on a
-// gradient, the brake pedal moved) is solved at once: the car rolls back, and the audit closes.
+// exactly at rest with the SOC draining, and a change of input (the brake released facing
+// down a gradient, the brake pedal moved) is solved at once: the car rolls down, and the
+// audit closes. (Facing up the gradient the hill hold would keep it standing.)
 TEST(Simulation, StandingStepsRepeatUntilAnInputChanges) {
   auto car = sim::HybridVehicle::build(spec());
   sim::Simulation s(*car, {0.6, 20.0, 0.0});
   driver::DriverCommand cmd{0.0, 0.3, 0.0};
-  for (int i = 0; i < 300; ++i) s.step(cmd, 0.05, 0.01);
+  for (int i = 0; i < 300; ++i) s.step(cmd, -0.05, 0.01);
   ASSERT_EQ(s.speed_m_s(), 0.0);
   EXPECT_LT(s.soc(), 0.6);  // the auxiliaries drain the battery while standing
   cmd.brake = 0.29;  // another brake torque, still holding
-  for (int i = 0; i < 10; ++i) s.step(cmd, 0.05, 0.01);
+  for (int i = 0; i < 10; ++i) s.step(cmd, -0.05, 0.01);
   ASSERT_EQ(s.speed_m_s(), 0.0);
   cmd.brake = 0.0;
-  for (int i = 0; i < 50; ++i) s.step(cmd, 0.05, 0.01);
-  EXPECT_LT(s.speed_m_s(), -0.05);  // 5 % down the hill, backwards, within half a second
+  for (int i = 0; i < 50; ++i) s.step(cmd, -0.05, 0.01);
+  EXPECT_GT(s.speed_m_s(), 0.05);  // 5 % down the hill, within half a second
   const auto a = s.audit();
   EXPECT_LT(std::abs(a.residual_relative()), 1e-6);
   EXPECT_LT(a.potential_change_j, 0.0);  // rolled down
+}
+
+// Standing uphill with the brake released and no pedal, the hill hold keeps the car at rest
+// (it does not roll back against the driver); it lets go once the drive holds the car.
+TEST(Simulation, HillHoldKeepsTheCarStandingUphillUntilTheDriveHoldsIt) {
+  auto car = sim::HybridVehicle::build(spec());
+  sim::Simulation s(*car, {0.6, 20.0, 0.0});
+  driver::DriverCommand cmd{0.0, 0.3, 0.0};
+  for (int i = 0; i < 100; ++i) s.step(cmd, 0.16, 0.01);
+  cmd.brake = 0.0;
+  for (int i = 0; i < 300; ++i) s.step(cmd, 0.16, 0.01);
+  EXPECT_EQ(s.speed_m_s(), 0.0);
+  EXPECT_TRUE(s.control_outputs().hill_hold);
+  double v_min = 0.0;
+  cmd.pedal = 1.0;
+  for (int i = 0; i < 500; ++i) {
+    s.step(cmd, 0.16, 0.01);
+    v_min = std::min(v_min, s.speed_m_s());
+  }
+  EXPECT_FALSE(s.control_outputs().hill_hold);
+  EXPECT_GT(s.speed_m_s(), 15.0 / 3.6);  // moved off up 16 %
+  EXPECT_GE(v_min, 0.0);
+}
+
+// Standing starts on 12 % and 16 %, start SOC 0.6 and 0.9, as a city cycle asks for them
+// (2 s standing with the brake held, then 20 km/h in 10 s): the hill hold keeps the car at rest
+// while the take-off mode engages and the engine starts, and the car moves off and reaches
+// 15 km/h without rolling back (it used to roll back at full pedal with the engine cranking and
+// both machines giving no torque). Up 40 % it cannot: held at rest, and the run is refused.
+class TakeoffOnAGrade : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(TakeoffOnAGrade, MovesOffWithoutRollingBack) {
+  const auto [grade, soc] = GetParam();
+  const auto file = fs::temp_directory_path() /
+                    ("hevsim_takeoff_" + std::to_string(static_cast<int>(grade)) + "_" +
+                     std::to_string(static_cast<int>(soc * 10)) + ".csv");
+  const std::string g = std::to_string(grade);
+  std::ofstream(file) << "time_s,speed_kmh,grade_percent\n0,0," << g << "\n2,0," << g << "\n12,20," << g
+                      << "\n20,20," << g << "\n";
+  auto car = sim::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.soc_start = soc;
+  o.record_interval_s = 0.01;
+  const auto r = sim::run_cycle(*car, cycle::load_cycle(file), o);
+  EXPECT_GE(r.summary.min_speed_m_s, 0.0);
+  double t15 = -1.0;
+  for (const auto& x : r.series.samples)
+    if (x.speed_kmh >= 15.0) {
+      t15 = x.time_s;
+      break;
+    }
+  EXPECT_GT(t15, 2.0);
+  EXPECT_LT(t15, 12.0);
+  EXPECT_LT(r.summary.takeoff_stall_s, 0.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Grades, TakeoffOnAGrade,
+                         ::testing::Combine(::testing::Values(12.0, 16.0), ::testing::Values(0.6, 0.9)));
+
+TEST(Simulation, ATakeOffUpAGradeThePowertrainCannotClimbIsHeldAndRefused) {
+  const auto file = fs::temp_directory_path() / "hevsim_takeoff_40.csv";
+  std::ofstream(file) << "time_s,speed_kmh,grade_percent\n0,0,40\n2,0,40\n12,20,40\n20,20,40\n";
+  auto car = sim::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = false;
+  const auto c = cycle::load_cycle(file);
+  try {
+    sim::run_cycle(*car, c, o);
+    ADD_FAILURE() << "a take-off up 40 % was not refused";
+  } catch (const io::DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("could not take off"), std::string::npos) << e.what();
+  }
+  o.refuse_failed_takeoff = false;
+  const auto held = sim::run_cycle(*car, c, o).summary;
+  EXPECT_GE(held.min_speed_m_s, -sim::max_rollback_m_s);
+  EXPECT_GT(held.takeoff_stall_s, sim::max_takeoff_stall_s);
+  EXPECT_LT(held.distance_m, 0.5);
 }
 
 TEST(Simulation, TheStepAllocatesNothing) {

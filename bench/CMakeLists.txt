@@ -2,5 +2,5 @@
 # unit tests). Run them with scripts/bench.sh.
 find_package(benchmark REQUIRED)
 add_executable(hevsim_bench simulation_bench.cpp)
-target_link_libraries(hevsim_bench PRIVATE hevsim_sim benchmark::benchmark hevsim_warnings)
+target_link_libraries(hevsim_bench PRIVATE hevsim_hybrid benchmark::benchmark hevsim_warnings)
 target_compile_definitions(hevsim_bench PRIVATE HEVSIM_BENCH_DATA_DIR="${HEVSIM_DATA_DIR}")

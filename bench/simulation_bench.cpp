@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "cycle/drive_cycle.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "vehicle/vehicle.h"
 
 namespace {
@@ -20,8 +20,8 @@ const hevsim::vehicle::VehicleSpec& spec() {
 }
 
 void BM_SimulationStep(benchmark::State& state) {
-  auto car = hevsim::sim::HybridVehicle::build(spec());
-  hevsim::sim::Simulation sim(*car, {0.6, 90.0, 0.0});
+  auto car = hevsim::hybrid::HybridVehicle::build(spec());
+  hevsim::hybrid::Simulation sim(*car, {0.6, 90.0, 0.0});
   hevsim::driver::DriverCommand cmd{0.4, 0.0, 0.0};
   long k = 0;
   for (auto _ : state) {
@@ -43,9 +43,9 @@ void run_nedc(benchmark::State& state, bool record) {
   double simulated = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    auto car = hevsim::sim::HybridVehicle::build(spec());
+    auto car = hevsim::hybrid::HybridVehicle::build(spec());
     state.ResumeTiming();
-    const auto r = hevsim::sim::run_cycle(*car, cycle, o);
+    const auto r = run_cycle(*car, cycle, o);
     benchmark::DoNotOptimize(r.summary.fuel_g);
     simulated += r.summary.duration_s;
   }

@@ -6,8 +6,8 @@
 
 #include "cli/command.h"
 #include "io/data_paths.h"
-#include "sim/conventional_vehicle.h"
-#include "sim/hybrid_vehicle.h"
+#include "conventional/vehicle.h"
+#include "hybrid/vehicle.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::cli {
@@ -67,9 +67,9 @@ const CommandRegistration reg(10, [](CLI::App& app) {
     const auto spec = vehicle::load_vehicle(io::resolve_vehicle(*vehicle));
     // What only the assembled vehicle can check (synchronous points, the variogram, gear ratios).
     if (spec.architecture == vehicle::Architecture::power_split)
-      sim::HybridVehicle::build(spec);
+      hybrid::HybridVehicle::build(spec);
     else
-      sim::ConventionalVehicle::build(spec);
+      conventional::ConventionalVehicle::build(spec);
     const auto figures = vehicle::key_figures(spec);
     if (*json)
       print_json(figures);

@@ -14,8 +14,8 @@
 #include "report/figures.h"
 #include "report/mat.h"
 #include "scenarios/dimensioning.h"
-#include "sim/conventional_simulation.h"
-#include "sim/simulation.h"
+#include "conventional/simulation.h"
+#include "hybrid/simulation.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::cli {
@@ -41,9 +41,7 @@ void print_text(const sim::RunSummary& s) {
   std::cout << fmt::format("  trace error     max {:.2f} km/h, rms {:.2f} km/h, {:.1f} s outside +-2 km/h\n",
                            s.trace_error_max_kmh, s.trace_error_rms_kmh, s.missed_s);
   std::cout << "  time in mode   ";
-  for (int m = 0; m < control::operating_mode_count; ++m)
-    std::cout << fmt::format(" {} {:.0f} s", control::name(static_cast<control::OperatingMode>(m)),
-                             s.mode_time_s[static_cast<std::size_t>(m)]);
+  for (const auto& [mode, t] : s.mode_time_s) std::cout << fmt::format(" {} {:.0f} s", mode, t);
   std::cout << "\n  energy audit (kJ):\n";
   const auto audit = s.audit.to_json();
   for (const auto& [k, val] : audit.items()) {
@@ -91,7 +89,7 @@ const CommandRegistration reg(30, [](CLI::App& app) {
       if (!f.empty()) io::check_output_file(f);
     if (!args->out_dir.empty())
       for (const char* f : {"timeseries.csv", "summary.json"}) io::check_output_file(std::filesystem::path(args->out_dir) / f);
-    sim::BuildOptions build;
+    vehicle::BuildOptions build;
     if (args->mass_kg > 0) build.mass_kg = args->mass_kg;
     sim::RunOptions run;
     run.soc_start = args->soc_start;
@@ -102,18 +100,18 @@ const CommandRegistration reg(30, [](CLI::App& app) {
     if (!args->report_file.empty()) report::load_plotly_js();  // fail before the run, not after it
     if (!args->mat_file.empty()) report::require_matio();
     // The vehicle outlives the run: the report draws on its maps and calibration.
-    std::unique_ptr<sim::ConventionalVehicle> conv;
-    std::unique_ptr<sim::HybridVehicle> hybrid;
+    std::unique_ptr<conventional::ConventionalVehicle> conv;
+    std::unique_ptr<hybrid::HybridVehicle> hybrid;
     report::VehicleView view;
     view.wheel_radius_m = spec.body.wheel_radius_m;
     sim::RunResult result;
     if (spec.architecture == vehicle::Architecture::conventional) {
-      conv = sim::ConventionalVehicle::build(spec, build);
-      result = sim::run_cycle(*conv, trace, run);
+      conv = conventional::ConventionalVehicle::build(spec, build);
+      result = run_cycle(*conv, trace, run);
       view.engine = &conv->engine;
     } else {
-      hybrid = sim::HybridVehicle::build(spec, build);
-      result = sim::run_cycle(*hybrid, trace, run);
+      hybrid = hybrid::HybridVehicle::build(spec, build);
+      result = run_cycle(*hybrid, trace, run);
       view.engine = &hybrid->engine;
       view.hybrid = hybrid.get();
       if (real_limits) view.limits = &*real_limits;

@@ -17,7 +17,7 @@
 #include "report/figures.h"
 #include "scenarios/dimensioning.h"
 #include "scenarios/performance.h"
-#include "sim/hybrid_vehicle.h"
+#include "hybrid/vehicle.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::cli {
@@ -60,7 +60,7 @@ void print_state(const scenarios::SustainedState& s) {
 
 // The vehicle the report draws on (maps, variogram, machines) and the real limits of the duty.
 struct ReportVehicle {
-  std::unique_ptr<sim::HybridVehicle> hybrid;
+  std::unique_ptr<hybrid::HybridVehicle> hybrid;
   scenarios::DutyLimits limits;
   report::VehicleView view() const { return {&hybrid->engine, hybrid.get(), hybrid->spec().body.wheel_radius_m, &limits}; }
 };
@@ -103,9 +103,9 @@ void run(const PerfArgs& a, CLI::App& perf) {
   const std::string head = fmt::format("{}, {:.0f} kg, SOC start {:.2f}, engine {:.0f} C, dt {:.3f} s{}", spec.name,
                                        c.mass_kg, c.soc_start, c.engine_temp_c, c.dt_s, a.lift_limits ? ", limits lifted" : "");
   auto report_vehicle = [&] {
-    sim::BuildOptions b;
+    vehicle::BuildOptions b;
     b.mass_kg = c.mass_kg;
-    return ReportVehicle{sim::HybridVehicle::build(spec, b), scenarios::DutyLimits::of(real)};
+    return ReportVehicle{hybrid::HybridVehicle::build(spec, b), scenarios::DutyLimits::of(real)};
   };
   auto write = [&](const std::string& title, auto&& add) {
     if (!want_report) return;
@@ -159,7 +159,7 @@ void run(const PerfArgs& a, CLI::App& perf) {
     const auto r = scenarios::run_grade_at_speed(spec, def, c, speed);
     const auto j = r.to_json();
     write_out(a, j, r.grade_percent ? &r.series : nullptr, fmt::format("grade_{:.0f}", speed).c_str());
-    if (!a.out_dir.empty() && !r.failing_series.samples.empty())
+    if (!a.out_dir.empty() && !r.failing_series.empty())
       r.failing_series.write_csv(std::filesystem::path(a.out_dir) / fmt::format("grade_{:.0f}_failing_timeseries.csv", speed));
     write(fmt::format("grade at {:.0f} km/h", speed), [&](report::Report& rep, const report::VehicleView& v) { report::add_grade(rep, r, v); });
     if (a.json) return print_json(j);
@@ -178,7 +178,7 @@ void run(const PerfArgs& a, CLI::App& perf) {
     const auto r = scenarios::run_takeoff(spec, def, c);
     const auto j = r.to_json();
     write_out(a, j, r.grade_percent ? &r.series : nullptr, "takeoff");
-    if (!a.out_dir.empty() && !r.failing_series.samples.empty())
+    if (!a.out_dir.empty() && !r.failing_series.empty())
       r.failing_series.write_csv(std::filesystem::path(a.out_dir) / "takeoff_failing_timeseries.csv");
     write("takeoff", [&](report::Report& rep, const report::VehicleView& v) { report::add_takeoff(rep, r, v); });
     if (a.json) return print_json(j);

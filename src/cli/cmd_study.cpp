@@ -21,7 +21,7 @@
 #include "scenarios/dimensioning.h"
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::cli {
@@ -81,8 +81,8 @@ void run_study(const StudyArgs& a) {
 
   // 1. The cycle run with its time series.
   progress.step(trace.name);
-  auto hybrid = sim::HybridVehicle::build(spec);
-  const auto run = sim::run_cycle(*hybrid, trace, sim::RunOptions{});
+  auto hybrid = hybrid::HybridVehicle::build(spec);
+  const auto run = run_cycle(*hybrid, trace, sim::RunOptions{});
   const report::VehicleView view{&hybrid->engine, hybrid.get(), spec.body.wheel_radius_m};
   run.series.write_csv(dir / trace.name / "timeseries.csv");
   io::write_file_atomic(dir / trace.name / "summary.json", run.summary.to_json().dump(2) + "\n");

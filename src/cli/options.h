@@ -10,7 +10,7 @@
 
 #include "components/body.h"
 #include "io/number.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 
 namespace hevsim::cli {
 

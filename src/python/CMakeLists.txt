@@ -5,8 +5,8 @@
 # holds them). Without semantic interposition GCC inlines and calls their functions as in the
 # executable's -fPIE code, so the command-line tool does not pay for the module. Only these
 # targets: the executables and tests keep their flags (and their ccache entries).
-foreach(lib hevsim_numerics hevsim_io hevsim_transmission hevsim_control hevsim_driver hevsim_components
-            hevsim_cycle hevsim_vehicle hevsim_sim hevsim_scenarios)
+foreach(lib hevsim_numerics hevsim_io hevsim_transmission hevsim_hybrid_control hevsim_conventional_calibration hevsim_driver hevsim_components
+            hevsim_cycle hevsim_vehicle hevsim_sim hevsim_hybrid hevsim_conventional hevsim_scenarios)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
 endforeach()

@@ -2,7 +2,7 @@
 // __init__.py is the public face and documents the API, __init__.pyi types it).
 //
 // It binds at the level the command-line tool works at: vehicle::load_vehicle() into an
-// immutable VehicleSpec, and the scenario functions the commands call (sim::run_cycle on a
+// immutable VehicleSpec, and the scenario functions the commands call (run_cycle on a
 // freshly built vehicle, scenarios::run_fuel / combine, the performance tests, the
 // transmission's figures, the sweep's spec, runs and table). Every summary goes through the
 // same nlohmann::json the CLI prints with --json and is converted to Python objects from it, so
@@ -35,10 +35,10 @@
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
 #include "scenarios/sweep.h"
-#include "sim/conventional_simulation.h"
-#include "sim/conventional_vehicle.h"
-#include "sim/hybrid_vehicle.h"
-#include "sim/simulation.h"
+#include "conventional/simulation.h"
+#include "conventional/vehicle.h"
+#include "hybrid/vehicle.h"
+#include "hybrid/simulation.h"
 #include "transmission/description.h"
 #include "transmission/figures.h"
 #include "transmission/transmission.h"
@@ -192,12 +192,20 @@ cycle::DriveCycle load_cycle_arg(const std::string& name_or_path, const std::opt
 
 py::dict series_to_numpy(const sim::TimeSeries& ts) {
   py::dict d;
-  const auto n = static_cast<py::ssize_t>(ts.samples.size());
-  for (const auto& col : sim::columns()) {
-    py::array_t<double> a(n);
-    auto w = a.mutable_unchecked<1>();
-    for (py::ssize_t i = 0; i < n; ++i) w(i) = ts.samples[static_cast<std::size_t>(i)].*col.field;
-    d[py::str(col.name)] = std::move(a);
+  const auto n = static_cast<py::ssize_t>(ts.size());
+  for (const auto& name : ts.names()) {
+    const auto values = ts.column(name);
+    if (ts.integer(name)) {  // modes, states, gears and flags
+      py::array_t<std::int64_t> a(n);
+      auto w = a.mutable_unchecked<1>();
+      for (py::ssize_t i = 0; i < n; ++i) w(i) = static_cast<std::int64_t>(values[static_cast<std::size_t>(i)]);
+      d[py::str(name)] = std::move(a);
+    } else {
+      py::array_t<double> a(n);
+      auto w = a.mutable_unchecked<1>();
+      for (py::ssize_t i = 0; i < n; ++i) w(i) = values[static_cast<std::size_t>(i)];
+      d[py::str(name)] = std::move(a);
+    }
   }
   return d;
 }
@@ -216,7 +224,7 @@ py::tuple run_cycle(const Vehicle& v, const std::string& cycle_name, const std::
   {
     py::gil_scoped_release release;
     const auto trace = load_cycle_arg(cycle_name, csv_text);
-    sim::BuildOptions build;
+    vehicle::BuildOptions build;
     if (mass_kg) build.mass_kg = *mass_kg;
     sim::RunOptions run;
     run.soc_start = soc_start;
@@ -225,11 +233,11 @@ py::tuple run_cycle(const Vehicle& v, const std::string& cycle_name, const std::
     run.dt_s = dt_s;
     run.record = record;
     if (v.spec->architecture == vehicle::Architecture::conventional) {
-      auto car = sim::ConventionalVehicle::build(*v.spec, build);
-      result = sim::run_cycle(*car, trace, run);
+      auto car = conventional::ConventionalVehicle::build(*v.spec, build);
+      result = run_cycle(*car, trace, run);
     } else {
-      auto car = sim::HybridVehicle::build(*v.spec, build);
-      result = sim::run_cycle(*car, trace, run);
+      auto car = hybrid::HybridVehicle::build(*v.spec, build);
+      result = run_cycle(*car, trace, run);
     }
   }
   return py::make_tuple(to_py(result.summary.to_json()), series_to_numpy(result.series));

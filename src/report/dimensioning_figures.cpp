@@ -34,7 +34,6 @@ Table dimensioning_table(const scenarios::DimensioningResult& d) {
 }
 
 void add_dimensioning(Report& r, const scenarios::DimensioningResult& d, const scenarios::DutyLimits& limits) {
-  using S = sim::Sample;
   std::string lifted;
   for (const auto& o : d.overrides) lifted += (lifted.empty() ? "" : ", ") + o;
   r.sections.push_back(Section{
@@ -64,27 +63,27 @@ void add_dimensioning(Report& r, const scenarios::DimensioningResult& d, const s
 
     json speed = json::array();
     if (run.trace)
-      speed.push_back(series(col(a, &S::time_s), col(a, &S::target_speed_kmh), "cycle", {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
-    speed.push_back(series(col(a, &S::time_s), col(a, &S::speed_kmh), "real limits"));
-    speed.push_back(series(col(b, &S::time_s), col(b, &S::speed_kmh), "limits lifted"));
+      speed.push_back(series(col(a, "time_s"), col(a, "target_speed_kmh"), "cycle", {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
+    speed.push_back(series(col(a, "time_s"), col(a, "speed_kmh"), "real limits"));
+    speed.push_back(series(col(b, "time_s"), col(b, "speed_kmh"), "limits lifted"));
     const char* thesis = run.id == "accel-0-100" ? " (thesis fig. 5.4)" : run.id == "accel-80-120" ? " (thesis fig. 5.6)" : "";
     sec.figures.push_back(figure(p + "-speed", std::string("Vehicle speed, real limits and lifted") + thesis, speed, "time, s",
                                  "speed, km/h"));
 
-    auto envelope = [&](const char* id, const char* title, const components::MachineParams& m, double S::*w, double S::*t) {
+    auto envelope = [&](const char* id, const char* title, const components::MachineParams& m, std::string_view w, std::string_view t) {
       sec.figures.push_back(machine_envelope(p + id, title, m,
                                              {{"real limits", col(a, w), col(a, t), "royalblue"},
                                               {"limits lifted", col(b, w), col(b, t), "red"}}));
     };
     envelope("-generator-envelope", "Generator: demand with the limits lifted over its real envelope", limits.generator,
-             &S::generator_speed_rpm, &S::generator_torque_nm);
+             "generator_speed_rpm", "generator_torque_nm");
     envelope("-traction-motor-envelope", "Traction motor: demand with the limits lifted over its real envelope",
-             limits.traction_motor, &S::traction_motor_speed_rpm, &S::traction_motor_torque_nm);
+             limits.traction_motor, "traction_motor_speed_rpm", "traction_motor_torque_nm");
 
     const double dis = limits.battery.max_discharge_power_w * 1e-3, chg = limits.battery.max_charge_power_w * 1e-3;
     auto bp = figure(p + "-battery-power", "Battery power, real limits and lifted (dashed: the real power limits)",
-                     json::array({series(col(a, &S::time_s), col(a, &S::battery_power_w, 1e-3), "real limits"),
-                                  series(col(b, &S::time_s), col(b, &S::battery_power_w, 1e-3), "limits lifted")}),
+                     json::array({series(col(a, "time_s"), col(a, "battery_power_w", 1e-3), "real limits"),
+                                  series(col(b, "time_s"), col(b, "battery_power_w", 1e-3), "limits lifted")}),
                      "time, s", "power, kW (> 0 discharge)");
     bp.layout["shapes"] = json::array({hline(dis, "red"), hline(-chg, "red")});
     sec.figures.push_back(std::move(bp));
@@ -92,12 +91,12 @@ void add_dimensioning(Report& r, const scenarios::DimensioningResult& d, const s
     const auto dt = sample_dt(b);
     const double gk = limits.generator.peak_power_w * 1e-3, tk = limits.traction_motor.peak_power_w * 1e-3;
     sec.figures.push_back(power_histogram(p + "-generator-histogram", "Generator, limits lifted: time and energy per electric power",
-                                          col(b, &S::generator_electric_power_w, 1e-3), dt, {-gk, gk}));
+                                          col(b, "generator_electric_power_w", 1e-3), dt, {-gk, gk}));
     sec.figures.push_back(power_histogram(p + "-traction-motor-histogram",
                                           "Traction motor, limits lifted: time and energy per electric power",
-                                          col(b, &S::traction_motor_electric_power_w, 1e-3), dt, {-tk, tk}));
+                                          col(b, "traction_motor_electric_power_w", 1e-3), dt, {-tk, tk}));
     sec.figures.push_back(power_histogram(p + "-battery-histogram", "Battery, limits lifted: time and energy per terminal power",
-                                          col(b, &S::battery_power_w, 1e-3), dt, {-chg, dis}));
+                                          col(b, "battery_power_w", 1e-3), dt, {-chg, dis}));
     r.sections.push_back(std::move(sec));
   }
 }

@@ -133,8 +133,8 @@ Figure engine_map(const std::string& id, const components::Engine& e, const sim:
   std::vector<double> fl;
   for (double n_rpm : speed_rpm) fl.push_back(e.max_torque_nm(n_rpm / rpm_per_rad_s));
   std::vector<double> on_speed, on_torque;
-  for (const auto& s : ts.samples)
-    if (s.engine_state == 2.0 && s.engine_torque_nm > 0) on_speed.push_back(s.engine_speed_rpm), on_torque.push_back(s.engine_torque_nm);
+  for (const auto& s : ts.rows<hybrid::Sample>())
+    if (s.engine_state == 2 && s.engine_torque_nm > 0) on_speed.push_back(s.engine_speed_rpm), on_torque.push_back(s.engine_torque_nm);
   json data = json::array(
       {{{"type", "contour"}, {"name", "BSFC, g/kWh"}, {"x", speed_rpm}, {"y", torque}, {"z", z}, {"colorscale", "Viridis"},
         {"reversescale", true}, {"contours", {{"start", std::floor(bmin / 5) * 5}, {"end", std::floor(bmin / 5) * 5 + 250}, {"size", 10},
@@ -148,7 +148,7 @@ Figure engine_map(const std::string& id, const components::Engine& e, const sim:
   return f;
 }
 
-Figure variogram(const std::string& id, const sim::HybridVehicle& v, double r, const sim::TimeSeries& ts) {
+Figure variogram(const std::string& id, const hybrid::HybridVehicle& v, double r, const sim::TimeSeries& ts) {
   const auto& t = v.variogram.lines();
   json data = json::array();
   for (std::size_t i = 0; i < t.x().size(); ++i) {
@@ -160,8 +160,8 @@ Figure variogram(const std::string& id, const sim::HybridVehicle& v, double r, c
     data.push_back(line(kmh, rpm, fmt::format("pedal {:.2f}", t.x()[i])));
   }
   std::vector<double> sp, en;
-  for (const auto& s : ts.samples)
-    if (s.engine_state == 2.0) sp.push_back(s.speed_kmh), en.push_back(s.engine_speed_rpm);
+  for (const auto& s : ts.rows<hybrid::Sample>())
+    if (s.engine_state == 2) sp.push_back(s.speed_kmh), en.push_back(s.engine_speed_rpm);
   data.push_back(points(sp, en, "run (engine running)", {{"marker", {{"size", 3}, {"color", "red"}, {"opacity", 0.3}}}}));
   return figure(id, "Variogram: engine speed set point per pedal against vehicle speed, with the run (thesis fig. 4.3)", data,
                 "vehicle speed, km/h (wheel speed x dynamic radius)", "engine speed, rpm");
@@ -169,7 +169,7 @@ Figure variogram(const std::string& id, const sim::HybridVehicle& v, double r, c
 
 // The thesis' fig. 3.3: overall ratio Itot = w_wheels / w_engine against the variator ratio
 // Ivar = w_TM / w_PG for each mode, from the transmission solver, with the run's points.
-Figure speed_ratio(const std::string& id, const sim::HybridVehicle& v, double r, const sim::TimeSeries& ts) {
+Figure speed_ratio(const std::string& id, const hybrid::HybridVehicle& v, double r, const sim::TimeSeries& ts) {
   json data = json::array();
   for (const auto& series : transmission::speed_ratio_diagram(v.transmission)) {
     std::vector<double> ivar, itot;
@@ -177,8 +177,8 @@ Figure speed_ratio(const std::string& id, const sim::HybridVehicle& v, double r,
     data.push_back(line(ivar, itot, series.mode));
   }
   std::vector<double> ivar, itot;
-  for (const auto& s : ts.samples) {
-    if (s.engine_state != 2.0 || std::abs(s.generator_speed_rpm) < 1.0 || s.engine_speed_rpm < 1.0) continue;
+  for (const auto& s : ts.rows<hybrid::Sample>()) {
+    if (s.engine_state != 2 || std::abs(s.generator_speed_rpm) < 1.0 || s.engine_speed_rpm < 1.0) continue;
     const double w_wheels = s.speed_kmh * units::kmh_to_m_s / r;
     ivar.push_back(s.traction_motor_speed_rpm / s.generator_speed_rpm);
     itot.push_back(w_wheels / (s.engine_speed_rpm / rpm_per_rad_s));
@@ -191,7 +191,7 @@ Figure speed_ratio(const std::string& id, const sim::HybridVehicle& v, double r,
   return f;
 }
 
-void add_socogram(Section& sec, const std::string& p, const sim::HybridVehicle& v, const sim::TimeSeries& ts) {
+void add_socogram(Section& sec, const std::string& p, const hybrid::HybridVehicle& v, const sim::TimeSeries& ts) {
   const char* names[3] = {"hybrid mode 1", "hybrid mode 2", "lock-up"};
   const auto& sg = v.calibration.socogram;
   for (std::size_t m = 0; m < 3; ++m) {
@@ -207,8 +207,8 @@ void add_socogram(Section& sec, const std::string& p, const sim::HybridVehicle& 
       rs.push_back(sg.regen_power_w.x()[j]), rk.push_back(sg.regen_power_w.y()[j] * 1e-3);
     data.push_back(line(rs, rk, "regenerative braking", {{"line", {{"dash", "dash"}, {"color", "gray"}}}}));
     std::vector<double> s_run, p_run;
-    const double mode_value = 2.0 + static_cast<double>(m);  // operating modes 2, 3, 4
-    for (const auto& s : ts.samples)
+    const int mode_value = 2 + static_cast<int>(m);  // operating modes 2, 3, 4
+    for (const auto& s : ts.rows<hybrid::Sample>())
       if (s.operating_mode == mode_value) s_run.push_back(s.soc), p_run.push_back(s.battery_power_set_w * 1e-3);
     data.push_back(points(s_run, p_run, "run's set point in this mode", {{"marker", {{"size", 4}, {"color", "red"}}}}));
     sec.figures.push_back(figure(fmt::format("{}-socogram-{}", p, m + 1),
@@ -311,8 +311,7 @@ Table audit_table(const std::string& title, const std::vector<std::pair<std::str
 }
 
 void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string& p, const SeriesPlots& o) {
-  using S = sim::Sample;
-  const auto t = col(ts, &S::time_s);
+  const auto t = col(ts, "time_s");
   auto add = [&](std::string id, std::string title, std::string ylabel, json data) {
     auto f = figure(p + "-" + id, std::move(title), std::move(data), "time, s", ylabel);
     f.layout["xaxis"]["matches"] = nullptr;
@@ -321,9 +320,9 @@ void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string&
   };
   json speed = json::array();
   if (o.trace)
-    speed.push_back(series(t, col(ts, &S::target_speed_kmh), o.trace_name, {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
-  speed.push_back(series(t, col(ts, &S::speed_kmh), o.others.empty() ? "vehicle" : "vehicle (this run)"));
-  for (const auto& [name, other] : o.others) speed.push_back(series(col(*other, &S::time_s), col(*other, &S::speed_kmh), name));
+    speed.push_back(series(t, col(ts, "target_speed_kmh"), o.trace_name, {{"line", {{"dash", "dot"}, {"color", "black"}}}}));
+  speed.push_back(series(t, col(ts, "speed_kmh"), o.others.empty() ? "vehicle" : "vehicle (this run)"));
+  for (const auto& [name, other] : o.others) speed.push_back(series(col(*other, "time_s"), col(*other, "speed_kmh"), name));
   const auto k = add("speed", o.speed_title, "speed, km/h", speed);
   if (!o.speed_lines_kmh.empty()) {
     json shapes = json::array();
@@ -331,26 +330,26 @@ void add_time_series(Section& sec, const sim::TimeSeries& ts, const std::string&
     sec.figures[k].layout["shapes"] = shapes;
   }
   add("pedal", "Pedals: accelerator, brake, and the effective pedal the control unit uses", "pedal, -",
-      {series(t, col(ts, &S::pedal), "accelerator"), series(t, col(ts, &S::brake), "brake"),
-       series(t, col(ts, &S::effective_pedal), "effective pedal", {{"line", {{"dash", "dot"}}}})});
+      {series(t, col(ts, "pedal"), "accelerator"), series(t, col(ts, "brake"), "brake"),
+       series(t, col(ts, "effective_pedal"), "effective pedal", {{"line", {{"dash", "dot"}}}})});
   add("mode", "Operating mode (0 el 1, 1 el 2, 2 hybrid 1, 3 hybrid 2, 4 lock-up) and transmission mode", "mode",
-      {steps(t, col(ts, &S::operating_mode), "operating mode"),
-       steps(t, col(ts, &S::transmission_mode), "transmission mode", {{"dash", "dot"}}),
-       steps(t, col(ts, &S::engine_state), "engine state (0 off, 1 crank, 2 run, 3 stop)")});
+      {steps(t, col(ts, "operating_mode"), "operating mode"),
+       steps(t, col(ts, "transmission_mode"), "transmission mode", {{"dash", "dot"}}),
+       steps(t, col(ts, "engine_state"), "engine state (0 off, 1 crank, 2 run, 3 stop)")});
   add("engine-speed", "Engine speed and set point", "speed, rpm",
-      {series(t, col(ts, &S::engine_speed_rpm), "engine speed"),
-       series(t, col(ts, &S::engine_set_point_rpm), "set point", {{"line", {{"dash", "dash"}}}}),
-       series(t, col(ts, &S::engine_raw_set_point_rpm), "variogram set point (pedal)", {{"line", {{"dash", "dot"}}}})});
+      {series(t, col(ts, "engine_speed_rpm"), "engine speed"),
+       series(t, col(ts, "engine_set_point_rpm"), "set point", {{"line", {{"dash", "dash"}}}}),
+       series(t, col(ts, "engine_raw_set_point_rpm"), "variogram set point (pedal)", {{"line", {{"dash", "dot"}}}})});
   add("machine-torque", "Machine and engine torques", "torque, N m",
-      {series(t, col(ts, &S::generator_torque_nm), "generator"), series(t, col(ts, &S::traction_motor_torque_nm), "traction motor"),
-       series(t, col(ts, &S::engine_torque_nm), "engine")});
+      {series(t, col(ts, "generator_torque_nm"), "generator"), series(t, col(ts, "traction_motor_torque_nm"), "traction motor"),
+       series(t, col(ts, "engine_torque_nm"), "engine")});
   add("machine-power", "Machine electric powers (> 0 drawn from the bus)", "power, kW",
-      {series(t, col(ts, &S::generator_electric_power_w, 1e-3), "generator"),
-       series(t, col(ts, &S::traction_motor_electric_power_w, 1e-3), "traction motor")});
+      {series(t, col(ts, "generator_electric_power_w", 1e-3), "generator"),
+       series(t, col(ts, "traction_motor_electric_power_w", 1e-3), "traction motor")});
   add("battery-power", "Battery power (> 0 discharge) and the SOCogram set point", "power, kW",
-      {series(t, col(ts, &S::battery_power_w, 1e-3), "battery"),
-       series(t, col(ts, &S::battery_power_set_w, 1e-3), "set point", {{"line", {{"dash", "dot"}}}})});
-  add("soc", "Battery state of charge", "SOC, -", {series(t, col(ts, &S::soc), "SOC")});
+      {series(t, col(ts, "battery_power_w", 1e-3), "battery"),
+       series(t, col(ts, "battery_power_set_w", 1e-3), "set point", {{"line", {{"dash", "dot"}}}})});
+  add("soc", "Battery state of charge", "SOC, -", {series(t, col(ts, "soc"), "SOC")});
 }
 
 void add_operating_maps(Section& sec, const sim::TimeSeries& ts, const VehicleView& v, const std::string& p, bool socogram) {
@@ -362,24 +361,23 @@ void add_operating_maps(Section& sec, const sim::TimeSeries& ts, const VehicleVi
 }
 
 void add_duty(Section& sec, const sim::TimeSeries& ts, const scenarios::DutyLimits& limits, const std::string& p) {
-  using S = sim::Sample;
   const auto d = scenarios::duty_of(ts, limits);
   sec.tables.push_back(duty_table("Duty for dimensioning (peak and RMS over the run; beyond: outside the real limits)",
                                   {{"generator", d[0]}, {"traction motor", d[1]}, {"battery", d[2]}}));
   const auto dt = sample_dt(ts);
   sec.figures.push_back(machine_envelope(p + "-generator-envelope", "Generator operating points over its torque-speed envelope",
                                          limits.generator,
-                                         {{"operating points", col(ts, &S::generator_speed_rpm), col(ts, &S::generator_torque_nm), ""}}));
+                                         {{"operating points", col(ts, "generator_speed_rpm"), col(ts, "generator_torque_nm"), ""}}));
   sec.figures.push_back(machine_envelope(
       p + "-traction-motor-envelope", "Traction-motor operating points over its torque-speed envelope", limits.traction_motor,
-      {{"operating points", col(ts, &S::traction_motor_speed_rpm), col(ts, &S::traction_motor_torque_nm), ""}}));
+      {{"operating points", col(ts, "traction_motor_speed_rpm"), col(ts, "traction_motor_torque_nm"), ""}}));
   const double gk = limits.generator.peak_power_w * 1e-3, tk = limits.traction_motor.peak_power_w * 1e-3;
   sec.figures.push_back(power_histogram(p + "-generator-histogram", "Generator: time and energy per electric power",
-                                        col(ts, &S::generator_electric_power_w, 1e-3), dt, {-gk, gk}));
+                                        col(ts, "generator_electric_power_w", 1e-3), dt, {-gk, gk}));
   sec.figures.push_back(power_histogram(p + "-traction-motor-histogram", "Traction motor: time and energy per electric power",
-                                        col(ts, &S::traction_motor_electric_power_w, 1e-3), dt, {-tk, tk}));
+                                        col(ts, "traction_motor_electric_power_w", 1e-3), dt, {-tk, tk}));
   sec.figures.push_back(power_histogram(p + "-battery-histogram", "Battery: time and energy per terminal power (> 0 discharge)",
-                                        col(ts, &S::battery_power_w, 1e-3), dt,
+                                        col(ts, "battery_power_w", 1e-3), dt,
                                         {-limits.battery.max_charge_power_w * 1e-3, limits.battery.max_discharge_power_w * 1e-3}));
 }
 
@@ -396,8 +394,7 @@ Table run_key_figures(const sim::RunSummary& s) {
   add("time outside +-2 km/h, s", num(s.missed_s, 1));
   add("engine starts", std::to_string(s.engine_starts));
   add("mode shifts", std::to_string(s.mode_shifts));
-  for (int m = 0; m < control::operating_mode_count; ++m)
-    add(fmt::format("time in {}, s", control::name(static_cast<control::OperatingMode>(m))), num(s.mode_time_s[static_cast<std::size_t>(m)], 0));
+  for (const auto& [mode, time_s] : s.mode_time_s) add(fmt::format("time in {}, s", mode), num(time_s, 0));
   add("energy balance residual", fmt::format("{:.2e}", s.audit.residual_relative()));
   return t;
 }

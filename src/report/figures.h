@@ -12,8 +12,8 @@
 #include "scenarios/dimensioning.h"
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
-#include "sim/hybrid_vehicle.h"
-#include "sim/simulation.h"
+#include "hybrid/vehicle.h"
+#include "hybrid/simulation.h"
 
 namespace hevsim::report {
 
@@ -22,7 +22,7 @@ namespace hevsim::report {
 // hybrid's own, which are the real ones unless the run was a dimensioning run).
 struct VehicleView {
   const components::Engine* engine = nullptr;
-  const sim::HybridVehicle* hybrid = nullptr;
+  const hybrid::HybridVehicle* hybrid = nullptr;
   double wheel_radius_m = 0;
   const scenarios::DutyLimits* limits = nullptr;
 };

@@ -187,11 +187,9 @@ void MatFile::add_vector(const std::string& name, std::vector<double> values) {
 }
 
 void MatFile::add_series(const sim::TimeSeries& series, const std::string& prefix) {
-  for (const auto& c : sim::columns()) {
-    std::vector<double> v;
-    v.reserve(series.samples.size());
-    for (const auto& s : series.samples) v.push_back(s.*(c.field));
-    add_vector(prefix + c.name, std::move(v));
+  for (const auto& name : series.names()) {
+    const auto values = series.column(name);
+    add_vector(prefix + name, std::vector<double>(values.begin(), values.end()));
   }
 }
 

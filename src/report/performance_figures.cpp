@@ -79,7 +79,7 @@ void add_acceleration(Report& r, const scenarios::AccelerationResult& a, const V
   add_run_plots(sec, a.series, v, "accel", o);
   for (auto& f : sec.figures) {
     if (f.id == "accel-speed") {
-      f.data.push_back(series(col(a.series, &sim::Sample::time_s), col(a.series, &sim::Sample::acceleration_m_s2),
+      f.data.push_back(series(col(a.series, "time_s"), col(a.series, "acceleration_m_s2"),
                               "acceleration, m/s2", {{"yaxis", "y2"}, {"line", {{"color", "gray"}}}}));
       f.layout["yaxis2"] = {{"title", {{"text", "acceleration, m/s2"}}}, {"overlaying", "y"}, {"side", "right"}};
     }
@@ -115,19 +115,24 @@ void add_top_speed(Report& r, const scenarios::TopSpeedResult& t, const scenario
   add_time_series(sec, run, "top-speed", o);
 
   // The power balance over the run, and its mean over the window that decided the result.
-  using S = sim::Sample;
   std::vector<double> time, engine, wheels;
-  for (const auto& s : run.samples) {
-    time.push_back(s.time_s);
-    engine.push_back(s.engine_torque_nm * s.engine_speed_rpm / rpm_per_rad_s * 1e-3);
-    wheels.push_back(s.traction_force_n * s.speed_kmh * units::kmh_to_m_s * 1e-3);
+  {
+    const auto times = run.column("time_s"), torque = run.column("engine_torque_nm"), n = run.column("engine_speed_rpm"),
+               force = run.column("traction_force_n"), speed = run.column("speed_kmh");
+    for (std::size_t i = 0; i < run.size(); ++i) {
+      time.push_back(times[i]);
+      engine.push_back(torque[i] * n[i] / rpm_per_rad_s * 1e-3);
+      wheels.push_back(force[i] * speed[i] * units::kmh_to_m_s * 1e-3);
+    }
+  }
+  auto lines = json::array({series(time, engine, "engine (torque x speed)"), series(time, wheels, "at the wheels (traction force x speed)")});
+  if (run.has("battery_power_w")) {  // a hybrid: its machines and battery
+    lines.push_back(series(time, col(run, "battery_power_w", 1e-3), "battery (> 0 discharge)"));
+    lines.push_back(series(time, col(run, "generator_electric_power_w", 1e-3), "generator electric"));
+    lines.push_back(series(time, col(run, "traction_motor_electric_power_w", 1e-3), "traction motor electric"));
   }
   auto f = figure("top-speed-power", "Power balance: engine, machines, battery and traction power at the wheels (shaded: the window)",
-                  json::array({series(time, engine, "engine (torque x speed)"), series(time, wheels, "at the wheels (traction force x speed)"),
-                               series(time, col(run, &S::battery_power_w, 1e-3), "battery (> 0 discharge)"),
-                               series(time, col(run, &S::generator_electric_power_w, 1e-3), "generator electric"),
-                               series(time, col(run, &S::traction_motor_electric_power_w, 1e-3), "traction motor electric")}),
-                  "time, s", "power, kW");
+                  lines, "time, s", "power, kW");
   if (!time.empty()) f.layout["shapes"] = json::array({band(time.back() - def.sustained.window_s, time.back())});
   sec.figures.push_back(std::move(f));
   const double v_m_s = st.mean_speed_kmh * units::kmh_to_m_s;
@@ -176,15 +181,15 @@ void add_grade(Report& r, const scenarios::GradeResult& g, const VehicleView& v)
                   "grade, %", "speed, km/h");
   f.layout["yaxis2"] = {{"title", {{"text", "battery power, kW"}}}, {"overlaying", "y"}, {"side", "right"}};
   sec.figures.push_back(std::move(f));
-  const bool held = g.grade_percent && !g.series.samples.empty();
+  const bool held = g.grade_percent && !g.series.empty();
   const auto& run = held ? g.series : g.failing_series;
-  if (!run.samples.empty()) {
+  if (!run.empty()) {
     SeriesPlots o;
     o.trace_name = "target speed";
     o.speed_title = held ? fmt::format("The run at the largest grade held, {:.1f} %", *g.grade_percent)
                          : "The run at the lowest grade tried (not held)";
     const double failing = lowest_failed_grade(g.trials, [](const auto& t) { return !t.held; });
-    if (held && !g.failing_series.samples.empty())
+    if (held && !g.failing_series.empty())
       o.others.push_back({fmt::format("lowest grade not held, {:.1f} %", failing), &g.failing_series});
     add_run_plots(sec, run, v, "grade", o);
   }
@@ -219,16 +224,16 @@ void add_takeoff(Report& r, const scenarios::TakeoffResult& t, const VehicleView
                   "grade, %", "time, s");
   f.layout["shapes"] = json::array({hline(t.within_s)});
   sec.figures.push_back(std::move(f));
-  const bool reached = t.grade_percent && !t.series.samples.empty();
+  const bool reached = t.grade_percent && !t.series.empty();
   const auto& run = reached ? t.series : t.failing_series;
-  if (!run.samples.empty()) {
+  if (!run.empty()) {
     SeriesPlots o;
     o.trace = false;
     o.speed_title = reached ? fmt::format("The take-off at the largest grade, {:.1f} % (dashed: the target speed)", *t.grade_percent)
                             : "The take-off at the lowest grade tried (not reached)";
     o.speed_lines_kmh = {t.target_kmh};
     const double failing = lowest_failed_grade(t.trials, [](const auto& x) { return !x.reached; });
-    if (reached && !t.failing_series.samples.empty())
+    if (reached && !t.failing_series.empty())
       o.others.push_back({fmt::format("lowest grade not reached, {:.1f} %", failing), &t.failing_series});
     add_run_plots(sec, run, v, "takeoff", o);
   }

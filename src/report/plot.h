@@ -20,10 +20,11 @@ namespace hevsim::report::plot {
 using nlohmann::json;
 inline constexpr double rpm_per_rad_s = 30.0 / std::numbers::pi;
 
-inline std::vector<double> col(const sim::TimeSeries& ts, double sim::Sample::*f, double scale = 1.0) {
+// A column of a run's time series, scaled.
+inline std::vector<double> col(const sim::TimeSeries& ts, std::string_view name, double scale = 1.0) {
   std::vector<double> v;
-  v.reserve(ts.samples.size());
-  for (const auto& s : ts.samples) v.push_back(s.*f * scale);
+  v.reserve(ts.size());
+  for (double x : ts.column(name)) v.push_back(x * scale);
   return v;
 }
 
@@ -85,8 +86,9 @@ std::string opt(const Opt& v, int prec = 2) {
 
 // Time step of each sample (to the next one), for time and energy weights.
 inline std::vector<double> sample_dt(const sim::TimeSeries& ts) {
-  std::vector<double> dt(ts.samples.size(), 0.0);
-  for (std::size_t i = 0; i + 1 < ts.samples.size(); ++i) dt[i] = ts.samples[i + 1].time_s - ts.samples[i].time_s;
+  std::vector<double> dt(ts.size(), 0.0);
+  const auto t = ts.column("time_s");
+  for (std::size_t i = 0; i + 1 < ts.size(); ++i) dt[i] = t[i + 1] - t[i];
   return dt;
 }
 

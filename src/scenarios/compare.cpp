@@ -10,7 +10,7 @@
 #include "numerics/units.h"
 #include "scenarios/fuel.h"
 #include "scenarios/performance.h"
-#include "sim/conventional_simulation.h"
+#include "conventional/simulation.h"
 
 namespace hevsim::scenarios {
 
@@ -18,8 +18,8 @@ namespace {
 
 nlohmann::json opt(const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); }
 
-std::unique_ptr<sim::ConventionalVehicle> build_conventional(const vehicle::VehicleSpec& spec) {
-  return sim::ConventionalVehicle::build(spec);
+std::unique_ptr<conventional::ConventionalVehicle> build_conventional(const vehicle::VehicleSpec& spec) {
+  return conventional::ConventionalVehicle::build(spec);
 }
 
 CycleFigures conventional_cycle(const vehicle::VehicleSpec& spec, const MatrixEntry& e, const cycle::DriveCycle& c,
@@ -29,7 +29,7 @@ CycleFigures conventional_cycle(const vehicle::VehicleSpec& spec, const MatrixEn
   o.dt_s = s.dt_s;
   o.engine_temp_c = e.engine_temp_c;
   o.record = false;
-  const auto r = sim::run_cycle(*car, c, o).summary;
+  const auto r = run_cycle(*car, c, o).summary;
   CycleFigures f;
   f.fuel_l_per_100km = r.fuel_l_per_100km;
   f.co2_g_per_km = r.co2_g_per_km;

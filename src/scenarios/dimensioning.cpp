@@ -12,7 +12,7 @@
 #include "io/toml_reader.h"
 #include "numerics/units.h"
 #include "scenarios/scenario.h"
-#include "sim/hybrid_vehicle.h"
+#include "hybrid/vehicle.h"
 
 namespace hevsim::scenarios {
 
@@ -139,12 +139,12 @@ nlohmann::json ComponentDuty::to_json() const {
 
 namespace {
 
-using S = sim::Sample;
 
 // Time to the next sample (the last one weighs nothing).
 std::vector<double> sample_dt(const sim::TimeSeries& ts) {
-  std::vector<double> dt(ts.samples.size(), 0.0);
-  for (std::size_t i = 0; i + 1 < ts.samples.size(); ++i) dt[i] = ts.samples[i + 1].time_s - ts.samples[i].time_s;
+  std::vector<double> dt(ts.size(), 0.0);
+  const auto t = ts.column("time_s");
+  for (std::size_t i = 0; i + 1 < ts.size(); ++i) dt[i] = t[i + 1] - t[i];
   return dt;
 }
 
@@ -171,8 +171,8 @@ void finish(ComponentDuty& d, const Accumulator& a) {
 constexpr double torque_slack = 0.01;
 
 ComponentDuty machine_duty(const char* name, const components::MachineParams& params, const components::MachineParams* run,
-                           const sim::TimeSeries& ts, const std::vector<double>& dt, double S::*speed_rpm, double S::*torque_nm,
-                           double S::*power_w) {
+                           const sim::TimeSeries& ts, const std::vector<double>& dt, std::string_view speed_rpm, std::string_view torque_nm,
+                           std::string_view power_w) {
   components::Machine m(params);
   m.set_limits_lifted(false);
   components::Machine mr(run ? *run : params);
@@ -182,9 +182,9 @@ ComponentDuty machine_duty(const char* name, const components::MachineParams& pa
   d.limit_motoring_kw = d.limit_generating_kw = params.peak_power_w * 1e-3;
   d.limit_continuous_kw = params.continuous_power_w * 1e-3;
   Accumulator a;
-  for (std::size_t i = 0; i < ts.samples.size(); ++i) {
-    const auto& s = ts.samples[i];
-    const double w = s.*speed_rpm * units::rpm_to_rad_s, t = s.*torque_nm, p = s.*power_w * 1e-3;
+  const auto speeds = ts.column(speed_rpm), torques = ts.column(torque_nm), powers = ts.column(power_w);
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const double w = speeds[i] * units::rpm_to_rad_s, t = torques[i], p = powers[i] * 1e-3;
     d.peak_torque_nm = std::max(d.peak_torque_nm, std::abs(t));
     d.peak_motoring_kw = std::max(d.peak_motoring_kw, p);
     d.peak_generating_kw = std::max(d.peak_generating_kw, -p);
@@ -214,9 +214,10 @@ ComponentDuty battery_duty(const components::BatteryParams& b, const sim::TimeSe
   const double v_min = b.module_min_voltage_v * b.modules_in_series, v_max = b.module_max_voltage_v * b.modules_in_series;
   constexpr double slack_w = 1e-3, slack_a = 1e-6, slack_v = 1e-6;
   Accumulator a;
-  for (std::size_t i = 0; i < ts.samples.size(); ++i) {
-    const auto& s = ts.samples[i];
-    const double p_w = s.battery_power_w, p = p_w * 1e-3, c = s.battery_current_a, v = s.battery_voltage_v;
+  const auto powers = ts.column("battery_power_w"), currents = ts.column("battery_current_a"),
+             voltages = ts.column("battery_voltage_v");
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const double p_w = powers[i], p = p_w * 1e-3, c = currents[i], v = voltages[i];
     d.peak_motoring_kw = std::max(d.peak_motoring_kw, p);
     d.peak_generating_kw = std::max(d.peak_generating_kw, -p);
     d.peak_discharge_current_a = std::max(d.peak_discharge_current_a, c);
@@ -238,10 +239,10 @@ ComponentDuty battery_duty(const components::BatteryParams& b, const sim::TimeSe
 
 std::vector<ComponentDuty> duty_of(const sim::TimeSeries& ts, const DutyLimits& l, const DutyLimits* run) {
   const auto dt = sample_dt(ts);
-  return {machine_duty("generator", l.generator, run ? &run->generator : nullptr, ts, dt, &S::generator_speed_rpm,
-                       &S::generator_torque_nm, &S::generator_electric_power_w),
+  return {machine_duty("generator", l.generator, run ? &run->generator : nullptr, ts, dt, "generator_speed_rpm",
+                       "generator_torque_nm", "generator_electric_power_w"),
           machine_duty("traction_motor", l.traction_motor, run ? &run->traction_motor : nullptr, ts, dt,
-                       &S::traction_motor_speed_rpm, &S::traction_motor_torque_nm, &S::traction_motor_electric_power_w),
+                       "traction_motor_speed_rpm", "traction_motor_torque_nm", "traction_motor_electric_power_w"),
           battery_duty(l.battery, ts, dt)};
 }
 
@@ -284,11 +285,11 @@ DimensioningResult run_dimensioning(const DimensioningDefinition& d, const vehic
     const sim::RunResult* real_run = real_cycle_run && real_cycle_run->summary.cycle == trace.name ? real_cycle_run : nullptr;
     if (!real_run) {
       auto car = build_hybrid(real);
-      r_real = sim::run_cycle(*car, trace, o);
+      r_real = run_cycle(*car, trace, o);
       real_run = &r_real;
     }
     auto car = build_hybrid(lifted);
-    auto r_lift = sim::run_cycle(*car, trace, o);
+    auto r_lift = run_cycle(*car, trace, o);
     const auto& a = real_run->summary;
     const auto& b = r_lift.summary;
     run.outcome = {{"trace error max, km/h", a.trace_error_max_kmh, b.trace_error_max_kmh},

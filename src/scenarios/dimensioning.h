@@ -29,7 +29,7 @@
 
 #include "cycle/drive_cycle.h"
 #include "scenarios/performance.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "sim/time_series.h"
 #include "vehicle/vehicle.h"
 

@@ -482,7 +482,7 @@ sim::RunSummary FuelRunner::run(const cycle::DriveCycle& c, double soc_start, do
   o.engine_temp_c = engine_temp_c;
   o.repeat = repeat;
   o.record = false;  // the corrections need the totals only
-  return sim::run_cycle(*car, c, o).summary;
+  return run_cycle(*car, c, o).summary;
 }
 
 FuelPoint FuelRunner::point(const cycle::DriveCycle& c, double soc_start, double engine_temp_c) const {

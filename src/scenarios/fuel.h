@@ -25,7 +25,7 @@
 
 #include "cycle/drive_cycle.h"
 #include "sim/energy_audit.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::scenarios {

@@ -14,10 +14,10 @@
 #include "io/error.h"
 #include "io/toml_reader.h"
 #include "numerics/units.h"
-#include "sim/conventional_simulation.h"
-#include "sim/hybrid_vehicle.h"
+#include "conventional/simulation.h"
+#include "hybrid/vehicle.h"
 #include "sim/run_loop.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 
 namespace hevsim::scenarios {
 
@@ -166,18 +166,26 @@ struct Architecture {
   using Vehicle = V;
   using Sim = S;
 };
-using HybridCar = Architecture<sim::HybridVehicle, sim::Simulation>;
-using ConventionalCar = Architecture<sim::ConventionalVehicle, sim::ConventionalSimulation>;
+using HybridCar = Architecture<hybrid::HybridVehicle, hybrid::Simulation>;
+using ConventionalCar = Architecture<conventional::ConventionalVehicle, conventional::ConventionalSimulation>;
 
 // The one place where the tests tell the architectures apart: what they call the transmission
-// mode (the hybrid's mode 1-3, the conventional car's gear), how many there are, and when the
-// driveline runs at a fixed ratio (the hybrid's lock-up, the conventional car's clutch locked).
-int transmission_mode(const sim::Simulation& s) { return s.transmission_mode(); }
-int transmission_mode(const sim::ConventionalSimulation& s) { return s.gear(); }
-std::size_t transmission_mode_count(const sim::HybridVehicle&) { return 3; }
-std::size_t transmission_mode_count(const sim::ConventionalVehicle& v) { return static_cast<std::size_t>(v.gear_count); }
-bool fixed_ratio(const sim::Simulation& s) { return s.transmission_mode() == 3; }
-bool fixed_ratio(const sim::ConventionalSimulation& s) { return s.clutch_engaged(); }
+// mode (the hybrid's mode 1-3, the conventional car's gear), how many there are, when the
+// driveline runs at a fixed ratio (the hybrid's lock-up, the conventional car's clutch locked),
+// and what a recorded sample of a car without a traction battery lacks (no SOC: NaN; no
+// battery power).
+int transmission_mode(const hybrid::Simulation& s) { return s.transmission_mode(); }
+int transmission_mode(const conventional::ConventionalSimulation& s) { return s.gear(); }
+int transmission_mode(const hybrid::Sample& x) { return x.transmission_mode; }
+int transmission_mode(const conventional::Sample& x) { return x.gear; }
+double battery_power_w(const hybrid::Sample& x) { return x.battery_power_w; }
+double battery_power_w(const conventional::Sample&) { return 0.0; }
+double soc(const hybrid::Sample& x) { return x.soc; }
+double soc(const conventional::Sample&) { return std::numeric_limits<double>::quiet_NaN(); }
+std::size_t transmission_mode_count(const hybrid::HybridVehicle&) { return 3; }
+std::size_t transmission_mode_count(const conventional::ConventionalVehicle& v) { return static_cast<std::size_t>(v.gear_count); }
+bool fixed_ratio(const hybrid::Simulation& s) { return s.transmission_mode() == 3; }
+bool fixed_ratio(const conventional::ConventionalSimulation& s) { return s.clutch_engaged(); }
 
 vehicle::Architecture architecture_of(HybridCar) { return vehicle::Architecture::power_split; }
 vehicle::Architecture architecture_of(ConventionalCar) { return vehicle::Architecture::conventional; }
@@ -203,7 +211,7 @@ Car<A> make_car(const vehicle::VehicleSpec& spec, const PerformanceConditions& c
     throw io::DataError(fmt::format("{}: this test runs {} cars (this vehicle is {})", spec.file.string(),
                                     vehicle::to_string(architecture_of(A{})), vehicle::to_string(spec.architecture)));
   Car<A> car;
-  sim::BuildOptions b;
+  vehicle::BuildOptions b;
   if (c.mass_kg > 0) b.mass_kg = c.mass_kg;
   car.vehicle = A::Vehicle::build(spec, b);
   car.mass_kg = car.vehicle->mass_kg();
@@ -214,10 +222,11 @@ Car<A> make_car(const vehicle::VehicleSpec& spec, const PerformanceConditions& c
 
 long record_every(const PerformanceConditions& c) { return std::max(1L, std::lround(c.record_interval_s / c.dt_s)); }
 
+template <class A>
 void reserve(sim::TimeSeries& s, double duration_s, const PerformanceConditions& c) {
-  s.samples.reserve(static_cast<std::size_t>(sim::StepPlan::covering(duration_s, c.dt_s).steps) /
-                        static_cast<std::size_t>(record_every(c)) +
-                    4);
+  s.reserve<typename A::Sim::Sample>(static_cast<std::size_t>(sim::StepPlan::covering(duration_s, c.dt_s).steps) /
+                                         static_cast<std::size_t>(record_every(c)) +
+                                     4);
 }
 
 // Targets: the driver holding a constant speed on a grade (or, with its pedal overridden,
@@ -266,15 +275,16 @@ struct Recorder {
   template <class Sim>
   void operator()(const Sim& s, double target_m_s) {
     just_recorded = k % every == 0;
-    if (just_recorded) series.samples.push_back(s.sample(target_m_s));
+    if (just_recorded) series.append(s.sample(target_m_s));
     ++k;
   }
 };
 
 // The last `window_s` of recorded samples of a run on a grade.
-template <class Vehicle>
-SustainedState evaluate_window(const Vehicle& v, const std::vector<sim::Sample>& s, double window_s, double grade,
+template <class A>
+SustainedState evaluate_window(const typename A::Vehicle& v, const sim::TimeSeries& series, double window_s, double grade,
                                const PerformanceDefinition& def) {
+  const auto s = series.rows<typename A::Sim::Sample>();
   SustainedState st;
   if (s.empty()) return st;
   const double t_end = s.back().time_s;
@@ -290,7 +300,7 @@ SustainedState evaluate_window(const Vehicle& v, const std::vector<sim::Sample>&
     st.mean_speed_kmh += x.speed_kmh / n;
     st.speed_min_kmh = std::min(st.speed_min_kmh, x.speed_kmh);
     st.speed_max_kmh = std::max(st.speed_max_kmh, x.speed_kmh);
-    st.battery_mean_w += x.battery_power_w / n;
+    st.battery_mean_w += battery_power_w(x) / n;
     st.engine_mean_power_w += x.engine_torque_nm * w / n;
     st.engine_reserve_w += std::max(0.0, (t_full - x.engine_torque_nm) * w) / n;
     st.engine_load_fraction += (t_full > 0 ? x.engine_torque_nm / t_full : 0.0) / n;
@@ -298,9 +308,9 @@ SustainedState evaluate_window(const Vehicle& v, const std::vector<sim::Sample>&
     st.traction_force_n += x.traction_force_n / n;
   }
   st.speed_change_kmh = s.back().speed_kmh - s[first].speed_kmh;
-  st.soc_start = s[first].soc;
-  st.soc_end = s.back().soc;
-  st.transmission_mode = static_cast<int>(s.back().transmission_mode);
+  st.soc_start = soc(s[first]);
+  st.soc_end = soc(s.back());
+  st.transmission_mode = transmission_mode(s.back());
   st.road_load_n = components::road_load_force_n(v.body(), st.mean_speed_kmh * kmh_to_m_s, grade, v.mass_kg());
   st.speed_steady = st.speed_max_kmh - st.speed_min_kmh <= def.sustained.speed_band_kmh;
   st.battery_not_source =
@@ -354,7 +364,7 @@ AccelerationResult acceleration_on(const vehicle::VehicleSpec& spec, const Perfo
   r.to_kmh = to_kmh;
   r.transmission_mode_time_s.assign(transmission_mode_count(*car.vehicle), 0.0);
   const double h = c.dt_s;
-  reserve(r.series, (rolling ? a.level_time_limit_s : 0.0) + a.time_limit_s, c);
+  reserve<A>(r.series, (rolling ? a.level_time_limit_s : 0.0) + a.time_limit_s, c);
   Recorder record{r.series, record_every(c)};
 
   // Levelling (rolling start): the driver holds the start speed until the fixed ratio has been held.
@@ -395,7 +405,7 @@ AccelerationResult acceleration_on(const vehicle::VehicleSpec& spec, const Perfo
       r.reached = true;
       r.time_s = s.time_s() - h + f * h - t0;
       r.distance_m = d_before + f * (s.totals().distance_m - d_before) - d0;
-      if (!record.just_recorded) r.series.samples.push_back(s.sample(v));
+      if (!record.just_recorded) r.series.append(s.sample(v));
       return sim::LoopControl::stop;
     }
     v_before = v;
@@ -407,9 +417,9 @@ AccelerationResult acceleration_on(const vehicle::VehicleSpec& spec, const Perfo
     r.distance_m = sim.totals().distance_m - d0;
   }
   r.soc_end = sim.soc();
-  for (auto& s : r.series.samples) {
-    s.time_s -= t0;
-    s.distance_m -= d0;
+  if (!r.series.empty()) {
+    for (double& t : r.series.column("time_s")) t -= t0;
+    for (double& d : r.series.column("distance_m")) d -= d0;
   }
   return r;
 }
@@ -475,13 +485,13 @@ TopSpeedResult top_speed_on(const vehicle::VehicleSpec& spec, const PerformanceD
       def.sustained.window_s, def.sustained.speed_band_kmh, def.sustained.battery_neutral_w);
   const long every = record_every(c);
   const long check_every = std::max(1L, std::lround(1.0 / c.dt_s));  // once a second
-  reserve(r.series, ts.time_limit_s, c);
+  reserve<A>(r.series, ts.time_limit_s, c);
   car.driver->override_pedal(def.acceleration.full_pedal);
   sim::run_loop(sim, holding(car, 0.0, 0.0), [&](const auto& s, const sim::StepTime& st) {
-    if (st.k % every == 0) r.series.samples.push_back(s.sample(s.speed_m_s()));
+    if (st.k % every == 0) r.series.append(s.sample(s.speed_m_s()));
     r.peak_speed_kmh = std::max(r.peak_speed_kmh, s.speed_m_s() * m_s_to_kmh);
     if (st.k % check_every == 0 && s.time_s() >= def.sustained.window_s) {
-      r.state = evaluate_window(*car.vehicle, r.series.samples, def.sustained.window_s, 0.0, def);
+      r.state = evaluate_window<A>(*car.vehicle, r.series, def.sustained.window_s, 0.0, def);
       // Top speed: the battery neither the source nor the sink (charging would lower the speed).
       if (r.state.speed_steady && std::abs(r.state.battery_mean_w) <= def.sustained.battery_neutral_w) {
         r.sustained = true;
@@ -490,7 +500,7 @@ TopSpeedResult top_speed_on(const vehicle::VehicleSpec& spec, const PerformanceD
     }
     return sim::LoopControl::proceed;
   }, sim::StepPlan::covering(ts.time_limit_s, c.dt_s));
-  if (!r.sustained) r.state = evaluate_window(*car.vehicle, r.series.samples, def.sustained.window_s, 0.0, def);
+  if (!r.sustained) r.state = evaluate_window<A>(*car.vehicle, r.series, def.sustained.window_s, 0.0, def);
   r.state.battery_not_source = std::abs(r.state.battery_mean_w) <= def.sustained.battery_neutral_w;
   r.top_speed_kmh = r.state.mean_speed_kmh;
   r.time_to_steady_s = sim.time_s();
@@ -527,17 +537,17 @@ GradeTrial grade_trial_on(const vehicle::VehicleSpec& spec, const PerformanceDef
   Car<A> car = make_car<A>(spec, c, v0);
   sim::TimeSeries local;
   sim::TimeSeries& rec = series ? *series : local;
-  rec.samples.clear();
-  reserve(rec, g.settle_s, c);
+  rec.clear();
+  reserve<A>(rec, g.settle_s, c);
   const long every = record_every(c);
   const auto plan = sim::StepPlan::covering(g.settle_s, c.dt_s);
   sim::run_loop(*car.sim, holding(car, v0, grade), [&](const auto& s, const sim::StepTime& st) {
-    if (st.k % every == 0 || st.k + 1 == plan.steps) rec.samples.push_back(s.sample(v0));
+    if (st.k % every == 0 || st.k + 1 == plan.steps) rec.append(s.sample(v0));
     return sim::LoopControl::proceed;
   }, plan);
   GradeTrial t;
   t.grade_percent = grade_percent;
-  t.state = evaluate_window(*car.vehicle, rec.samples, def.sustained.window_s, grade, def);
+  t.state = evaluate_window<A>(*car.vehicle, rec, def.sustained.window_s, grade, def);
   t.held = t.state.speed_min_kmh >= speed_kmh - g.speed_tolerance_kmh &&
            t.state.speed_change_kmh >= -def.sustained.speed_band_kmh && t.state.battery_not_source;
   return t;
@@ -606,11 +616,11 @@ TakeoffTrial takeoff_trial_on(const vehicle::VehicleSpec& spec, const Performanc
   t.grade_percent = grade_percent;
   const long every = record_every(c);
   if (series) {
-    series->samples.clear();
-    reserve(*series, to.within_s, c);
+    series->clear();
+    reserve<A>(*series, to.within_s, c);
   }
   sim::run_loop(sim, feet.on_grade(grade), [&](const auto& s, const sim::StepTime& st) {
-    if (series && st.k % every == 0) series->samples.push_back(s.sample(target));
+    if (series && st.k % every == 0) series->append(s.sample(target));
     if (s.speed_m_s() >= target) {
       t.reached = true;
       return sim::LoopControl::stop;
@@ -690,7 +700,7 @@ TractionCurve run_traction_curve(const vehicle::VehicleSpec& spec, const Perform
                      full_from_rest ? def.acceleration.full_pedal : (kickdown ? tr.kickdown_hold_pedal : pedal));
   bool pressed = !kickdown;
   double next_kmh = tr.speed_step_kmh, level_time = 0.0;
-  sim::run_loop(sim, feet.on_grade(0.0), [&](const sim::Simulation& s, const sim::StepTime& st) {
+  sim::run_loop(sim, feet.on_grade(0.0), [&](const hybrid::Simulation& s, const sim::StepTime& st) {
     const double v_kmh = s.speed_m_s() * m_s_to_kmh;
     if (!pressed && s.speed_m_s() > latch_m_s) {
       feet.press(1.0);  // kickdown above the maximum-performance latch speed

@@ -5,7 +5,7 @@
 // car, by the vehicle's architecture; the traction diagrams on the hybrid only).
 //
 // Every figure is measured on the simulated car: each run builds a fresh vehicle and steps
-// its simulation (sim::Simulation or sim::ConventionalSimulation: the same driver, control and
+// its simulation (hybrid::Simulation or conventional::ConventionalSimulation: the same driver, control and
 // physics as the cycle runs) through the one run loop, sim/run_loop.h, with a pedal programme
 // as the target and an observer for what the test records and when it stops; nothing is
 // computed from a formula for the result. For the conventional car "transmission mode" is the

@@ -3,10 +3,10 @@
 
 namespace hevsim::scenarios {
 
-std::unique_ptr<sim::HybridVehicle> build_hybrid(const vehicle::VehicleSpec& spec, std::optional<double> mass_kg) {
-  sim::BuildOptions o;
+std::unique_ptr<hybrid::HybridVehicle> build_hybrid(const vehicle::VehicleSpec& spec, std::optional<double> mass_kg) {
+  vehicle::BuildOptions o;
   o.mass_kg = mass_kg;
-  return sim::HybridVehicle::build(spec, o);
+  return hybrid::HybridVehicle::build(spec, o);
 }
 
 }  // namespace hevsim::scenarios

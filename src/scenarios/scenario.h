@@ -5,14 +5,14 @@
 #include <optional>
 #include <string>
 
-#include "sim/hybrid_vehicle.h"
+#include "hybrid/vehicle.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::scenarios {
 
 // Builds a fresh hybrid from a spec (every scenario run starts from a fresh vehicle so
 // that runs are independent and deterministic).
-std::unique_ptr<sim::HybridVehicle> build_hybrid(const vehicle::VehicleSpec& spec, std::optional<double> mass_kg = {});
+std::unique_ptr<hybrid::HybridVehicle> build_hybrid(const vehicle::VehicleSpec& spec, std::optional<double> mass_kg = {});
 
 using vehicle::role_file;
 using vehicle::role_list;

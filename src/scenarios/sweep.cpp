@@ -14,7 +14,7 @@
 #include "io/data_paths.h"
 #include "io/error.h"
 #include "scenarios/scenario.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::scenarios {
@@ -118,7 +118,7 @@ SweepRow run_one(const SweepSpec& s, std::size_t variant, const cycle::DriveCycl
     sim::RunOptions o;
     o.record = false;  // summaries only: memory does not grow with the number of runs
     o.soc_start = s.soc_start;
-    const auto r = sim::run_cycle(*car, c, o);
+    const auto r = run_cycle(*car, c, o);
     const auto& m = r.summary;
     row.ok = true;
     row.fuel_g = m.fuel_g;

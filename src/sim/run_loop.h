@@ -4,7 +4,7 @@
 //
 //   run_loop(sim, target, observer, plan)
 //
-// steps `sim` (sim::Simulation or sim::ConventionalSimulation: anything with
+// steps `sim` (hybrid::Simulation or conventional::ConventionalSimulation: anything with
 // step(command, grade, dt) and speed_m_s()) at the plan's fixed step. Per step k:
 //   1. the target gives the road input of the step: `RoadInput target(const Sim&, const StepTime&)`,
 //      the driver's pedals and the road's grade. A drive cycle's target is the driver model on

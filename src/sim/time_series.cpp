@@ -1,63 +1,58 @@
 #include "sim/time_series.h"
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 
 #include "io/csv.h"
 
 namespace hevsim::sim {
 
-const std::vector<Column>& columns() {
-  static const std::vector<Column> c = {
-      {"time_s", &Sample::time_s},
-      {"target_speed_kmh", &Sample::target_speed_kmh},
-      {"speed_kmh", &Sample::speed_kmh},
-      {"acceleration_m_s2", &Sample::acceleration_m_s2},
-      {"distance_m", &Sample::distance_m},
-      {"grade_percent", &Sample::grade_percent},
-      {"pedal", &Sample::pedal},
-      {"brake", &Sample::brake},
-      {"effective_pedal", &Sample::effective_pedal},
-      {"operating_mode", &Sample::operating_mode},
-      {"engine_state", &Sample::engine_state},
-      {"transmission_mode", &Sample::transmission_mode},
-      {"holding_line", &Sample::holding_line},
-      {"engine_speed_rpm", &Sample::engine_speed_rpm},
-      {"engine_set_point_rpm", &Sample::engine_set_point_rpm},
-      {"engine_raw_set_point_rpm", &Sample::engine_raw_set_point_rpm},
-      {"engine_torque_nm", &Sample::engine_torque_nm},
-      {"fuel_rate_g_s", &Sample::fuel_rate_g_s},
-      {"coolant_temp_c", &Sample::coolant_temp_c},
-      {"cold_factor", &Sample::cold_factor},
-      {"generator_speed_rpm", &Sample::generator_speed_rpm},
-      {"generator_torque_nm", &Sample::generator_torque_nm},
-      {"generator_electric_power_w", &Sample::generator_electric_power_w},
-      {"traction_motor_speed_rpm", &Sample::traction_motor_speed_rpm},
-      {"traction_motor_torque_nm", &Sample::traction_motor_torque_nm},
-      {"traction_motor_electric_power_w", &Sample::traction_motor_electric_power_w},
-      {"battery_power_w", &Sample::battery_power_w},
-      {"battery_power_set_w", &Sample::battery_power_set_w},
-      {"battery_current_a", &Sample::battery_current_a},
-      {"battery_voltage_v", &Sample::battery_voltage_v},
-      {"soc", &Sample::soc},
-      {"compensation_torque_nm", &Sample::compensation_torque_nm},
-      {"friction_brake_torque_nm", &Sample::friction_brake_torque_nm},
-      {"regen_wheel_torque_nm", &Sample::regen_wheel_torque_nm},
-      {"wheel_torque_nm", &Sample::wheel_torque_nm},
-      {"traction_force_n", &Sample::traction_force_n},
-      {"transmission_drag_w", &Sample::transmission_drag_w},
-  };
-  return c;
+void TimeSeries::clear() {
+  for (auto& c : columns_) c.values.clear();
+  rows_ = 0;
+}
+
+void TimeSeries::check_type(const void* fields) const {
+  if (fields != type_) throw std::logic_error("a time series records the samples of one architecture only");
+}
+
+std::vector<std::string> TimeSeries::names() const {
+  std::vector<std::string> n;
+  for (const auto& c : columns_) n.push_back(c.name);
+  return n;
+}
+
+bool TimeSeries::has(std::string_view name) const {
+  for (const auto& c : columns_)
+    if (c.name == name) return true;
+  return false;
+}
+
+const TimeSeries::Column& TimeSeries::find(std::string_view name) const {
+  for (const auto& c : columns_)
+    if (c.name == name) return c;
+  throw std::out_of_range(fmt::format("the time series has no column '{}'", name));
+}
+
+bool TimeSeries::integer(std::string_view name) const { return find(name).integer; }
+
+std::span<const double> TimeSeries::column(std::string_view name) const { return find(name).values; }
+
+std::span<double> TimeSeries::column(std::string_view name) {
+  for (auto& c : columns_)
+    if (c.name == name) return c.values;
+  throw std::out_of_range(fmt::format("the time series has no column '{}'", name));
 }
 
 std::string TimeSeries::to_csv() const {
-  const auto& cols = columns();
   std::string out;
-  for (std::size_t j = 0; j < cols.size(); ++j) out += (j ? "," : "") + std::string(cols[j].name);
+  for (std::size_t j = 0; j < columns_.size(); ++j) out += (j ? "," : "") + columns_[j].name;
   out += "\n";
-  for (const auto& s : samples) {
-    for (std::size_t j = 0; j < cols.size(); ++j) {
+  for (std::size_t i = 0; i < rows_; ++i) {
+    for (std::size_t j = 0; j < columns_.size(); ++j) {
       if (j) out += ',';
-      out += fmt::format("{:.9g}", s.*(cols[j].field));
+      out += fmt::format("{:.9g}", columns_[j].values[i]);
     }
     out += '\n';
   }

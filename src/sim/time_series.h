@@ -1,35 +1,107 @@
 #pragma once
 // The recorded time series of a run (an observer's record: the physics never writes it).
-// One Sample per recorded step; columns carry their units in their names.
+//
+// Each architecture has its own sample type (hybrid/sample.h, conventional/sample.h): a plain
+// struct that starts with the driveline columns every car has (DrivelineSample) and adds its
+// own, enums and flags as integers, with a static fields() list naming every column with its
+// unit. A TimeSeries takes the samples of one type and keeps them as named columns, so that
+// the exports (CSV, MAT-file, NumPy) and the plots read any architecture's record alike.
+#include <cstddef>
 #include <filesystem>
+#include <span>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 namespace hevsim::sim {
 
-struct Sample {
-  double time_s, target_speed_kmh, speed_kmh, acceleration_m_s2, distance_m, grade_percent;
-  double pedal, brake, effective_pedal;
-  double operating_mode, engine_state, transmission_mode, holding_line;
-  double engine_speed_rpm, engine_set_point_rpm, engine_raw_set_point_rpm, engine_torque_nm, fuel_rate_g_s,
-      coolant_temp_c, cold_factor;
-  double generator_speed_rpm, generator_torque_nm, generator_electric_power_w;
-  double traction_motor_speed_rpm, traction_motor_torque_nm, traction_motor_electric_power_w;
-  double battery_power_w, battery_power_set_w, battery_current_a, battery_voltage_v, soc;
-  double compensation_torque_nm, friction_brake_torque_nm, regen_wheel_torque_nm, wheel_torque_nm,
-      traction_force_n, transmission_drag_w;
+// The columns every architecture records: the trace, the pedals, the engine, the wheel.
+struct DrivelineSample {
+  double time_s = 0, target_speed_kmh = 0, speed_kmh = 0, acceleration_m_s2 = 0, distance_m = 0, grade_percent = 0;
+  double pedal = 0, brake = 0;
+  double engine_speed_rpm = 0, engine_torque_nm = 0, fuel_rate_g_s = 0, coolant_temp_c = 0, cold_factor = 0;
+  double friction_brake_torque_nm = 0, wheel_torque_nm = 0, traction_force_n = 0, transmission_drag_w = 0;
 };
 
-struct Column {
+// One column of a sample type S: its name (with its unit) and the member it reads.
+template <class S>
+struct Field {
   const char* name;
-  double Sample::*field;
+  std::variant<double S::*, int S::*> member;
+  double value(const S& s) const {
+    return member.index() == 0 ? s.*std::get<0>(member) : static_cast<double>(s.*std::get<1>(member));
+  }
+  bool integer() const { return member.index() == 1; }
+  void assign(S& s, double v) const {
+    if (member.index() == 0) s.*std::get<0>(member) = v;
+    else s.*std::get<1>(member) = static_cast<int>(v);
+  }
 };
-const std::vector<Column>& columns();
 
-struct TimeSeries {
-  std::vector<Sample> samples;
+class TimeSeries {
+ public:
+  // The first sample appended fixes the columns (its type's fields()); later samples must be of
+  // the same type.
+  template <class S>
+  void append(const S& s) {
+    const auto& fields = S::fields();
+    if (columns_.empty()) set_columns(fields);
+    check_type(static_cast<const void*>(&fields));
+    for (std::size_t j = 0; j < fields.size(); ++j) columns_[j].values.push_back(fields[j].value(s));
+    ++rows_;
+  }
+  // Room for this many samples of type S (the columns are fixed to S's).
+  template <class S>
+  void reserve(std::size_t rows) {
+    const auto& fields = S::fields();
+    if (columns_.empty()) set_columns(fields);
+    check_type(static_cast<const void*>(&fields));
+    for (auto& c : columns_) c.values.reserve(rows);
+  }
+  void clear();  // drops the samples, keeps the columns
+
+  std::size_t size() const { return rows_; }
+  bool empty() const { return rows_ == 0; }
+  std::vector<std::string> names() const;
+  bool has(std::string_view name) const;
+  bool integer(std::string_view name) const;
+  // A column by name (std::out_of_range naming it if the record has no such column).
+  std::span<const double> column(std::string_view name) const;
+  std::span<double> column(std::string_view name);
+  double value(std::size_t row, std::string_view name) const { return column(name)[row]; }
+  // The samples back as the architecture's type S (std::logic_error if S is not the type
+  // recorded), for code that reads one architecture's columns row by row.
+  template <class S>
+  std::vector<S> rows() const {
+    const auto& fields = S::fields();
+    check_type(static_cast<const void*>(&fields));
+    std::vector<S> out(rows_);
+    for (std::size_t j = 0; j < fields.size(); ++j)
+      for (std::size_t i = 0; i < rows_; ++i) fields[j].assign(out[i], columns_[j].values[i]);
+    return out;
+  }
+
   std::string to_csv() const;
   void write_csv(const std::filesystem::path& file) const;  // atomically
+
+ private:
+  struct Column {
+    std::string name;
+    bool integer = false;
+    std::vector<double> values;
+  };
+  template <class S>
+  void set_columns(const std::vector<Field<S>>& fields) {
+    type_ = static_cast<const void*>(&fields);
+    for (const auto& f : fields) columns_.push_back({f.name, f.integer(), {}});
+  }
+  void check_type(const void* fields) const;
+  const Column& find(std::string_view name) const;
+
+  std::vector<Column> columns_;
+  std::size_t rows_ = 0;
+  const void* type_ = nullptr;  // the fields() list of the sample type recorded
 };
 
 }  // namespace hevsim::sim

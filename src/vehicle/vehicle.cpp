@@ -54,9 +54,9 @@ VehicleSpec read_vehicle(const std::filesystem::path& vehicle_toml) {
   if (v.architecture == Architecture::power_split) {
     v.hybrid_control = control::load_control_calibration(v.control_file);
   } else {
-    const int gears = control::gear_count(v.transmission);
+    const int gears = conventional::gear_count(v.transmission);
     if (gears == 0) io::fail(v.transmission_file, 0, "modes", "expected modes gear_1, gear_1_open, ... for a conventional car");
-    v.conventional_control = control::load_conventional_calibration(v.control_file, gears);
+    v.conventional_control = conventional::load_conventional_calibration(v.control_file, gears);
   }
   v.driver = driver::load_driver(v.driver_file);
   return v;

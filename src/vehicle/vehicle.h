@@ -16,8 +16,8 @@
 #include "components/body.h"
 #include "components/engine.h"
 #include "components/machine.h"
-#include "control/calibration.h"
-#include "control/conventional_calibration.h"
+#include "hybrid/control/calibration.h"
+#include "conventional/calibration.h"
 #include "driver/driver.h"
 #include "io/toml_reader.h"
 #include "transmission/description.h"
@@ -26,6 +26,12 @@ namespace hevsim::vehicle {
 
 enum class Architecture { conventional, power_split };
 const char* to_string(Architecture a);
+
+// How a simulated vehicle is built from its description, beyond the description itself.
+struct BuildOptions {
+  std::optional<double> mass_kg;     // overrides the vehicle's test mass
+  bool lift_machine_limits = false;  // dimensioning runs: no machine torque limits
+};
 
 struct VehicleSpec {
   std::filesystem::path file;  // the vehicle.toml
@@ -39,7 +45,7 @@ struct VehicleSpec {
   std::optional<components::BatteryParams> battery;
   transmission::TransmissionDescription transmission;
   std::optional<control::ControlCalibration> hybrid_control;             // power-split
-  std::optional<control::ConventionalCalibration> conventional_control;  // conventional
+  std::optional<conventional::ConventionalCalibration> conventional_control;  // conventional
   driver::DriverParams driver;
   std::filesystem::path transmission_file, control_file, driver_file;
 };

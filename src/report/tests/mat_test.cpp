@@ -9,7 +9,7 @@
 #include "io/csv.h"
 #include "report/html.h"
 #include "report/mat.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::report {
@@ -33,7 +33,7 @@ const sim::RunResult& run() {
     auto trace = cycle::load_cycle(fs::path(HEVSIM_TEST_DATA_DIR) / "cycles/eudc.csv");
     sim::RunOptions o;
     o.record_interval_s = 1.0;
-    return sim::run_cycle(*sim::HybridVehicle::build(spec), trace, o);
+    return run_cycle(*hybrid::HybridVehicle::build(spec), trace, o);
   }();
   return r;
 }
@@ -52,7 +52,7 @@ TEST(MatName, MakesMatlabIdentifiers) {
 
 TEST(MatExport, TimeSeriesAndSummaryReadBack) {
   const auto& r = run();
-  ASSERT_GT(r.series.samples.size(), 100u);
+  ASSERT_GT(r.series.rows<hybrid::Sample>().size(), 100u);
   MatFile m;
   m.add_series(r.series);
   m.add_struct("summary", r.summary.to_json());
@@ -64,14 +64,15 @@ TEST(MatExport, TimeSeriesAndSummaryReadBack) {
 
   MatReader in(file);
   ASSERT_NE(in.mat, nullptr);
-  for (const auto& c : sim::columns()) {
+  const auto samples = r.series.rows<hybrid::Sample>();
+  for (const auto& c : hybrid::Sample::fields()) {
     matvar_t* v = Mat_VarRead(in.mat, c.name);
     ASSERT_NE(v, nullptr) << c.name;
     EXPECT_EQ(v->class_type, MAT_C_DOUBLE);
-    ASSERT_EQ(v->dims[0], r.series.samples.size()) << c.name;
+    ASSERT_EQ(v->dims[0], samples.size()) << c.name;
     EXPECT_EQ(v->dims[1], 1u);
     const auto* d = static_cast<const double*>(v->data);
-    for (std::size_t i = 0; i < r.series.samples.size(); ++i) ASSERT_EQ(d[i], r.series.samples[i].*(c.field)) << c.name << " row " << i;
+    for (std::size_t i = 0; i < samples.size(); ++i) ASSERT_EQ(d[i], c.value(samples[i])) << c.name << " row " << i;
     Mat_VarFree(v);
   }
   matvar_t* s = Mat_VarRead(in.mat, "summary");
@@ -106,11 +107,12 @@ TEST(CsvExport, TimeSeriesReadsBack) {
   const auto file = temp_dir() / "timeseries.csv";
   r.series.write_csv(file);
   const auto csv = io::read_csv(file);
-  ASSERT_EQ(csv.rows.size(), r.series.samples.size());
-  for (const auto& c : sim::columns()) {
+  const auto samples = r.series.rows<hybrid::Sample>();
+  ASSERT_EQ(csv.rows.size(), samples.size());
+  for (const auto& c : hybrid::Sample::fields()) {
     const auto v = csv.column(c.name);
     for (std::size_t i = 0; i < v.size(); ++i)
-      ASSERT_NEAR(v[i], r.series.samples[i].*(c.field), 1e-8 * (1.0 + std::abs(v[i]))) << c.name << " row " << i;
+      ASSERT_NEAR(v[i], c.value(samples[i]), 1e-8 * (1.0 + std::abs(v[i]))) << c.name << " row " << i;
   }
 }
 

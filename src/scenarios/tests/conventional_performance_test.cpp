@@ -10,7 +10,9 @@
 #include "numerics/units.h"
 #include "scenarios/compare.h"
 #include "scenarios/performance.h"
-#include "sim/conventional_vehicle.h"
+#include "conventional/control.h"
+#include "conventional/sample.h"
+#include "conventional/vehicle.h"
 
 namespace hevsim::scenarios {
 namespace {
@@ -37,7 +39,7 @@ double level_road_load_n(const components::BodyParams& b, double v, double mass_
 // The car in gear k, from its data: full-load wheel force (less the alternator's torque) and the
 // whole car's inertia reflected to the wheels (its mass, wheels, gearbox members and engine).
 struct InGear {
-  const sim::ConventionalVehicle& v;
+  const conventional::ConventionalVehicle& v;
   double alternator_nm(double w_engine) const {
     return v.body().auxiliary_load_w / (v.calibration.alternator_efficiency * w_engine);
   }
@@ -73,7 +75,7 @@ double time_to(double v0, double v1, Accel&& accel) {
 TEST(ConventionalPerformance, TopSpeedIsWhereTheFullLoadWheelForceMeetsTheRoadLoad) {
   const auto& spec = conventional();
   const auto c = default_conditions(spec, definition());
-  const auto car = sim::ConventionalVehicle::build(spec);
+  const auto car = conventional::ConventionalVehicle::build(spec);
   const InGear g{*car};
   const auto& body = car->body();
   double estimate = 0.0;
@@ -123,7 +125,7 @@ TEST(ConventionalPerformance, TopSpeedIsWhereTheFullLoadWheelForceMeetsTheRoadLo
 TEST(ConventionalPerformance, ZeroToHundredWithinABandOfTheInGearEstimate) {
   const auto& spec = conventional();
   const auto c = default_conditions(spec, definition());
-  const auto car = sim::ConventionalVehicle::build(spec);
+  const auto car = conventional::ConventionalVehicle::build(spec);
   const InGear g{*car};
   const auto& body = car->body();
   const auto& cal = car->calibration;
@@ -163,8 +165,8 @@ TEST(ConventionalPerformance, ZeroToHundredWithinABandOfTheInGearEstimate) {
 
   // The launch: while the clutch slips after the rev-up, the engine runs at the launch speed.
   bool slipped = false;
-  for (const auto& s : a.series.samples)
-    if (s.operating_mode == 1.0 && s.transmission_mode == 1.0 && s.time_s > 0.5 && s.speed_kmh < 0.9 * v_lock * m_s_to_kmh) {
+  for (const auto& s : a.series.rows<conventional::Sample>())
+    if (s.clutch_phase == static_cast<int>(conventional::ClutchPhase::engaging) && s.gear == 1 && s.time_s > 0.5 && s.speed_kmh < 0.9 * v_lock * m_s_to_kmh) {
       slipped = true;
       EXPECT_NEAR(s.engine_speed_rpm, w_l * units::rad_s_to_rpm, 50.0) << "at " << s.time_s << " s";
     }
@@ -191,7 +193,7 @@ TEST(ConventionalPerformance, EightyToHundredTwentyKicksDownFromTheLevellingGear
 TEST(ConventionalPerformance, GradeAtNinetyHeldOnAGentleGradeNotBeyondTheFullLoadForce) {
   const auto& spec = conventional();
   const auto c = default_conditions(spec, definition());
-  const auto car = sim::ConventionalVehicle::build(spec);
+  const auto car = conventional::ConventionalVehicle::build(spec);
   const InGear g{*car};
   const double v = definition().grade.speed_kmh * kmh_to_m_s, m = car->mass_kg();
   double f_max = 0.0;  // the best gear's full-load force at the speed, within the engine's speeds

@@ -41,9 +41,9 @@ const ComponentDuty& find(const std::vector<ComponentDuty>& v, const std::string
   throw std::logic_error("no duty for " + name);
 }
 
-double max_abs(const sim::TimeSeries& ts, double sim::Sample::*f) {
+double max_abs(const sim::TimeSeries& ts, std::string_view f) {
   double m = 0;
-  for (const auto& s : ts.samples) m = std::max(m, std::abs(s.*f));
+  for (double x : ts.column(f)) m = std::max(m, std::abs(x));
   return m;
 }
 
@@ -158,7 +158,7 @@ TEST(Dimensioning, DutyFiguresOnAKnownSeries) {
   sim::TimeSeries ts;
   const double torques[] = {100, 200, -100, -100, 0};
   for (int i = 0; i < 5; ++i) {
-    sim::Sample s{};
+    hybrid::Sample s{};
     s.time_s = i;
     s.generator_speed_rpm = 1000;
     s.generator_torque_nm = torques[i];
@@ -166,7 +166,7 @@ TEST(Dimensioning, DutyFiguresOnAKnownSeries) {
     s.battery_power_w = i == 1 ? 40e3 : 10e3;  // 40 kW > the 35 kW limit for 1 s of 4
     s.battery_current_a = s.battery_power_w / 250.0;
     s.battery_voltage_v = 250.0;
-    ts.samples.push_back(s);
+    ts.append(s);
   }
   const auto d = duty_of(ts, limits);
   const auto& g = find(d, "generator");
@@ -197,7 +197,7 @@ TEST(Dimensioning, LiftedZeroToHundredAsksTheMotorForMoreThanItsPeakTorque) {
   const auto lift = run_acceleration(lifted(), performance(), c, 0.0, 100.0);
   ASSERT_TRUE(real.reached && lift.reached);
   // The real run never exceeds the motor's envelope; the lifted one asks for more.
-  EXPECT_LE(max_abs(real.series, &sim::Sample::traction_motor_torque_nm), tm_peak + 1e-6);
+  EXPECT_LE(max_abs(real.series, "traction_motor_torque_nm"), tm_peak + 1e-6);
   EXPECT_EQ(find(duty_of(real.series, limits), "traction_motor").time_above_share, 0.0);
   const auto lifted_tm = find(duty_of(lift.series, limits), "traction_motor");
   EXPECT_GT(lifted_tm.peak_torque_nm, 1.05 * tm_peak);
@@ -205,7 +205,7 @@ TEST(Dimensioning, LiftedZeroToHundredAsksTheMotorForMoreThanItsPeakTorque) {
   EXPECT_GT(lifted_tm.energy_above_share, 0.0);
   // With more torque available the car is at least as quick.
   EXPECT_LE(lift.time_s, real.time_s + 0.05);
-  std::cout << "0-100: real " << real.time_s << " s, peak TM " << max_abs(real.series, &sim::Sample::traction_motor_torque_nm)
+  std::cout << "0-100: real " << real.time_s << " s, peak TM " << max_abs(real.series, "traction_motor_torque_nm")
             << " N m; lifted " << lift.time_s << " s, peak TM " << lifted_tm.peak_torque_nm << " N m, above "
             << lifted_tm.time_above_share << " of the time, peak gen "
             << find(duty_of(lift.series, limits), "generator").peak_torque_nm << " N m, battery peak "

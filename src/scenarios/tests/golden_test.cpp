@@ -16,7 +16,7 @@
 #include "cycle/drive_cycle.h"
 #include "io/data_paths.h"
 #include "scenarios/scenario.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::scenarios {
@@ -42,12 +42,13 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
   o.record = false;
   o.soc_start = 0.6;
   o.engine_temp_c = 20.0;
-  const auto r = sim::run_cycle(*car, cycle::load_cycle(io::resolve_cycle(g.cycle)), o);
+  const auto r = run_cycle(*car, cycle::load_cycle(io::resolve_cycle(g.cycle)), o);
   const auto& s = r.summary;
   EXPECT_NEAR(s.fuel_g, g.fuel_g, 1e-10 * g.fuel_g);
   EXPECT_NEAR(s.soc_end, g.soc_end, 1e-10);
+  ASSERT_EQ(s.mode_time_s.size(), g.mode_time_s.size());
   for (std::size_t m = 0; m < g.mode_time_s.size(); ++m)
-    EXPECT_NEAR(s.mode_time_s[m], g.mode_time_s[m], 0.011) << "mode " << m;  // one 0.01 s step
+    EXPECT_NEAR(s.mode_time_s[m].second, g.mode_time_s[m], 0.011) << s.mode_time_s[m].first;  // one 0.01 s step
   EXPECT_EQ(s.engine_starts, g.engine_starts);
   EXPECT_NEAR(s.missed_s, g.missed_s, 0.011);
   EXPECT_LT(std::abs(s.audit.residual_relative()), 1e-6);

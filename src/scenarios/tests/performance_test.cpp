@@ -12,7 +12,8 @@
 #include "components/body.h"
 #include "io/data_paths.h"
 #include "numerics/units.h"
-#include "sim/hybrid_vehicle.h"
+#include "hybrid/sample.h"
+#include "hybrid/vehicle.h"
 #include "testing/test_files.h"
 
 namespace hevsim::scenarios {
@@ -113,10 +114,10 @@ TEST(Performance, ZeroToHundredStaysInModeOneAndTheHeavierCarIsSlower) {
   // Once the car moves it never leaves transmission mode 1 (thesis 5.1.2), on the
   // maximum-performance line (effective pedal 1.1) with the engine running most of the run.
   for (const auto* r : {&light, &heavy}) {
-    ASSERT_FALSE(r->series.samples.empty());
-    EXPECT_NEAR(r->series.samples.back().speed_kmh, 100.0, 1.0);
+    ASSERT_FALSE(r->series.rows<hybrid::Sample>().empty());
+    EXPECT_NEAR(r->series.rows<hybrid::Sample>().back().speed_kmh, 100.0, 1.0);
     int moving = 0;
-    for (const auto& s : r->series.samples) {
+    for (const auto& s : r->series.rows<hybrid::Sample>()) {
       if (s.speed_kmh <= 0.0) continue;
       ++moving;
       EXPECT_EQ(s.transmission_mode, 1.0) << "at " << s.time_s << " s, " << s.speed_kmh << " km/h";
@@ -144,8 +145,8 @@ TEST(Performance, EightyToHundredTwentyStartsInLockUpAndKickdownLeavesIt) {
   EXPECT_DOUBLE_EQ(r.transmission_mode_time_s[0], 0.0);
   EXPECT_GT(r.transmission_mode_time_s[1], r.time_s - 0.1);
   // The time series starts at the levelling (negative times) and the test at 0.
-  EXPECT_LT(r.series.samples.front().time_s, -1.0);
-  EXPECT_NEAR(r.series.samples.back().speed_kmh, 120.0, 1.0);
+  EXPECT_LT(r.series.rows<hybrid::Sample>().front().time_s, -1.0);
+  EXPECT_NEAR(r.series.rows<hybrid::Sample>().back().speed_kmh, 120.0, 1.0);
 }
 
 // ---- traction ------------------------------------------------------------------------------
@@ -218,13 +219,13 @@ TEST(Performance, TopSpeedIsWhereTheEnginesFullLoadPowerMeetsTheRoadLoad) {
   const auto c = conditions(spec.body.test_mass_kg, 0.5);
   const auto r = run_top_speed(spec, definition(), c);
   ASSERT_TRUE(r.sustained);
-  ASSERT_FALSE(r.series.samples.empty());
-  const auto& s = r.series.samples.back();
+  ASSERT_FALSE(r.series.rows<hybrid::Sample>().empty());
+  const auto& s = r.series.rows<hybrid::Sample>().back();
   const double v_top = r.top_speed_kmh * kmh_to_m_s;
 
   // Not from the battery; the engine at full load.
   EXPECT_LE(std::abs(r.state.battery_mean_w), definition().sustained.battery_neutral_w);
-  auto car = sim::HybridVehicle::build(spec, {c.mass_kg, false});
+  auto car = hybrid::HybridVehicle::build(spec, {c.mass_kg, false});
   const double w_e = s.engine_speed_rpm * rpm_to_rad_s;
   const double t_full = car->engine.max_torque_nm(w_e);
   EXPECT_GT(s.engine_torque_nm, 0.98 * t_full);

@@ -10,7 +10,7 @@
 #include "io/error.h"
 #include "scenarios/scenario.h"
 #include "scenarios/sweep.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "testing/test_files.h"
 #include "vehicle/vehicle.h"
 
@@ -114,7 +114,7 @@ hevsim::sim::RunSummary run_copy(const fs::path& vehicle_toml, const fs::path& c
   hevsim::sim::RunOptions o;
   o.record = false;
   o.soc_start = 0.6;
-  return hevsim::sim::run_cycle(*car, hevsim::cycle::load_cycle(cycle_csv), o).summary;
+  return run_cycle(*car, hevsim::cycle::load_cycle(cycle_csv), o).summary;
 }
 
 struct FileKey {

@@ -1,9 +1,5 @@
-hevsim_add_tests(sim_tests SOURCES simulation_test.cpp LIBS hevsim_sim)
-find_package(Threads REQUIRED)
-hevsim_add_tests(sim_run_state_tests SOURCES run_state_test.cpp LIBS hevsim_sim Threads::Threads)
-hevsim_add_tests(sim_conventional_tests SOURCES conventional_test.cpp LIBS hevsim_sim)
-hevsim_add_tests(sim_perturbation_tests SOURCES perturbation_test.cpp LIBS hevsim_sim)
 hevsim_add_tests(sim_run_loop_tests SOURCES run_loop_test.cpp LIBS hevsim_sim)
+hevsim_add_tests(sim_perturbation_tests SOURCES perturbation_test.cpp LIBS hevsim_hybrid)
 # GCC 12 reports a false -Wmaybe-uninitialized inside std::regex's std::function when this test
 # is built at -O2 with the sanitizers (RelWithDebInfo + ASan/UBSan); the warning is the
 # library's, not the test's.

@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "io/error.h"
-#include "sim/simulation.h"
+#include "hybrid/simulation.h"
 #include "testing/test_files.h"
 #include "vehicle/vehicle.h"
 
@@ -108,8 +108,8 @@ TEST(Perturbation, EveryNumericKeyIsRefusedWithItsPlaceOrRunsSane) {
         ++tried;
         try {
           const auto spec = vehicle::load_vehicle(car / "vehicle.toml");
-          auto hybrid = sim::HybridVehicle::build(spec);
-          const auto r = sim::run_cycle(*hybrid, trace, run);
+          auto hybrid = hybrid::HybridVehicle::build(spec);
+          const auto r = run_cycle(*hybrid, trace, run);
           ++ran;
           if (std::getenv("HEVSIM_PERTURB_VERBOSE")) std::cout << what << ": ran\n";
           // run_cycle refuses a run with non-finite figures or an audit that does not close; a

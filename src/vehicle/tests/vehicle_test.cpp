@@ -96,7 +96,7 @@ TEST(Vehicle, ConventionalCarHasNoHybridParts) {
   edit(file, "\"control.toml\"", "\"" + (conventional / "control.toml").string() + "\"");
   const auto v = vehicle::load_vehicle(file);
   EXPECT_TRUE(v.conventional_control && !v.hybrid_control);
-  EXPECT_EQ(control::gear_count(v.transmission), 5);
+  EXPECT_EQ(conventional::gear_count(v.transmission), 5);
   EXPECT_EQ(v.architecture, vehicle::Architecture::conventional);
   EXPECT_TRUE(v.engine.has_value());
   EXPECT_FALSE(v.generator || v.traction_motor || v.battery);

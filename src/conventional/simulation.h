@@ -1,0 +1,92 @@
+#pragma once
+// The forward-facing step loop of a conventional car, in the hybrid's order (simulation.h):
+//   1. sensors: engine, clutch-input and wheel speeds from the transmission state;
+//   2. (the caller's driver has given pedal and brake);
+//   3. control (conventional/control.h): gear lever, clutch phase, clutch torque, throttle
+//      and idle governor; friction brake = brake pedal x the body's maximum brake torque;
+//   4. the lever and the clutch on the transmission: releasing the clutch, or moving the
+//      lever (the synchroniser brings the input shaft to the new gear's speed), projects the
+//      speeds onto the new mode with the inertia metric (the impulse's loss is recorded);
+//   5. limits: the engine's full-load and motoring torque (fuel cut-off on overrun);
+//   6. transmission dynamics with the engine, alternator, clutch friction (while slipping:
+//      -T_c on "engine", +T_c on "input", T_c = c sign(w_engine - w_input)), road-load and
+//      brake torques; the clutch locks (projection) when its slip crosses zero or is within
+//      the gearbox's synchronous tolerance;
+//   7. integrate the engine's thermal state; energy audit.
+// No traction battery: soc() stays at the initial value (delta SOC = 0), and there is no
+// regenerative braking. The 300 W electrical load is driven by the alternator from the
+// crankshaft: its loss is booked as generator_loss_j, the electrical load as auxiliary_j.
+// The clutch's slip loss and the synchroniser and lock-up impulses are engagement_loss_j.
+// The step allocates nothing.
+#include <array>
+
+#include "cycle/drive_cycle.h"
+#include "driver/driver.h"
+#include "conventional/control.h"
+#include "conventional/vehicle.h"
+#include "conventional/sample.h"
+#include "sim/run.h"
+
+namespace hevsim::conventional {
+
+class ConventionalSimulation {
+ public:
+  using Sample = conventional::Sample;
+
+  ConventionalSimulation(const ConventionalVehicle& vehicle, const sim::InitialState& initial);
+
+  // The regulated gear table of a cycle of this name applies, if the calibration has one.
+  void set_cycle(const cycle::DriveCycle& cycle);
+  void step(const driver::DriverCommand& command, double grade, double dt_s);
+
+  double time_s() const { return totals_.time_s; }
+  double speed_m_s() const;
+  double acceleration_m_s2() const { return accel_; }
+  double soc() const { return soc_; }
+  double engine_temp_c() const { return engine_.coolant_temp_c; }
+  const sim::RunTotals& totals() const { return totals_; }
+  // Time in each gear with the clutch locked, then with it open or slipping, named as in the
+  // summary.
+  std::vector<std::pair<std::string, double>> mode_time_s() const;
+  sim::EnergyAudit audit() const;
+  Sample sample(double target_speed_m_s) const;
+  const ConventionalVehicle& vehicle() const { return v_; }
+  ConventionalControl& control() { return control_; }
+
+  int gear() const { return v_.gear_of(state_.mode); }
+  bool clutch_engaged() const { return v_.clutch_engaged_in(state_.mode); }
+  const ConventionalOutputs& control_outputs() const { return out_; }
+  double engine_speed_rad_s() const { return state_.speed_rad_s(ie_); }
+  double max_engine_speed_rad_s() const { return max_engine_rad_s_; }
+  double clutch_slip_loss_j() const { return clutch_slip_j_; }
+  bool regulated() const { return regulated_ != nullptr; }
+  // Time per gear with the clutch locked (index 1 .. n), and with the clutch open or slipping (0).
+  const std::array<double, kMaxGears + 1>& gear_time_s() const { return gear_time_s_; }
+  nlohmann::json details_json() const;
+
+ private:
+  double project(std::size_t mode);  // returns the kinetic-energy loss
+
+  const ConventionalVehicle& v_;
+  ConventionalControl control_;
+  const RegulatedGears* regulated_ = nullptr;
+  transmission::TransmissionState state_;
+  transmission::MemberVector applied_;
+  transmission::StepResult res_;
+  ConventionalOutputs out_;
+  components::EngineState engine_;
+  components::EngineOutput eng_;
+  driver::DriverCommand cmd_;
+  Eigen::Index ie_, iin_, iw_;
+  double soc_ = 0, ke_start_ = 0, accel_ = 0, grade_ = 0, brake_nm_ = 0, alternator_nm_ = 0, clutch_nm_ = 0;
+  double max_engine_rad_s_ = 0, clutch_slip_j_ = 0, impulse_j_ = 0;
+  int clutch_locks_ = 0;
+  std::array<double, kMaxGears + 1> gear_time_s_{};
+  sim::RunTotals totals_;
+};
+
+// A drive cycle on a conventional car: the same driver, trace following, summary and time
+// series as the hybrid's run_cycle (one shared template, sim/run.h).
+sim::RunResult run_cycle(const ConventionalVehicle& vehicle, const cycle::DriveCycle& cycle, const sim::RunOptions& options);
+
+}  // namespace hevsim::conventional

@@ -1,0 +1,1 @@
+hevsim_add_tests(conventional_simulation_tests SOURCES simulation_test.cpp LIBS hevsim_conventional hevsim_hybrid)

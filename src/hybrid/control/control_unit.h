@@ -1,0 +1,136 @@
+#pragma once
+// The control unit: the control software of the vehicle's control unit, run every step as in
+// the vehicle:
+//
+//   pedal, brake, measured speeds, SOC  ->  engine torque request and fuel, generator
+//   torque, traction-motor torque, friction-brake torque, wanted transmission mode.
+//
+// It runs one control strategy, chosen in control.toml (`strategy`): a closed set, so that a
+// new strategy is a new alternative of ControlStrategy and ControlState, beside the others.
+//
+// The rule-based strategy of the thesis (sections 4.2-4.4) runs its parts in this order:
+//   1. supervisor (supervisor.h): pedal interpretation, electric propulsion, engine start/stop;
+//   2. brakes (brakes.h): the driver's brake demand;
+//   3. with the engine running: mode control (mode_control.h: variogram and hysteresis),
+//      energy management (energy_management.h: SOCogram set point, pedal torque) and the
+//      hybrid or lock-up torque split (torque_split.h: engine-speed PI, compensation);
+//      otherwise the electric torque split (electric drive, cranking, regenerative braking);
+//   4. brakes: friction brakes for what the regenerative braking leaves; standing uphill, the
+//      hill hold keeps them on until the drive torque holds the car (a car that cannot take off
+//      stays held instead of rolling back).
+//
+// Sign convention: machine torque positive = motoring; battery power positive = discharge.
+#include <variant>
+
+#include "hybrid/control/brakes.h"
+#include "hybrid/control/calibration.h"
+#include "hybrid/control/energy_management.h"
+#include "hybrid/control/machine_maps.h"
+#include "hybrid/control/mode_control.h"
+#include "hybrid/control/modes.h"
+#include "hybrid/control/plant.h"
+#include "hybrid/control/speed_controller.h"
+#include "hybrid/control/supervisor.h"
+#include "hybrid/control/torque_split.h"
+#include "hybrid/control/variogram.h"
+
+namespace hevsim::control {
+
+struct ControlInputs {
+  double pedal = 0.0;  // accelerator, 0 ... 1
+  double brake = 0.0;  // brake pedal, 0 ... 1 (fraction of the friction brakes' maximum torque)
+  double wheel_rad_s = 0.0, engine_rad_s = 0.0, generator_rad_s = 0.0, traction_motor_rad_s = 0.0;
+  double acceleration_m_s2 = 0.0;  // measured vehicle acceleration
+  double soc = 0.0;
+  double battery_max_discharge_w = 0.0;  // >= 0
+  double battery_max_charge_w = 0.0;     // <= 0
+  double auxiliary_power_w = 0.0;
+  double brake_max_torque_nm = 0.0;  // friction brakes' maximum torque at the wheels
+  int transmission_mode = 0;         // 0 mode 1, 1 mode 2, 2 mode 3 (actual)
+  bool engine_held = true;           // the one-way clutch holds the engine at rest
+  double grade = 0.0;                // road grade from the inclination sensor (rise over run)
+};
+
+struct ControlOutputs {
+  double engine_torque_nm = 0.0;
+  bool fuel_on = false;
+  double generator_torque_nm = 0.0;
+  double traction_motor_torque_nm = 0.0;
+  double friction_brake_torque_nm = 0.0;  // magnitude, at the wheels
+  int wanted_transmission_mode = 0;
+
+  // Recorded state of the modules
+  OperatingMode mode = OperatingMode::electric_2;
+  EngineState engine_state = EngineState::off;
+  double effective_pedal = 0.0;
+  double raw_set_point_rad_s = 0.0;  // the pedal's own variogram line
+  double set_point_rad_s = 0.0;      // after the mode hysteresis
+  int holding_line = 0;              // 0 none, 1 the 1-2 shift line, 2 the lock-up line
+  double battery_power_set_w = 0.0;  // SOCogram (or regen line)
+  double compensation_torque_nm = 0.0;
+  double regen_wheel_torque_nm = 0.0;
+  bool max_performance = false;
+  bool hill_hold = false;  // the hill hold keeps the friction brakes on
+};
+
+// The rule-based strategy's run state: its parts' states.
+struct RuleBasedState {
+  int last_transmission_mode = -1;  // a mode change starts the PI and the mode timers anew
+  SupervisorState supervisor;
+  ModeControlState mode_control;
+  EnergyManagementState energy;
+  TorqueSplitState split;
+  HillHoldState hill_hold;
+};
+
+// The thesis' rule-based strategy (variogram, mode hysteresis, electric propulsion, SOCogram
+// with torque compensation, engine-speed PI through the generator).
+class RuleBasedStrategy {
+ public:
+  RuleBasedStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
+  RuleBasedState initial_state(bool engine_running, int transmission_mode) const;
+  ControlOutputs step(RuleBasedState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
+  const TorqueSplit& torque_split() const { return split_; }
+
+ private:
+  const PlantFigures& plant_;
+  const ControlCalibration& cal_;
+  Supervisor supervisor_;
+  ModeControl mode_control_;
+  EnergyManagement energy_;
+  TorqueSplit split_;
+};
+
+// The strategies, and their run states in the same order.
+using ControlStrategy = std::variant<RuleBasedStrategy>;
+using ControlState = std::variant<RuleBasedState>;
+
+// The control software with its calibration: immutable, shared by every run of a vehicle.
+class ControlUnit {
+ public:
+  ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
+
+  // One control cycle: reads the inputs and the run's state, updates the state. The machine
+  // maps are the run's (they keep the run's lookup memory).
+  ControlOutputs step(ControlState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const {
+    return std::visit(
+        [&](const auto& strategy) -> ControlOutputs {
+          using State = decltype(strategy.initial_state(false, 0));
+          return strategy.step(std::get<State>(state), maps, in, dt_s);
+        },
+        strategy_);
+  }
+
+  // The starting state: engine at rest (electric) or running (warm start in hybrid).
+  ControlState initial_state(bool engine_running, int transmission_mode) const {
+    return std::visit([&](const auto& strategy) { return ControlState{strategy.initial_state(engine_running, transmission_mode)}; },
+                      strategy_);
+  }
+
+  const ControlStrategy& strategy() const { return strategy_; }
+
+ private:
+  ControlStrategy strategy_;
+};
+
+}  // namespace hevsim::control

@@ -1,0 +1,51 @@
+#pragma once
+// The rule-based strategy's supervisor (thesis 4.4.2): reads the pedal (kickdown, and the
+// maximum-performance line 1.1 latched by full pedal below a low speed), decides electric
+// propulsion (electric mode 1 or 2 chosen by the take-off pedal, no mode change while
+// electric; back to electric only from standstill or after the pedal was released below the
+// re-entry speed) and runs the engine's start/stop state machine: the generator cranks the
+// engine through the planetary set, fuel on above the firing speed, a stopping engine is let
+// down to rest where the one-way clutch holds it; a start on full pedal, above the pedal's
+// electric speed limit or below the SOC limit.
+#include "hybrid/control/calibration.h"
+#include "hybrid/control/modes.h"
+#include "hybrid/control/plant.h"
+
+namespace hevsim::control {
+
+struct SupervisorState {
+  EngineState engine_state = EngineState::off;
+  int electric_mode = 1;  // 0 electric 1, 1 electric 2
+  bool max_performance = false;
+  bool electric_allowed = true;
+  numerics::SegmentHint electric_max_speed_hint;
+};
+
+struct SupervisorInputs {
+  double pedal = 0.0;  // the driver's accelerator, 0 ... 1
+  double speed_m_s = 0.0;
+  bool standstill = false;
+  double soc = 0.0;
+  double engine_rad_s = 0.0;
+  bool engine_held = true;
+  int transmission_mode = 0;  // 0 mode 1, 1 mode 2, 2 mode 3
+};
+
+struct SupervisorDecision {
+  double effective_pedal = 0.0;  // the pedal the variogram reads (1.1: maximum performance)
+  bool max_performance = false;
+  EngineState engine_state = EngineState::off;
+  bool engine_fired = false;  // the engine reached its firing speed this step (the PI starts anew)
+};
+
+class Supervisor {
+ public:
+  Supervisor(const PlantFigures& plant, const ControlCalibration& cal) : plant_(plant), cal_(cal) {}
+  SupervisorDecision step(SupervisorState& state, const SupervisorInputs& in) const;
+
+ private:
+  const PlantFigures& plant_;
+  const ControlCalibration& cal_;
+};
+
+}  // namespace hevsim::control

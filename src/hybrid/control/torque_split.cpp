@@ -1,0 +1,245 @@
+#include "hybrid/control/torque_split.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace hevsim::control {
+
+TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram)
+    : plant_(plant), cal_(cal), pi_(cal.engine_speed) {
+  // Electric propulsion torque (thesis fig. 4.7): the traction-motor torque that gives, in
+  // each electric mode, the wheel torque the hybrid gives at the same pedal at the match speed.
+  const double w = cal_.electric.match_speed_m_s / plant_.wheel_radius_m;
+  std::vector<double> pedals;
+  for (int i = 0; i <= 20; ++i) pedals.push_back(0.05 * i);
+  for (int e = 0; e < 2; ++e) {
+    std::vector<double> torque;
+    for (double p : pedals) {
+      const double sp = variogram.engine_speed_rad_s(p, w);
+      const int m = (w / sp) < plant_.itot_shift_1_2 ? 0 : 1;
+      const auto& k = plant_.hybrid[m];
+      const double t_engine =
+          std::min(cal_.pedal_peak_torque_fraction(p) * plant_.engine_peak_torque_nm, plant_.engine_full_load_nm(sp));
+      const double t_gen = -k.per_engine[engine] * t_engine / k.per_engine[generator];
+      const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_gen;
+      const double per = plant_.electric[e].per_wheel[traction_motor];
+      if (std::abs(per) < 1e-12) throw std::invalid_argument("electric mode without traction-motor drive");
+      // The motor may turn backwards in an electric mode (mode 2): the sign follows the gearing.
+      const double t = wheel / per, cap = cal_.electric.traction_motor_max_torque_nm;
+      torque.push_back(std::clamp(t, -cap, cap));
+    }
+    ev_torque_[e] = numerics::Table1D(pedals, torque, numerics::Extrapolation::clamp, "electric propulsion torque");
+  }
+}
+
+SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int tmode,
+                                 double sp, double t_pedal, double t_full, double p_set, double dt_s) const {
+  SplitTorques out;
+  const TorqueSplitState::SplitMemory split_memory = state.memory;
+  const double v = in.speed_m_s, w = in.wheel_rad_s;
+  const bool braking = in.brake.braking, regen_possible = in.brake.regen_possible;
+  const double brake_demand_nm = in.brake.wheel_torque_nm;
+  const double gen_min = in.limits.generator_min_nm, gen_max = in.limits.generator_max_nm;
+  const double tm_min = in.limits.traction_motor_min_nm, tm_max = in.limits.traction_motor_max_nm;
+  const double aux = in.auxiliary_power_w;
+  const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
+  const auto& k = plant_.hybrid[tmode];
+  const double u = pi_.step(state.engine_speed, sp, in.engine_rad_s, dt_s);
+  const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+  const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
+  // Generator and motor torques that give the engine coordinate u and put p_mech into
+  // the machines' shafts, for a given engine torque; returns the machines' losses (when
+  // asked: the last call's torques are the answer, its losses would be thrown away).
+  double t_g = 0.0, t_m = 0.0;
+  const int e_mode = std::min(tmode, 1);
+  const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
+  const double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
+                                          ev_torque_[e_mode](std::min(in.pedal, 1.0), state.ev_torque_hints[e_mode])
+                                    : 0.0;
+  // The split's invariants, out of its passes.
+  const double a_engine = k.per_engine[engine];
+  const double b_engine = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
+  const double det = a6 * w8 - a8 * w6;
+  const bool regular = std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0});
+  // The passes run one after the other: a multiplication in each rather than two divisions.
+  const double inv_det = regular ? 1.0 / det : 0.0;
+  const bool floor_applies = !braking && std::abs(b8) > 1e-9;
+  const double inv_a6 = 1.0 / a6, inv_a8 = 1.0 / a8, inv_b8 = 1.0 / b8;  // used only where finite
+  auto split = [&](double t_eng, double p_mech) {
+    const double rhs = u - a_engine * t_eng;
+    if (regular) {
+      t_g = (rhs * w8 - a8 * p_mech) * inv_det;
+      t_m = (a6 * p_mech - w6 * rhs) * inv_det;
+    } else {
+      t_m = 0.0;
+      t_g = std::abs(a6) > 1e-12 ? rhs / a6 : 0.0;
+    }
+    // Speed control has priority: a saturated machine leaves the other to hold the engine speed.
+    if (t_g < gen_min || t_g > gen_max) {
+      t_g = std::clamp(t_g, gen_min, gen_max);
+      if (std::abs(a8) > 1e-9) t_m = (rhs - a6 * t_g) * inv_a8;
+    }
+    if (t_m < tm_min || t_m > tm_max) {
+      t_m = std::clamp(t_m, tm_min, tm_max);
+      if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
+    }
+    // Near standstill the motor cannot take the power the battery target asks for (its
+    // speed is near zero): there it gives at least the electric take-off's wheel torque
+    // for this pedal, fading out by the match speed, and never a braking torque.
+    const double q_wheels = b_engine * t_eng + b6 * t_g + b8 * t_m;
+    if (floor_applies && q_wheels < q_floor) {
+      t_m = std::clamp(t_m + (q_floor - q_wheels) * inv_b8, tm_min, tm_max);
+      if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
+    }
+    return maps.generator_loss_w(w6, t_g) + maps.traction_motor_loss_w(w8, t_m);
+  };
+  const double regen_floor = regen_possible ? -brake_demand_nm * w : -1e300;  // no more regen than braking asks
+  // Neutral split (battery power zero): the wheel torque the pedal asks for.
+  const bool adjust = p_set != 0.0 || regen_possible;
+  const bool compensate = adjust && !regen_possible && p_set < 0.0;
+  // The machines' losses close the balance by fixed-point passes (the loss depends on the
+  // torques the loss decides). Step after step in the same split, the last step's losses
+  // start them and one pass a step carries the fixed point on (the losses move little in
+  // 10 ms; as a control unit iterates once a cycle): the cycles' fuel is within 1e-4 of thirty
+  // passes a step (two passes: 2e-4; bench/README.md). From cold, three passes. The
+  // last pass's loss is evaluated too: it is the next step's start, and the plant evaluates
+  // the same point (kept in the run's machine lookup memory).
+  const bool warm = split_memory.valid && split_memory.transmission_mode == tmode && split_memory.adjust == adjust &&
+                    split_memory.compensate == compensate;
+  // The neutral split gives the torques (no adjustment), the compensation's reference, or
+  // the first passes' start; warm, adjusting and not compensating, none of them is used.
+  double loss = split_memory.neutral_loss_w;
+  if (!(warm && adjust && !compensate)) {
+    if (!warm) loss = split(t_pedal, -aux);
+    loss = split(t_pedal, -aux - loss);
+  }
+  const double neutral_loss = loss;
+  const double p_mech_neutral = -aux - loss;
+  double t_engine = t_pedal;
+  if (adjust) {
+    const int passes = warm ? 1 : 3;
+    const double inv_w_engine = 1.0 / w_engine;  // the passes run in sequence: no division in them
+    if (warm) loss = split_memory.loss_w;
+    for (int pass = 0; pass < passes; ++pass) {
+      const double p_mech = std::max(p_set - aux - loss, regen_floor);
+      // Torque compensation while charging (thesis 4.4.5): by virtual power, with the
+      // engine speed held, the engine supplies the extra mechanical power the machines
+      // take, so the wheel torque stays what the pedal asked for.
+      if (compensate) t_engine = std::min(t_pedal - (p_mech - p_mech_neutral) * inv_w_engine, t_full);
+      loss = split(t_engine, p_mech);
+    }
+  }
+  state.memory = {true, tmode, adjust, compensate, neutral_loss, loss};
+  out.engine_nm = t_engine;
+  out.compensation_nm = t_engine - t_pedal;
+  out.generator_nm = t_g;
+  out.traction_motor_nm = t_m;
+  const double achieved =
+      k.per_engine[engine] * t_engine + k.per_engine[generator] * t_g + k.per_engine[traction_motor] * t_m;
+  if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.engine_speed, achieved);
+  if (braking) {
+    // Wheel torque of the machines (the engine gives none while braking), by virtual power.
+    const double q_wheels = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_g + k.per_wheel[traction_motor] * t_m;
+    out.regen_wheel_nm = std::max(0.0, -q_wheels);
+  }
+  return out;
+}
+
+SplitTorques TorqueSplit::lockup(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in,
+                                 double t_pedal, double t_full, double p_set) const {
+  SplitTorques out;
+  state.memory.valid = false;
+  const double aux = in.auxiliary_power_w;
+  const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
+  const double tm_standby = maps.traction_motor_electric_power_w(0.0, 0.0);
+  double t_gen = maps.generator_torque_for_power_nm(in.generator_rad_s, p_set - tm_standby - aux);
+  t_gen = std::clamp(t_gen, in.limits.generator_min_nm, in.limits.generator_max_nm);
+  double t_engine = t_pedal;
+  // Torque compensation while charging: the engine supplies the generator's torque.
+  if (!in.brake.regen_possible && p_set < 0.0) t_engine = std::min(t_pedal - in.generator_rad_s * t_gen / w_engine, t_full);
+  out.engine_nm = t_engine;
+  out.compensation_nm = t_engine - t_pedal;
+  out.generator_nm = t_gen;
+  out.traction_motor_nm = 0.0;
+  return out;
+}
+
+SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int e,
+                                   EngineState engine_state, bool engaging, double regen_line_w,
+                                   double battery_max_discharge_w, double dt_s) const {
+  SplitTorques out;
+  state.memory.valid = false;
+  const bool braking = in.brake.braking;
+  const double gen_min = in.limits.generator_min_nm, gen_max = in.limits.generator_max_nm;
+  const double tm_min = in.limits.traction_motor_min_nm, tm_max = in.limits.traction_motor_max_nm;
+  double t_gen = 0.0;
+  double t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0), state.ev_torque_hints[e]);
+  if (engaging) {
+    t_tm = 0.0;
+  } else if (engine_state == EngineState::cranking ||
+             (engine_state == EngineState::stopping && in.engine_rad_s >= cal_.start.stop_below_rad_s)) {
+    // The generator spins the engine up (or down) while the pair keeps the electric
+    // traction: Q_engine = u from the PI, Q_wheels = the electric drive torque. When the
+    // machines saturate, the engine start keeps priority and the traction dips (thesis 5.1.1).
+    const double target = engine_state == EngineState::cranking ? cal_.start.crank_target_rad_s : 0.0;
+    out.set_point_rad_s = target;
+    const auto& k = plant_.hybrid[e];
+    const double u = pi_.step(state.engine_speed, target, in.engine_rad_s, dt_s);
+    const double q_drive = plant_.electric[e].per_wheel[traction_motor] * t_tm;
+    const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+    const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
+    const double det = a6 * b8 - a8 * b6;
+    double t6 = (u * b8 - a8 * q_drive) / det, t8 = (a6 * q_drive - b6 * u) / det;
+    if (t6 < gen_min || t6 > gen_max) {
+      t6 = std::clamp(t6, gen_min, gen_max);
+      if (std::abs(a8) > 1e-9) t8 = (u - a6 * t6) / a8;
+      else if (std::abs(b8) > 1e-9) t8 = (q_drive - b6 * t6) / b8;
+    }
+    t8 = std::clamp(t8, tm_min, tm_max);
+    t_gen = t6;
+    t_tm = t8;
+    const double achieved = a6 * t_gen + a8 * t_tm;
+    if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.engine_speed, achieved);
+  }
+  if (in.brake.regen_possible && engine_state == EngineState::off) {
+    // Regenerative braking with the engine at rest: the generator and the motor share the
+    // braking torque so that the engine coordinate feels none (Q_engine = 0) and the
+    // one-way clutch stays engaged (in mode 2 the motor alone would spin the engine up).
+    const auto& k = plant_.hybrid[e];
+    const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+    const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
+    const double det = a6 * b8 - a8 * b6;
+    if (std::abs(det) > 1e-9) {
+      const double q = -in.brake.wheel_torque_nm;
+      const double qe = -1.0;  // a little holding torque, so that the one-way clutch stays engaged
+      double t6 = (qe * b8 - a8 * q) / det, t8 = (a6 * q - b6 * qe) / det;
+      // Bounded by the regen line's power and by the machines' limits (same scale on both).
+      const double p_floor = regen_line_w - in.auxiliary_power_w;
+      const double p_mech = t6 * in.generator_rad_s + t8 * in.traction_motor_rad_s;
+      double scale = p_mech < p_floor && p_mech < 0.0 ? p_floor / p_mech : 1.0;
+      if (t6 * scale < gen_min) scale = std::min(scale, gen_min / t6);
+      if (t6 * scale > gen_max) scale = std::min(scale, gen_max / t6);
+      if (t8 * scale < tm_min) scale = std::min(scale, tm_min / t8);
+      if (t8 * scale > tm_max) scale = std::min(scale, tm_max / t8);
+      scale = std::clamp(scale, 0.0, 1.0);
+      t_gen = t6 * scale;
+      t_tm = t8 * scale;
+      out.regen_wheel_nm = in.brake.wheel_torque_nm * scale;
+    }
+    out.battery_power_set_w = regen_line_w;
+  }
+  // The battery's limits bound the motor's share of the bus.
+  const double gen_power_now = maps.generator_electric_power_w(in.generator_rad_s, t_gen);
+  const double p_max = battery_max_discharge_w - gen_power_now - in.auxiliary_power_w;
+  // (The inverse only when the bound bites: it is the costly part of this branch.)
+  if (maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max)
+    t_tm = maps.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
+  t_tm = std::clamp(t_tm, tm_min, tm_max);
+  out.generator_nm = t_gen;
+  out.traction_motor_nm = t_tm;
+  return out;
+}
+
+}  // namespace hevsim::control

@@ -1,0 +1,83 @@
+#pragma once
+// The rule-based strategy's torque split: the engine, generator and traction-motor torques
+// that hold the engine on its set point (the engine-speed PI through the generator, thesis
+// 4.2.1), deliver the battery power set point through the machines and keep the wheel torque
+// the pedal asks for (torque compensation while charging, 4.4.5); in lock-up the generator
+// charges; in electric drive the traction motor drives (its torque matched to the hybrid
+// traction, fig. 4.7) while the generator cranks or lets down the engine, or both machines
+// brake regeneratively with the engine at rest.
+//
+// The hybrid split's memory (its last losses) is kept only from one hybrid step to the next.
+//
+// Sign convention: machine torque positive = motoring; battery power positive = discharge.
+#include <array>
+
+#include "hybrid/control/brakes.h"
+#include "hybrid/control/calibration.h"
+#include "hybrid/control/machine_maps.h"
+#include "hybrid/control/modes.h"
+#include "hybrid/control/plant.h"
+#include "hybrid/control/speed_controller.h"
+#include "hybrid/control/variogram.h"
+
+namespace hevsim::control {
+
+struct TorqueSplitState {
+  SpeedControllerState engine_speed;
+  // The hybrid split's last losses (the start of its fixed-point passes) and the conditions
+  // they were found in.
+  struct SplitMemory {
+    bool valid = false;
+    int transmission_mode = 0;
+    bool adjust = false, compensate = false;
+    double neutral_loss_w = 0.0, loss_w = 0.0;
+  } memory;
+  std::array<numerics::SegmentHint, 2> ev_torque_hints;
+};
+
+// What every split reads: the measured speeds and the machines' limits.
+struct SplitInputs {
+  double wheel_rad_s = 0.0, speed_m_s = 0.0;
+  double engine_rad_s = 0.0, generator_rad_s = 0.0, traction_motor_rad_s = 0.0;
+  double pedal = 0.0;  // the driver's accelerator, 0 ... 1
+  MachineMaps::TorqueLimits limits{};
+  BrakeDemand brake;
+  double auxiliary_power_w = 0.0;
+};
+
+struct SplitTorques {
+  double engine_nm = 0.0, generator_nm = 0.0, traction_motor_nm = 0.0;
+  double compensation_nm = 0.0;   // engine torque added while charging
+  double regen_wheel_nm = 0.0;    // regenerative braking torque at the wheels
+  double set_point_rad_s = 0.0;   // electric drive: the cranking (or letting-down) target
+  double battery_power_set_w = 0.0;  // electric regenerative braking: the regen line
+};
+
+class TorqueSplit {
+ public:
+  TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
+
+  // Hybrid modes 1 and 2 (the engine speed a free coordinate).
+  SplitTorques hybrid(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int transmission_mode,
+                      double set_point_rad_s, double engine_pedal_torque_nm, double engine_full_load_nm,
+                      double battery_power_set_w, double dt_s) const;
+  // Lock-up (mode 3): the traction motor stands still, the generator charges.
+  SplitTorques lockup(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in,
+                      double engine_pedal_torque_nm, double engine_full_load_nm, double battery_power_set_w) const;
+  // Electric drive (engine off, cranking or stopping) in electric mode `electric_mode`;
+  // `engaging`: the take-off mode is being engaged at rest (no torque).
+  SplitTorques electric(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int electric_mode,
+                        EngineState engine_state, bool engaging, double regen_line_w, double battery_max_discharge_w,
+                        double dt_s) const;
+
+  // Electric propulsion torques matched to the hybrid traction force (thesis fig. 4.7).
+  const numerics::Table1D& electric_motor_torque_nm(int electric_mode) const { return ev_torque_[electric_mode]; }
+
+ private:
+  const PlantFigures& plant_;
+  const ControlCalibration& cal_;
+  EngineSpeedController pi_;
+  std::array<numerics::Table1D, 2> ev_torque_;
+};
+
+}  // namespace hevsim::control

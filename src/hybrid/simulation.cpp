@@ -1,0 +1,234 @@
+#include "hybrid/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "components/body.h"
+#include "io/error.h"
+#include "numerics/units.h"
+
+namespace hevsim::hybrid {
+
+using units::m_s_to_kmh;
+using units::rad_s_to_rpm;
+
+Simulation::Simulation(const HybridVehicle& v, const sim::InitialState& init)
+    : v_(v), maps_(v.generator, run_.generator, v.traction_motor, run_.traction_motor) {
+  const auto& tx = v_.transmission;
+  ie_ = static_cast<Eigen::Index>(v_.m_engine);
+  ig_ = static_cast<Eigen::Index>(v_.m_generator);
+  it_ = static_cast<Eigen::Index>(v_.m_traction_motor);
+  iw_ = static_cast<Eigen::Index>(v_.m_wheels);
+  run_.battery = v_.battery.state_at(init.soc);
+  run_.engine = v_.engine.initial_state(init.engine_temp_c);
+  const auto& ecu = v_.control_unit();
+  const double w_wheels = init.speed_m_s / v_.body().wheel_radius_m;
+  if (w_wheels > 0.0) {
+    // Rolling start: hybrid mode 2 with the engine at the lock-up line (or idle).
+    const double w_engine = std::max(w_wheels / v_.plant.itot_lockup, v_.plant.engine_idle_rad_s);
+    run_.transmission = tx.state_at(v_.mode_index[1], w_wheels, w_engine);
+    run_.control = ecu.initial_state(true, 1);
+    run_.last_engine_state = control::EngineState::running;
+  } else {
+    // At rest, engine stopped and held, electric mode 2 (the take-off chooses).
+    run_.transmission = tx.state_at(v_.mode_index[1], 0.0, 0.0);
+    run_.control = ecu.initial_state(false, 1);
+  }
+  run_.applied_nm = transmission::MemberVector::Zero(static_cast<Eigen::Index>(tx.member_count()));
+  run_.kinetic_energy_start_j = tx.kinetic_energy_j(run_.transmission);
+}
+
+double Simulation::speed_m_s() const { return run_.transmission.speed_rad_s(iw_) * v_.body().wheel_radius_m; }
+
+int Simulation::transmission_mode() const { return v_.control_mode_of(run_.transmission.mode) + 1; }
+
+sim::EnergyAudit Simulation::audit() const {
+  sim::EnergyAudit a = run_.totals.audit;
+  a.kinetic_change_j = v_.transmission.kinetic_energy_j(run_.transmission) - run_.kinetic_energy_start_j;
+  return a;
+}
+
+void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) {
+  const auto& tx = v_.transmission;
+  const auto& body = v_.body();
+  const double r = body.wheel_radius_m;
+  const double mass = v_.mass_kg();
+  auto& a = run_.totals.audit;
+  run_.command = cmd;
+  run_.grade = grade;
+
+  // 1. Sensors.
+  const double w_engine = run_.transmission.speed_rad_s(ie_), w_gen = run_.transmission.speed_rad_s(ig_), w_tm = run_.transmission.speed_rad_s(it_),
+               w_wheels = run_.transmission.speed_rad_s(iw_);
+  const double speed = w_wheels * r;
+
+  // 3. Control unit.
+  control::ControlInputs in;
+  in.pedal = cmd.pedal;
+  in.brake = cmd.brake;
+  in.wheel_rad_s = w_wheels;
+  in.engine_rad_s = w_engine;
+  in.generator_rad_s = w_gen;
+  in.traction_motor_rad_s = w_tm;
+  in.acceleration_m_s2 = run_.acceleration_m_s2;
+  in.soc = run_.battery.soc;
+  in.battery_max_discharge_w = v_.battery.max_discharge_power_w(run_.battery);
+  in.battery_max_charge_w = -v_.battery.max_charge_power_w(run_.battery);
+  in.auxiliary_power_w = body.auxiliary_load_w;
+  in.brake_max_torque_nm = body.friction_brake_max_torque_nm;
+  in.transmission_mode = v_.control_mode_of(run_.transmission.mode);
+  in.engine_held = run_.transmission.engine_held;
+  in.grade = grade;
+  run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
+
+  // 4. Mode shift on synchronous clutches.
+  const std::size_t wanted = v_.mode_index[static_cast<std::size_t>(run_.control_out.wanted_transmission_mode)];
+  if (wanted != run_.transmission.mode && tx.synchronous_slip(run_.transmission, wanted).ok) {
+    const auto done = tx.shift(run_.transmission, wanted);
+    ++run_.totals.mode_shifts;
+    run_.totals.max_shift_slip_relative = std::max(run_.totals.max_shift_slip_relative, done.worst_relative_slip);
+    for (const auto& c : done.slips())
+      run_.totals.max_shift_slip_rad_s = std::max(run_.totals.max_shift_slip_rad_s, std::abs(c.slip_rad_s));
+    a.engagement_loss_j += done.kinetic_energy_loss_j;
+  }
+
+  // 5. Component limits; the battery bounds the bus.
+  run_.engine_out = v_.engine.evaluate(run_.engine, w_engine, run_.control_out.engine_torque_nm, run_.control_out.fuel_on);
+  run_.generator_out = v_.generator.evaluate(w_gen, run_.control_out.generator_torque_nm, run_.generator);
+  run_.traction_motor_out = v_.traction_motor.evaluate(w_tm, run_.control_out.traction_motor_torque_nm, run_.traction_motor);
+  double bus = run_.generator_out.electric_power_w + run_.traction_motor_out.electric_power_w + body.auxiliary_load_w;
+  if (const double allowed = v_.battery.allowed_power_w(run_.battery, bus); std::abs(allowed - bus) > 1e-6) {
+    ++run_.totals.battery_limited_steps;
+    const double tm_power_w = allowed - run_.generator_out.electric_power_w - body.auxiliary_load_w;
+    run_.traction_motor_out = v_.traction_motor.evaluate(
+        w_tm, v_.traction_motor.torque_for_electric_power_nm(w_tm, tm_power_w, run_.traction_motor), run_.traction_motor);
+    bus = run_.generator_out.electric_power_w + run_.traction_motor_out.electric_power_w + body.auxiliary_load_w;
+    if (std::abs(bus - allowed) > 1.0) {
+      const double gen_power_w = allowed - run_.traction_motor_out.electric_power_w - body.auxiliary_load_w;
+      run_.generator_out = v_.generator.evaluate(
+          w_gen, v_.generator.torque_for_electric_power_nm(w_gen, gen_power_w, run_.generator), run_.generator);
+    }
+  }
+
+  // 6. Transmission dynamics.
+  const double f_aero = components::aerodynamic_force_n(body, speed);
+  const double f_roll = components::rolling_force_n(body, speed, grade, mass);
+  const double f_grade = components::grade_force_n(body, grade, mass);
+  const double wheel_load_nm = -(f_aero + f_roll + f_grade) * r;
+  const double brake_nm = run_.control_out.friction_brake_torque_nm;
+  // Standing with the wheels and the engine held, the same torques as in the last step (which
+  // stood still too) give the same step: the transmission is not solved again (a quarter of the
+  // NEDC stands; same numbers as solving it).
+  const bool repeat_rest = run_.rest.at_rest && run_.transmission.mode == run_.rest.mode && run_.transmission.engine_held == run_.rest.engine_held &&
+                           h == run_.rest.step_s && brake_nm == run_.rest.brake_nm && run_.applied_nm(ie_) == run_.engine_out.torque_nm &&
+                           run_.applied_nm(ig_) == run_.generator_out.torque_nm && run_.applied_nm(it_) == run_.traction_motor_out.torque_nm &&
+                           run_.applied_nm(iw_) == wheel_load_nm;
+  run_.applied_nm(ie_) = run_.engine_out.torque_nm;
+  run_.applied_nm(ig_) = run_.generator_out.torque_nm;
+  run_.applied_nm(it_) = run_.traction_motor_out.torque_nm;
+  run_.applied_nm(iw_) = wheel_load_nm;
+  // The speeds the step starts from (after a shift's engagement), for the mid-step powers.
+  const double w0_engine = run_.transmission.speed_rad_s(ie_), w0_gen = run_.transmission.speed_rad_s(ig_),
+               w0_tm = run_.transmission.speed_rad_s(it_), w0_wheels = run_.transmission.speed_rad_s(iw_);
+  if (!repeat_rest) {
+    run_.rest.mode = run_.transmission.mode;
+    run_.rest.engine_held = run_.transmission.engine_held;
+    const bool was_still = (run_.transmission.speed_rad_s.array() == 0.0).all();
+    tx.advance(run_.transmission, run_.applied_nm, h, brake_nm, run_.step, transmission::StepDetail::powers);
+    run_.rest.at_rest = was_still && run_.transmission.mode == run_.rest.mode && run_.transmission.engine_held == run_.rest.engine_held &&
+               (run_.transmission.speed_rad_s.array() == 0.0).all();
+    run_.rest.step_s = h;
+    run_.rest.brake_nm = brake_nm;
+  }
+
+  // 7. Integrate component states; energy audit at mid-step speeds. The machines' electric
+  // power over the step is their shaft power at the mid-step speeds plus their loss, so that
+  // the battery sees the same energy the shafts exchanged and the audit closes. The loss is
+  // the one at the step's start (the speed moves by a fraction of a per cent in a step, the
+  // loss by less: re-reading the maps at the mid-step speed moved the cycles' fuel by at most
+  // 1.4e-5 of it, on the FTP-75, and cost two map lookups a step).
+  const double wm_engine = 0.5 * (w0_engine + run_.transmission.speed_rad_s(ie_)), wm_gen = 0.5 * (w0_gen + run_.transmission.speed_rad_s(ig_)),
+               wm_tm = 0.5 * (w0_tm + run_.transmission.speed_rad_s(it_)), wm_wheels = 0.5 * (w0_wheels + run_.transmission.speed_rad_s(iw_));
+  run_.generator_out.electric_power_w = run_.generator_out.torque_nm * wm_gen + run_.generator_out.loss_w;
+  run_.traction_motor_out.electric_power_w = run_.traction_motor_out.torque_nm * wm_tm + run_.traction_motor_out.loss_w;
+  // The limits were applied to the bus at the step's start speeds (step 5); the battery carries
+  // what the machines draw over the step, else the bus would not balance.
+  run_.battery_out = v_.battery.solve(run_.battery, run_.generator_out.electric_power_w + run_.traction_motor_out.electric_power_w + body.auxiliary_load_w);
+  v_.engine.advance(run_.engine, h, run_.engine_out, w_engine);
+  v_.battery.advance(run_.battery, h, run_.battery_out);
+  const double v_mid = wm_wheels * r;
+  a.fuel_j += run_.engine_out.fuel_power_w * h;
+  a.engine_work_j += run_.engine_out.torque_nm * wm_engine * h;
+  a.generator_loss_j += (run_.generator_out.electric_power_w - run_.generator_out.torque_nm * wm_gen) * h;
+  a.traction_motor_loss_j += (run_.traction_motor_out.electric_power_w - run_.traction_motor_out.torque_nm * wm_tm) * h;
+  a.battery_terminal_j += run_.battery_out.terminal_power_w * h;
+  a.battery_stored_change_j += run_.battery_out.stored_power_w * h;
+  a.battery_resistive_loss_j += run_.battery_out.resistive_loss_w * h;
+  a.battery_coulombic_loss_j += run_.battery_out.coulombic_loss_w * h;
+  a.auxiliary_j += body.auxiliary_load_w * h;
+  a.transmission_drag_j += run_.step.drag_loss_w * h;
+  a.friction_brake_j += run_.step.brake_loss_w * h;
+  a.engagement_loss_j += run_.step.impact_loss_j;
+  a.aerodynamic_j += f_aero * v_mid * h;
+  a.rolling_j += f_roll * v_mid * h;
+  a.potential_change_j += f_grade * v_mid * h;
+  run_.totals.fuel_g += run_.engine_out.fuel_rate_g_s * h;
+  run_.acceleration_m_s2 = (speed_m_s() - speed) / h;
+  run_.totals.distance_m += v_mid * h;
+  run_.totals.time_s += h;
+  run_.mode_time_s[static_cast<std::size_t>(run_.control_out.mode)] += h;
+  if (run_.control_out.engine_state == control::EngineState::running && run_.last_engine_state == control::EngineState::cranking)
+    ++run_.totals.engine_starts;
+  run_.last_engine_state = run_.control_out.engine_state;
+  run_.takeoff_stall_s = run_.control_out.hill_hold && cmd.pedal >= 0.999 ? run_.takeoff_stall_s + h : 0.0;
+  if (run_.takeoff_stall_s > run_.totals.takeoff_stall_s) {
+    run_.totals.takeoff_stall_s = run_.takeoff_stall_s;
+    run_.totals.takeoff_stall_at_s = run_.totals.time_s;
+  }
+}
+
+std::vector<std::pair<std::string, double>> Simulation::mode_time_s() const {
+  std::vector<std::pair<std::string, double>> t;
+  for (int m = 0; m < control::operating_mode_count; ++m)
+    t.emplace_back(control::name(static_cast<control::OperatingMode>(m)), run_.mode_time_s[static_cast<std::size_t>(m)]);
+  return t;
+}
+
+Sample Simulation::sample(double target_speed_m_s) const {
+  Sample x{sim::driveline_sample({run_.totals, target_speed_m_s, speed_m_s(), run_.acceleration_m_s2, run_.grade, run_.command, v_.transmission, run_.step,
+                               run_.applied_nm, iw_, v_.body().wheel_radius_m})};
+  x.effective_pedal = run_.control_out.effective_pedal;
+  x.operating_mode = static_cast<int>(run_.control_out.mode);
+  x.engine_state = static_cast<int>(run_.control_out.engine_state);
+  x.transmission_mode = transmission_mode();
+  x.holding_line = run_.control_out.holding_line;
+  x.engine_speed_rpm = run_.transmission.speed_rad_s(ie_) * rad_s_to_rpm;
+  x.engine_set_point_rpm = run_.control_out.set_point_rad_s * rad_s_to_rpm;
+  x.engine_raw_set_point_rpm = run_.control_out.raw_set_point_rad_s * rad_s_to_rpm;
+  x.engine_torque_nm = run_.engine_out.torque_nm;
+  x.fuel_rate_g_s = run_.engine_out.fuel_rate_g_s;
+  x.coolant_temp_c = run_.engine.coolant_temp_c;
+  x.cold_factor = run_.engine_out.cold_factor;
+  x.generator_speed_rpm = run_.transmission.speed_rad_s(ig_) * rad_s_to_rpm;
+  x.generator_torque_nm = run_.generator_out.torque_nm;
+  x.generator_electric_power_w = run_.generator_out.electric_power_w;
+  x.traction_motor_speed_rpm = run_.transmission.speed_rad_s(it_) * rad_s_to_rpm;
+  x.traction_motor_torque_nm = run_.traction_motor_out.torque_nm;
+  x.traction_motor_electric_power_w = run_.traction_motor_out.electric_power_w;
+  x.battery_power_w = run_.battery_out.terminal_power_w;
+  x.battery_power_set_w = run_.control_out.battery_power_set_w;
+  x.battery_current_a = run_.battery_out.current_a;
+  x.battery_voltage_v = run_.battery_out.terminal_voltage_v;
+  x.soc = run_.battery.soc;
+  x.compensation_torque_nm = run_.control_out.compensation_torque_nm;
+  x.regen_wheel_torque_nm = run_.control_out.regen_wheel_torque_nm;
+  return x;
+}
+
+sim::RunResult run_cycle(const HybridVehicle& v, const cycle::DriveCycle& cycle_once, const sim::RunOptions& o) {
+  return sim::run_cycle_with<Simulation>(v, cycle_once, o);
+}
+
+}  // namespace hevsim::hybrid

@@ -1,0 +1,332 @@
+// Whole-vehicle behaviour of the reference hybrid: cycle following, energy audit,
+// mode logic in closed loop, SOC window, determinism and an allocation-free step.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <new>
+#include <string>
+#include <tuple>
+
+#include "cycle/drive_cycle.h"
+#include "io/error.h"
+#include "hybrid/simulation.h"
+#include "vehicle/vehicle.h"
+
+namespace fs = std::filesystem;
+using namespace hevsim;
+
+// Counts heap allocations made while `counting` is set (the step loop must make none).
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+// The replacements pair malloc with free on purpose; GCC cannot see that through gtest.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+const fs::path kData = HEVSIM_TEST_DATA_DIR;
+
+const vehicle::VehicleSpec& spec() {
+  static const auto s = vehicle::load_vehicle(kData / "vehicles" / "reference-hev" / "vehicle.toml");
+  return s;
+}
+
+sim::RunResult run(const std::string& cycle, double soc = 0.6, int repeat = 1, bool record = false) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.soc_start = soc;
+  o.repeat = repeat;
+  o.record = record;
+  return run_cycle(*car, cycle::load_cycle(kData / "cycles" / (cycle + ".csv")), o);
+}
+
+}  // namespace
+
+// With one battery string, a high SOC floor and a heavy car the battery's limits bind in many
+// steps. The limits are applied to the bus at the step's start speeds; over the step the
+// machines draw their shaft power at the mid-step speeds, and the battery must carry exactly
+// that. When the battery clamped that draw to its limit again, the machines worked with energy
+// no source delivered: the audit leaked 1.45e-3 of the turnover on this 60 s cycle. Carried,
+// it leaks 1.8e-4 (what remains is the limited step's re-solved machine torque; a bound of
+// 5e-4 holds it with margin and fails on the clamped bus).
+TEST(Simulation, AuditClosesWhereTheBatteryLimitsBind) {
+  const fs::path vehicle_toml = kData / "vehicles" / "reference-hev" / "vehicle.toml";
+  const auto limited = vehicle::load_vehicle(
+      vehicle_toml, {{vehicle::role_file(vehicle_toml, "battery"), "parallel_strings", 1, std::nullopt},
+                     {vehicle::role_file(vehicle_toml, "control"), "electric_propulsion.soc_min", 0.59, std::nullopt},
+                     {vehicle_toml, "body.test_mass_kg", 1900, std::nullopt}});
+  const fs::path cycle_csv = fs::temp_directory_path() / "hevsim_battery_limited_cycle.csv";
+  std::ofstream(cycle_csv) << "time_s,speed_kmh\n0,0\n5,0\n15,30\n35,50\n45,20\n55,0\n60,0\n";
+  auto car = hybrid::HybridVehicle::build(limited);
+  sim::RunOptions o;
+  o.record = false;
+  const auto r = run_cycle(*car, cycle::load_cycle(cycle_csv), o).summary;
+  EXPECT_GT(r.battery_limited_steps, 20);
+  EXPECT_LT(std::abs(r.audit.residual_relative()), 5e-4);
+}
+
+class ReferenceCycle : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ReferenceCycle, FollowsTheTraceAndClosesTheEnergyAudit) {
+  const auto r = run(GetParam()).summary;
+  // Distance within 0.5 % of the cycle's (issue criterion).
+  EXPECT_NEAR(r.distance_m, r.cycle_distance_m, 0.005 * r.cycle_distance_m);
+  // Trace following within 2 km/h everywhere on these cycles (the reference car's limits
+  // allow it; measured max 0.98, 1.92, 0.72 km/h), and the report is consistent with it.
+  EXPECT_LT(r.trace_error_max_kmh, 2.0);
+  EXPECT_EQ(r.missed_s, 0.0);
+  EXPECT_TRUE(r.missed_intervals_s.empty());
+  // The audit closes to integration rounding: every flow is accounted at mid-step speeds,
+  // so anything above 1e-5 of the energy turnover is a leak in the bookkeeping.
+  EXPECT_LT(std::abs(r.audit.residual_relative()), 1e-5);
+  EXPECT_GT(r.audit.fuel_j, 0.0);
+  // Mode times cover the run; the engine was started and the battery stayed in its window.
+  double total = 0;
+  for (const auto& [mode, t] : r.mode_time_s) total += t;
+  EXPECT_NEAR(total, r.duration_s, 1e-6);
+  EXPECT_GE(r.engine_starts, 1);
+  EXPECT_GT(r.soc_end, spec().battery->soc_min);
+  EXPECT_LT(r.soc_end, spec().battery->soc_max);
+  // Shifts only at synchronous clutches: within the transmission data's tolerance
+  // (1 rad/s absolute, or 0.2 % relative at speed).
+  EXPECT_GT(r.mode_shifts, 0);
+  EXPECT_LE(r.max_shift_slip_rad_s, 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cycles, ReferenceCycle, ::testing::Values("nedc", "ftp75", "hwfet"));
+
+TEST(Simulation, SameInputsSameResultsBitForBit) {
+  const auto a = run("eudc").summary;
+  const auto b = run("eudc").summary;
+  EXPECT_EQ(a.fuel_g, b.fuel_g);
+  EXPECT_EQ(a.soc_end, b.soc_end);
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_EQ(a.audit.residual_j(), b.audit.residual_j());
+}
+
+TEST(Simulation, SocogramKeepsTheSocInItsWindowOverARepeatedCityCycle) {
+  const auto r = run("ece15x4", 0.6, 3, true);
+  double lo = 1, hi = 0;
+  for (const auto& s : r.series.rows<hybrid::Sample>()) {
+    lo = std::min(lo, s.soc);
+    hi = std::max(hi, s.soc);
+  }
+  const auto& cal = spec();
+  EXPECT_GT(lo, cal.battery->soc_min + 0.1);  // the SOCogram charges long before the floor
+  EXPECT_LT(hi, cal.battery->soc_max);
+  ASSERT_EQ(r.summary.repetitions.size(), 3u);
+  // Electric driving is used: the city cycle is mostly electric at this SOC (thesis 5.2).
+  EXPECT_GT(r.summary.mode_time_s[0].second + r.summary.mode_time_s[1].second, 0.5 * r.summary.duration_s);
+}
+
+TEST(Simulation, NoElectricDrivingBelowTheSocLimit) {
+  const auto r = run("ece15x4", 0.40, 1, true);
+  auto car = hybrid::HybridVehicle::build(spec());
+  const double soc_min = car->calibration.electric.soc_min;
+  int electric_below = 0;
+  for (const auto& s : r.series.rows<hybrid::Sample>()) {
+    const bool electric_drive = s.engine_state == 0.0 && s.speed_kmh > 1.0;
+    if (electric_drive && s.soc < soc_min - 1e-3) ++electric_below;
+  }
+  EXPECT_EQ(electric_below, 0);
+  EXPECT_GT(r.summary.soc_end, r.summary.soc_start);  // the SOCogram charges from below the limit
+}
+
+namespace {
+// A synthetic trace: accelerate to 90 km/h, hold; grade of `grade` from t_grade on.
+cycle::DriveCycle hold_90(double t_grade, double grade, double t_end) {
+  cycle::DriveCycle c;
+  c.name = "hold-90";
+  for (double t = 0; t <= t_end + 1e-9; t += 1.0) {
+    c.time_s.push_back(t);
+    c.speed_m_s.push_back(std::min(t / 30.0, 1.0) * 90.0 / 3.6);
+    c.grade.push_back(t >= t_grade ? grade : 0.0);
+  }
+  return c;
+}
+}  // namespace
+
+TEST(Simulation, LockupEngagesWhenLevelledAt90AndReleasesOnATwoPercentGradient) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = true;
+  o.record_interval_s = 1.0;
+  const auto r = run_cycle(*car, hold_90(100.0, 0.02, 160.0), o);
+  auto mode_at = [&](double t) {
+    for (const auto& s : r.series.rows<hybrid::Sample>())
+      if (s.time_s >= t - 1e-9) return static_cast<int>(s.transmission_mode);
+    return -1;
+  };
+  EXPECT_EQ(mode_at(95.0), 3);   // levelled on the flat: lock-up
+  EXPECT_NE(mode_at(150.0), 3);  // on 2 %: the pedal leaves the lock-up zone (thesis table 4.1: 1.6 % at 90)
+  EXPECT_LT(r.summary.trace_error_max_kmh, 3.0);
+}
+
+TEST(Simulation, TimeSeriesRecordsEveryModulesState) {
+  const auto r = run("nedc", 0.6, 1, true);
+  const auto csv = r.series.to_csv();
+  const std::string header = csv.substr(0, csv.find('\n'));
+  for (const char* col : {"time_s", "speed_kmh", "target_speed_kmh", "pedal", "brake", "operating_mode", "engine_state",
+                          "transmission_mode", "holding_line", "engine_speed_rpm", "engine_set_point_rpm",
+                          "fuel_rate_g_s", "coolant_temp_c", "generator_torque_nm", "traction_motor_torque_nm",
+                          "battery_power_w", "battery_power_set_w", "soc", "compensation_torque_nm",
+                          "friction_brake_torque_nm", "regen_wheel_torque_nm"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  // The engine warms up over the cycle and each operating mode but electric 1 shows up.
+  EXPECT_GT(r.series.rows<hybrid::Sample>().back().coolant_temp_c, r.series.rows<hybrid::Sample>().front().coolant_temp_c + 30.0);
+  bool seen[5] = {};
+  for (const auto& s : r.series.rows<hybrid::Sample>()) seen[static_cast<int>(s.operating_mode)] = true;
+  EXPECT_TRUE(seen[1] && seen[3] && seen[4]);
+}
+
+// A run's lookup memory keeps the machines' last point's loss and the last speed's map segment
+// (the control unit and the plant ask for the same points): whatever the order of speeds and
+// torques asked, the answers are those of a machine that has just been built (nothing kept),
+// bit for bit.
+TEST(ComponentMaps, KeptLossAndSpeedSegmentGiveTheMapsOwnValues) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  components::Machine::Lookup gen_lookup, tm_lookup;
+  const hybrid::ComponentMaps maps(car->generator, gen_lookup, car->traction_motor, tm_lookup);
+  auto fresh_gen = [&](double w, double t) { return components::Machine(car->generator.params()).electric_power_w(w, t); };
+  auto fresh_tm = [&](double w, double t) { return components::Machine(car->traction_motor.params()).electric_power_w(w, t); };
+  const double speeds[] = {300.0, 300.0, -150.0, 0.0, -0.0, 1200.0, 300.0, 42.5, 42.5, 1e-3};
+  for (double w : speeds)
+    for (double t = -160.0; t <= 160.0; t += 37.3) {
+      ASSERT_EQ(maps.generator_electric_power_w(w, t), fresh_gen(w, t)) << w << " " << t;
+      ASSERT_EQ(maps.generator_electric_power_w(w, t), fresh_gen(w, t)) << "asked twice " << w << " " << t;
+      ASSERT_EQ(maps.traction_motor_electric_power_w(w, t), fresh_tm(w, t)) << w;
+      ASSERT_EQ(maps.traction_motor_loss_w(w, t), components::Machine(car->traction_motor.params()).loss_w(w, t)) << w;
+      // Interleaved with another speed on the other machine and on the same one.
+      ASSERT_EQ(maps.generator_electric_power_w(-w + 7.0, t), fresh_gen(-w + 7.0, t));
+      ASSERT_EQ(maps.generator_electric_power_w(w, -t), fresh_gen(w, -t));
+      ASSERT_EQ(car->generator.evaluate(w, t, gen_lookup).loss_w,
+                components::Machine(car->generator.params()).evaluate(w, t).loss_w);
+    }
+}
+
+// A step standing still with the last step's torques is not solved again: standing stays
+// exactly at rest with the SOC draining, and a change of input (the brake released facing
+// down a gradient, the brake pedal moved) is solved at once: the car rolls down, and the
+// audit closes. (Facing up the gradient the hill hold would keep it standing.)
+TEST(Simulation, StandingStepsRepeatUntilAnInputChanges) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  hybrid::Simulation s(*car, {0.6, 20.0, 0.0});
+  driver::DriverCommand cmd{0.0, 0.3, 0.0};
+  for (int i = 0; i < 300; ++i) s.step(cmd, -0.05, 0.01);
+  ASSERT_EQ(s.speed_m_s(), 0.0);
+  EXPECT_LT(s.soc(), 0.6);  // the auxiliaries drain the battery while standing
+  cmd.brake = 0.29;  // another brake torque, still holding
+  for (int i = 0; i < 10; ++i) s.step(cmd, -0.05, 0.01);
+  ASSERT_EQ(s.speed_m_s(), 0.0);
+  cmd.brake = 0.0;
+  for (int i = 0; i < 50; ++i) s.step(cmd, -0.05, 0.01);
+  EXPECT_GT(s.speed_m_s(), 0.05);  // 5 % down the hill, within half a second
+  const auto a = s.audit();
+  EXPECT_LT(std::abs(a.residual_relative()), 1e-6);
+  EXPECT_LT(a.potential_change_j, 0.0);  // rolled down
+}
+
+// Standing uphill with the brake released and no pedal, the hill hold keeps the car at rest
+// (it does not roll back against the driver); it lets go once the drive holds the car.
+TEST(Simulation, HillHoldKeepsTheCarStandingUphillUntilTheDriveHoldsIt) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  hybrid::Simulation s(*car, {0.6, 20.0, 0.0});
+  driver::DriverCommand cmd{0.0, 0.3, 0.0};
+  for (int i = 0; i < 100; ++i) s.step(cmd, 0.16, 0.01);
+  cmd.brake = 0.0;
+  for (int i = 0; i < 300; ++i) s.step(cmd, 0.16, 0.01);
+  EXPECT_EQ(s.speed_m_s(), 0.0);
+  EXPECT_TRUE(s.control_outputs().hill_hold);
+  double v_min = 0.0;
+  cmd.pedal = 1.0;
+  for (int i = 0; i < 500; ++i) {
+    s.step(cmd, 0.16, 0.01);
+    v_min = std::min(v_min, s.speed_m_s());
+  }
+  EXPECT_FALSE(s.control_outputs().hill_hold);
+  EXPECT_GT(s.speed_m_s(), 15.0 / 3.6);  // moved off up 16 %
+  EXPECT_GE(v_min, 0.0);
+}
+
+// Standing starts on 12 % and 16 %, start SOC 0.6 and 0.9, as a city cycle asks for them
+// (2 s standing with the brake held, then 20 km/h in 10 s): the hill hold keeps the car at rest
+// while the take-off mode engages and the engine starts, and the car moves off and reaches
+// 15 km/h without rolling back (it used to roll back at full pedal with the engine cranking and
+// both machines giving no torque). Up 40 % it cannot: held at rest, and the run is refused.
+class TakeoffOnAGrade : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(TakeoffOnAGrade, MovesOffWithoutRollingBack) {
+  const auto [grade, soc] = GetParam();
+  const auto file = fs::temp_directory_path() /
+                    ("hevsim_takeoff_" + std::to_string(static_cast<int>(grade)) + "_" +
+                     std::to_string(static_cast<int>(soc * 10)) + ".csv");
+  const std::string g = std::to_string(grade);
+  std::ofstream(file) << "time_s,speed_kmh,grade_percent\n0,0," << g << "\n2,0," << g << "\n12,20," << g
+                      << "\n20,20," << g << "\n";
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.soc_start = soc;
+  o.record_interval_s = 0.01;
+  const auto r = run_cycle(*car, cycle::load_cycle(file), o);
+  EXPECT_GE(r.summary.min_speed_m_s, 0.0);
+  double t15 = -1.0;
+  for (const auto& x : r.series.rows<hybrid::Sample>())
+    if (x.speed_kmh >= 15.0) {
+      t15 = x.time_s;
+      break;
+    }
+  EXPECT_GT(t15, 2.0);
+  EXPECT_LT(t15, 12.0);
+  EXPECT_LT(r.summary.takeoff_stall_s, 0.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Grades, TakeoffOnAGrade,
+                         ::testing::Combine(::testing::Values(12.0, 16.0), ::testing::Values(0.6, 0.9)));
+
+TEST(Simulation, ATakeOffUpAGradeThePowertrainCannotClimbIsHeldAndRefused) {
+  const auto file = fs::temp_directory_path() / "hevsim_takeoff_40.csv";
+  std::ofstream(file) << "time_s,speed_kmh,grade_percent\n0,0,40\n2,0,40\n12,20,40\n20,20,40\n";
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = false;
+  const auto c = cycle::load_cycle(file);
+  try {
+    run_cycle(*car, c, o);
+    ADD_FAILURE() << "a take-off up 40 % was not refused";
+  } catch (const io::DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("could not take off"), std::string::npos) << e.what();
+  }
+  o.refuse_failed_takeoff = false;
+  const auto held = run_cycle(*car, c, o).summary;
+  EXPECT_GE(held.min_speed_m_s, -sim::max_rollback_m_s);
+  EXPECT_GT(held.takeoff_stall_s, sim::max_takeoff_stall_s);
+  EXPECT_LT(held.distance_m, 0.5);
+}
+
+TEST(Simulation, TheStepAllocatesNothing) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  hybrid::Simulation s(*car, {0.6, 20.0, 0.0});
+  driver::DriverCommand cmd{0.5, 0.0, 0.0};
+  for (int i = 0; i < 200; ++i) s.step(cmd, 0.0, 0.01);  // warm up: engine start, first shifts
+  counting = true;
+  for (int i = 0; i < 2000; ++i) {
+    cmd.pedal = i < 1000 ? 0.6 : 0.0;
+    cmd.brake = i < 1000 ? 0.0 : 0.2;
+    s.step(cmd, 0.01, 0.01);
+  }
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_GT(s.totals().distance_m, 10.0);  // the car did drive
+}

@@ -1,0 +1,100 @@
+#pragma once
+// A runnable power-split hybrid: the components, the transmission and the control unit
+// of one vehicle, assembled from its data. Immutable once built: a run keeps its own state
+// (HybridRunState, simulation.h), so one vehicle serves many runs and threads at once.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "components/battery.h"
+#include "components/body.h"
+#include "components/engine.h"
+#include "components/machine.h"
+#include "hybrid/control/calibration.h"
+#include "hybrid/control/control_unit.h"
+#include "hybrid/control/plant.h"
+#include "hybrid/control/variogram.h"
+#include "driver/driver.h"
+#include "transmission/transmission.h"
+#include "vehicle/vehicle.h"
+
+namespace hevsim::hybrid {
+
+// The ECU's access to the machine maps, through the component models and a run's lookup memory.
+class ComponentMaps final : public control::MachineMaps {
+ public:
+  ComponentMaps(const components::Machine& generator, components::Machine::Lookup& generator_lookup,
+                const components::Machine& traction_motor, components::Machine::Lookup& traction_motor_lookup)
+      : gen_(generator), tm_(traction_motor), gen_memo_(generator_lookup), tm_memo_(traction_motor_lookup) {}
+  TorqueLimits torque_limits(double w_gen, double w_tm) const override {
+    const double gen_max = gen_.max_torque_nm(w_gen), tm_max = tm_.max_torque_nm(w_tm);
+    return {-gen_max, gen_max, -tm_max, tm_max};
+  }
+  double generator_torque_for_power_nm(double w, double p) const override {
+    return gen_.torque_for_electric_power_nm(w, p, gen_memo_);
+  }
+  double traction_motor_torque_for_power_nm(double w, double p) const override {
+    return tm_.torque_for_electric_power_nm(w, p, tm_memo_);
+  }
+  double generator_electric_power_w(double w, double t) const override { return gen_.electric_power_w(w, t, gen_memo_); }
+  double traction_motor_electric_power_w(double w, double t) const override {
+    return tm_.electric_power_w(w, t, tm_memo_);
+  }
+  double generator_loss_w(double w, double t) const override { return gen_.loss_w(w, t, gen_memo_); }
+  double traction_motor_loss_w(double w, double t) const override { return tm_.loss_w(w, t, tm_memo_); }
+
+ private:
+  const components::Machine& gen_;
+  const components::Machine& tm_;
+  components::Machine::Lookup& gen_memo_;
+  components::Machine::Lookup& tm_memo_;
+};
+
+class HybridVehicle {
+ public:
+  static std::unique_ptr<HybridVehicle> build(const vehicle::VehicleSpec& spec, const vehicle::BuildOptions& options = {});
+
+  HybridVehicle(const HybridVehicle&) = delete;
+  HybridVehicle& operator=(const HybridVehicle&) = delete;
+
+  const vehicle::VehicleSpec& spec() const { return spec_; }
+  double mass_kg() const { return mass_kg_; }
+  const components::BodyParams& body() const { return spec_.body; }
+
+  components::Engine engine;
+  components::Machine generator;
+  components::Machine traction_motor;
+  components::Battery battery;
+  transmission::Transmission transmission;
+  control::ControlCalibration calibration;
+  control::PlantFigures plant;
+  control::Variogram variogram;
+  driver::DriverParams driver_params;
+
+  // Transmission members by role, and the transmission modes 1, 2, 3 by name.
+  std::size_t m_engine = 0, m_generator = 0, m_traction_motor = 0, m_wheels = 0;
+  std::array<std::size_t, 3> mode_index{};
+
+  const control::ControlUnit& control_unit() const { return *control_unit_; }
+  driver::DriverVehicleFeel driver_feel() const;
+  // Transmission mode index (0, 1, 2 for modes 1, 2, 3) of a transmission mode (0 for others).
+  int control_mode_of(std::size_t transmission_mode) const {
+    return transmission_mode < control_mode_.size() ? control_mode_[transmission_mode] : 0;
+  }
+
+ private:
+  HybridVehicle(vehicle::VehicleSpec spec, const vehicle::BuildOptions& options);
+  vehicle::VehicleSpec spec_;
+  double mass_kg_ = 0.0;
+  std::vector<int> control_mode_;  // per transmission mode (the step asks every step)
+  std::unique_ptr<control::ControlUnit> control_unit_;
+};
+
+// The control unit's figures, derived from the transmission and the components.
+control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, double mass_kg,
+                                           const transmission::Transmission& t, const components::Engine& engine,
+                                           const components::Machine& generator, const components::Machine& tm,
+                                           const std::array<std::size_t, 3>& mode_index);
+
+}  // namespace hevsim::hybrid

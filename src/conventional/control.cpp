@@ -15,23 +15,20 @@ const char* name(ClutchPhase p) {
   return "?";
 }
 
-void ConventionalControl::reset(int gear, ClutchPhase phase) {
-  gear_ = gear;
-  phase_ = phase;
-  time_in_gear_s_ = 0;
-  shift_timer_s_ = 0;
-  shifts_ = 0;
-  cursor_ = 0;
-  launch_ = phase == ClutchPhase::open;
-  kicked_down_ = false;
+ConventionalControlState ConventionalControl::initial_state(int gear, ClutchPhase phase) const {
+  ConventionalControlState s;
+  s.gear = gear;
+  s.phase = phase;
+  s.launch = phase == ClutchPhase::open;
+  return s;
 }
 
-int ConventionalControl::scheduled_gear(double t) {
-  const auto& iv = regulated_->intervals;
-  const double tc = std::fmod(t, regulated_->duration_s);  // multicycles repeat the table
-  if (cursor_ >= iv.size() || tc < iv[cursor_].from_s) cursor_ = 0;
-  while (cursor_ + 1 < iv.size() && tc >= iv[cursor_].to_s) ++cursor_;
-  return iv[cursor_].gear;
+int ConventionalControl::scheduled_gear(ConventionalControlState& st, const RegulatedGears& table, double t) const {
+  const auto& iv = table.intervals;
+  const double tc = std::fmod(t, table.duration_s);  // multicycles repeat the table
+  if (st.cursor >= iv.size() || tc < iv[st.cursor].from_s) st.cursor = 0;
+  while (st.cursor + 1 < iv.size() && tc >= iv[st.cursor].to_s) ++st.cursor;
+  return iv[st.cursor].gear;
 }
 
 double ConventionalControl::idle_governor_nm(double w_engine, double alternator_nm) const {
@@ -46,8 +43,8 @@ int ConventionalControl::gear_for_speed(double w, double pedal) const {
   return 1;
 }
 
-int ConventionalControl::engine_speed_gear(const ConventionalInputs& in) const {
-  const int n = v_.gear_count, k = gear_;
+int ConventionalControl::engine_speed_gear(const ConventionalControlState& st, const ConventionalInputs& in) const {
+  const int n = v_.gear_count, k = st.gear;
   const double w = in.wheel_rad_s, wk = engine_speed_in(k, w);
   if (in.pedal >= c_.full_load_pedal) {
     const double peak = e_.params().max_power_speed_rad_s;
@@ -57,80 +54,81 @@ int ConventionalControl::engine_speed_gear(const ConventionalInputs& in) const {
       if (engine_speed_in(j, w) < peak) best = j;
     // Kickdown, but not straight after a shift: the speed lost while the clutch was open
     // makes the driver floor the pedal for a moment, which must not undo the upshift.
-    return best < k && time_in_gear_s_ >= c_.min_time_in_gear_s ? best : k;
+    return best < k && st.time_in_gear_s >= c_.min_time_in_gear_s ? best : k;
   }
-  if (time_in_gear_s_ < c_.min_time_in_gear_s) return k;
+  if (st.time_in_gear_s < c_.min_time_in_gear_s) return k;
   const double up = c_.upshift_rad_s(in.pedal), down = c_.downshift_rad_s(in.pedal);
-  if (k < n && !kicked_down_ && wk > up && engine_speed_in(k + 1, w) >= down * c_.upshift_margin) return k + 1;
+  if (k < n && !st.kicked_down && wk > up && engine_speed_in(k + 1, w) >= down * c_.upshift_margin) return k + 1;
   if (k > 1 && wk < down && engine_speed_in(k - 1, w) < up) return k - 1;
   return k;
 }
 
-ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, double h) {
+ConventionalOutputs ConventionalControl::step(ConventionalControlState& st, const ConventionalInputs& in,
+                                              const RegulatedGears* regulated, double h) const {
   const auto& ep = e_.params();
   const int n = v_.gear_count;
   const double w = in.wheel_rad_s, w_e = in.engine_rad_s, w_in = in.input_rad_s;
-  const int sched = regulated_ ? scheduled_gear(in.cycle_time_s) : -1;
-  time_in_gear_s_ += h;
-  if (phase_ == ClutchPhase::engaging && in.clutch_engaged) phase_ = ClutchPhase::locked;
-  if (in.pedal < c_.kickdown_release_pedal) kicked_down_ = false;
+  const int sched = regulated ? scheduled_gear(st, *regulated, in.cycle_time_s) : -1;
+  st.time_in_gear_s += h;
+  if (st.phase == ClutchPhase::engaging && in.clutch_engaged) st.phase = ClutchPhase::locked;
+  if (in.pedal < c_.kickdown_release_pedal) st.kicked_down = false;
 
-  switch (phase_) {
+  switch (st.phase) {
     case ClutchPhase::locked: {
-      int want = sched > 0 ? sched : sched < 0 ? engine_speed_gear(in) : gear_;
+      int want = sched > 0 ? sched : sched < 0 ? engine_speed_gear(st, in) : st.gear;
       while (want < n && engine_speed_in(want, w) > ep.max_speed_rad_s) ++want;  // never over-rev
-      const bool braking_down = sched < 0 && in.brake > 0.0 && want < gear_;
+      const bool braking_down = sched < 0 && in.brake > 0.0 && want < st.gear;
       if (w_e < c_.declutch_below_rad_s || sched == 0 || braking_down) {
-        phase_ = ClutchPhase::open;
-      } else if (want != gear_) {
-        if (want < gear_ && in.pedal >= c_.full_load_pedal) kicked_down_ = true;
-        gear_ = want;
-        ++shifts_;
-        time_in_gear_s_ = 0;
-        phase_ = ClutchPhase::shifting;
-        shift_timer_s_ = c_.shift_open_time_s;
+        st.phase = ClutchPhase::open;
+      } else if (want != st.gear) {
+        if (want < st.gear && in.pedal >= c_.full_load_pedal) st.kicked_down = true;
+        st.gear = want;
+        ++st.shifts;
+        st.time_in_gear_s = 0;
+        st.phase = ClutchPhase::shifting;
+        st.shift_timer_s = c_.shift_open_time_s;
       }
       break;
     }
     case ClutchPhase::open: {
-      int want = sched > 0 ? sched : sched == 0 ? gear_ : (w > 0.0 ? gear_for_speed(w, in.pedal) : 1);
+      int want = sched > 0 ? sched : sched == 0 ? st.gear : (w > 0.0 ? gear_for_speed(w, in.pedal) : 1);
       while (want < n && engine_speed_in(want, w) > ep.max_speed_rad_s) ++want;
-      if (want != gear_) {
-        gear_ = want;
-        time_in_gear_s_ = 0;
+      if (want != st.gear) {
+        st.gear = want;
+        st.time_in_gear_s = 0;
       }
       // The accelerator starts the engagement, with the brake still held or not: a start on a
       // grade lets the clutch bite before the brake is released (a hill start), else the car
       // rolls back while the engine revs up.
       if (sched != 0 && in.pedal > c_.engage_pedal) {
-        phase_ = ClutchPhase::engaging;
-        launch_ = w_in < ep.idle_speed_rad_s;
+        st.phase = ClutchPhase::engaging;
+        st.launch = w_in < ep.idle_speed_rad_s;
       }
       break;
     }
     case ClutchPhase::shifting:
-      shift_timer_s_ -= h;
-      if (sched == 0) phase_ = ClutchPhase::open;
-      else if (shift_timer_s_ <= 0.0) {
-        phase_ = ClutchPhase::engaging;
-        launch_ = false;
+      st.shift_timer_s -= h;
+      if (sched == 0) st.phase = ClutchPhase::open;
+      else if (st.shift_timer_s <= 0.0) {
+        st.phase = ClutchPhase::engaging;
+        st.launch = false;
       }
       break;
     case ClutchPhase::engaging: {
       const bool light = in.pedal <= c_.engage_pedal;
       // Declutch near standstill when the pedal lifts, or on the brake unless launching (a hill
       // start holds the brake while the clutch bites).
-      if (sched == 0 || (w_in < c_.declutch_below_rad_s && (light || (in.brake > 0.0 && !launch_)))) phase_ = ClutchPhase::open;
+      if (sched == 0 || (w_in < c_.declutch_below_rad_s && (light || (in.brake > 0.0 && !st.launch)))) st.phase = ClutchPhase::open;
       break;
     }
   }
 
   ConventionalOutputs o;
-  o.gear = gear_;
-  o.phase = phase_;
+  o.gear = st.gear;
+  o.phase = st.phase;
   o.scheduled_gear = sched;
   o.fuel_on = true;
-  switch (phase_) {
+  switch (st.phase) {
     case ClutchPhase::open:
     case ClutchPhase::shifting:
       o.engine_target_rad_s = ep.idle_speed_rad_s;
@@ -139,7 +137,7 @@ ConventionalOutputs ConventionalControl::step(const ConventionalInputs& in, doub
     case ClutchPhase::engaging: {
       const bool light = in.pedal <= c_.engage_pedal;
       const double j_engine = v_.transmission.inertia_kgm2()(static_cast<Eigen::Index>(v_.m_engine));
-      if (launch_ && !light) {
+      if (st.launch && !light) {
         // A start from rest: the throttle as locked (but never less than what brings the
         // engine to its launch speed); the clutch passes what the engine gives beyond the
         // alternator and the torque that brings and holds it at that speed.

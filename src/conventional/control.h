@@ -65,36 +65,42 @@ struct ConventionalOutputs {
   int scheduled_gear = -1;       // the regulated table's gear (-1: none)
 };
 
+// What the control remembers from step to step (a run's state, apart from its parameters).
+struct ConventionalControlState {
+  int gear = 1;
+  ClutchPhase phase = ClutchPhase::open;
+  double time_in_gear_s = 0, shift_timer_s = 0;
+  int shifts = 0;
+  bool launch = false;       // the present engagement began with the input shaft below idle
+  bool kicked_down = false;  // since the last kickdown the pedal has stayed at or above kickdown_release_pedal
+  std::size_t cursor = 0;    // last interval found in the regulated table (monotone time)
+};
+
+// The control's logic and parameters (the vehicle's calibration and engine): immutable, so
+// one vehicle's control serves any number of runs.
 class ConventionalControl {
  public:
-  ConventionalControl(const ConventionalVehicle& v) : v_(v), c_(v.calibration), e_(v.engine) {}
+  explicit ConventionalControl(const ConventionalVehicle& v) : v_(v), c_(v.calibration), e_(v.engine) {}
 
-  // A regulated gear table applies (nullptr: the engine-speed schedule).
-  void set_regulated(const RegulatedGears* table) { regulated_ = table; }
-  void reset(int gear, ClutchPhase phase);
-  ConventionalOutputs step(const ConventionalInputs& in, double dt_s);
+  ConventionalControlState initial_state(int gear, ClutchPhase phase) const;
+  // One step; `regulated` is the cycle's regulated gear table (nullptr: the engine-speed
+  // schedule).
+  ConventionalOutputs step(ConventionalControlState& state, const ConventionalInputs& in,
+                           const RegulatedGears* regulated, double dt_s) const;
 
-  int gear_shifts() const { return shifts_; }
   // The gear the driver selects while declutched at this wheel speed.
   int gear_for_speed(double wheel_rad_s, double pedal) const;
 
  private:
-  int scheduled_gear(double t);
-  int engine_speed_gear(const ConventionalInputs& in) const;  // the schedule's choice from the present gear
+  int scheduled_gear(ConventionalControlState& s, const RegulatedGears& table, double t) const;
+  // The schedule's choice from the present gear.
+  int engine_speed_gear(const ConventionalControlState& s, const ConventionalInputs& in) const;
   double engine_speed_in(int gear, double wheel_rad_s) const { return v_.overall_ratio[static_cast<std::size_t>(gear)] * wheel_rad_s; }
   double idle_governor_nm(double w_engine, double alternator_nm) const;
 
   const ConventionalVehicle& v_;
   const ConventionalCalibration& c_;
   const components::Engine& e_;
-  const RegulatedGears* regulated_ = nullptr;
-  int gear_ = 1;
-  ClutchPhase phase_ = ClutchPhase::open;
-  double time_in_gear_s_ = 0, shift_timer_s_ = 0;
-  int shifts_ = 0;
-  bool launch_ = false;  // the present engagement began with the input shaft below idle
-  bool kicked_down_ = false;  // since the last kickdown the pedal has stayed at or above kickdown_release_pedal
-  std::size_t cursor_ = 0;  // last interval found in the regulated table (monotone time)
 };
 
 }  // namespace hevsim::conventional

@@ -29,6 +29,28 @@
 
 namespace hevsim::conventional {
 
+// Everything that changes during a conventional car's run, apart from the vehicle: the
+// transmission's and the engine's states, the control's state, the last step's readings and the
+// running totals. Copying it takes a snapshot; assigning it back resumes the run bit for bit.
+struct ConventionalRunState {
+  const RegulatedGears* regulated = nullptr;  // the cycle's regulated gear table, if any
+  transmission::TransmissionState transmission;
+  components::EngineState engine;
+  ConventionalControlState control;
+  // The last step: what the recorded sample shows, and what the next step measures.
+  transmission::MemberVector applied_nm;
+  transmission::StepResult step;
+  ConventionalOutputs control_out;
+  components::EngineOutput engine_out;
+  driver::DriverCommand command;
+  double soc = 0, acceleration_m_s2 = 0, grade = 0, brake_nm = 0, alternator_nm = 0, clutch_nm = 0;
+  // Totals beyond sim::RunTotals.
+  double kinetic_energy_start_j = 0, max_engine_rad_s = 0, clutch_slip_j = 0, impulse_j = 0;
+  int clutch_locks = 0;
+  std::array<double, kMaxGears + 1> gear_time_s{};
+  sim::RunTotals totals;
+};
+
 class ConventionalSimulation {
  public:
   using Sample = conventional::Sample;
@@ -39,50 +61,40 @@ class ConventionalSimulation {
   void set_cycle(const cycle::DriveCycle& cycle);
   void step(const driver::DriverCommand& command, double grade, double dt_s);
 
-  double time_s() const { return totals_.time_s; }
+  double time_s() const { return run_.totals.time_s; }
   double speed_m_s() const;
-  double acceleration_m_s2() const { return accel_; }
-  double soc() const { return soc_; }
-  double engine_temp_c() const { return engine_.coolant_temp_c; }
-  const sim::RunTotals& totals() const { return totals_; }
+  double acceleration_m_s2() const { return run_.acceleration_m_s2; }
+  double soc() const { return run_.soc; }
+  double engine_temp_c() const { return run_.engine.coolant_temp_c; }
+  const sim::RunTotals& totals() const { return run_.totals; }
   // Time in each gear with the clutch locked, then with it open or slipping, named as in the
   // summary.
   std::vector<std::pair<std::string, double>> mode_time_s() const;
   sim::EnergyAudit audit() const;
   Sample sample(double target_speed_m_s) const;
   const ConventionalVehicle& vehicle() const { return v_; }
-  ConventionalControl& control() { return control_; }
+  // The run's state, to copy (a snapshot) and to restore (resume from the snapshot).
+  const ConventionalRunState& state() const { return run_; }
+  void restore(const ConventionalRunState& snapshot) { run_ = snapshot; }
 
-  int gear() const { return v_.gear_of(state_.mode); }
-  bool clutch_engaged() const { return v_.clutch_engaged_in(state_.mode); }
-  const ConventionalOutputs& control_outputs() const { return out_; }
-  double engine_speed_rad_s() const { return state_.speed_rad_s(ie_); }
-  double max_engine_speed_rad_s() const { return max_engine_rad_s_; }
-  double clutch_slip_loss_j() const { return clutch_slip_j_; }
-  bool regulated() const { return regulated_ != nullptr; }
+  int gear() const { return v_.gear_of(run_.transmission.mode); }
+  bool clutch_engaged() const { return v_.clutch_engaged_in(run_.transmission.mode); }
+  const ConventionalOutputs& control_outputs() const { return run_.control_out; }
+  double engine_speed_rad_s() const { return run_.transmission.speed_rad_s(ie_); }
+  double max_engine_speed_rad_s() const { return run_.max_engine_rad_s; }
+  double clutch_slip_loss_j() const { return run_.clutch_slip_j; }
+  bool regulated() const { return run_.regulated != nullptr; }
   // Time per gear with the clutch locked (index 1 .. n), and with the clutch open or slipping (0).
-  const std::array<double, kMaxGears + 1>& gear_time_s() const { return gear_time_s_; }
+  const std::array<double, kMaxGears + 1>& gear_time_s() const { return run_.gear_time_s; }
   nlohmann::json details_json() const;
 
  private:
   double project(std::size_t mode);  // returns the kinetic-energy loss
 
   const ConventionalVehicle& v_;
-  ConventionalControl control_;
-  const RegulatedGears* regulated_ = nullptr;
-  transmission::TransmissionState state_;
-  transmission::MemberVector applied_;
-  transmission::StepResult res_;
-  ConventionalOutputs out_;
-  components::EngineState engine_;
-  components::EngineOutput eng_;
-  driver::DriverCommand cmd_;
+  ConventionalControl control_;  // parameters only: its state is the run's
   Eigen::Index ie_, iin_, iw_;
-  double soc_ = 0, ke_start_ = 0, accel_ = 0, grade_ = 0, brake_nm_ = 0, alternator_nm_ = 0, clutch_nm_ = 0;
-  double max_engine_rad_s_ = 0, clutch_slip_j_ = 0, impulse_j_ = 0;
-  int clutch_locks_ = 0;
-  std::array<double, kMaxGears + 1> gear_time_s_{};
-  sim::RunTotals totals_;
+  ConventionalRunState run_;
 };
 
 // A drive cycle on a conventional car: the same driver, trace following, summary and time

@@ -1,1 +1,2 @@
 hevsim_add_tests(conventional_simulation_tests SOURCES simulation_test.cpp LIBS hevsim_conventional hevsim_hybrid)
+hevsim_add_tests(conventional_run_state_tests SOURCES run_state_test.cpp LIBS hevsim_conventional)

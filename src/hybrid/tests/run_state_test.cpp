@@ -9,6 +9,7 @@
 #include "cycle/drive_cycle.h"
 #include "driver/driver.h"
 #include "hybrid/simulation.h"
+#include "testing/drive.h"
 #include "vehicle/vehicle.h"
 
 namespace fs = std::filesystem;
@@ -47,15 +48,7 @@ void expect_same(const RunEnd& a, const RunEnd& b) {
 // Drives the trace from step `from` to its end, as run_cycle does.
 RunEnd drive(hybrid::Simulation& sim, driver::Driver& driver, const cycle::DriveCycle& trace, long from, long to,
              double dt) {
-  cycle::TraceLookup lookup(trace);
-  const double look = sim.vehicle().driver_params.look_ahead_s;
-  for (long k = from; k < to; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const double target = lookup.speed_at(t + dt);
-    const auto ahead = lookup.point_at(t + look);
-    sim.step(driver.step(target, ahead.speed_m_s, ahead.accel_m_s2, sim.speed_m_s(), ahead.grade, dt),
-             lookup.grade_at(t), dt);
-  }
+  hevsim::testing::drive_trace(sim, driver, trace, from, to, dt);
   return {sim.totals(), sim.audit(), sim.soc(), sim.engine_temp_c(), sim.speed_m_s(), sim.mode_time_s(), sim.sample(0.0)};
 }
 

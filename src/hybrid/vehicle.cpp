@@ -108,10 +108,12 @@ HybridVehicle::HybridVehicle(vehicle::VehicleSpec spec, const vehicle::BuildOpti
   m_generator = transmission.role_index(Role::generator);
   m_traction_motor = transmission.role_index(Role::traction_motor);
   m_wheels = transmission.role_index(Role::wheels);
-  const char* names[3] = {"mode_1", "mode_2", "mode_3"};
-  for (int m = 0; m < 3; ++m) mode_index[m] = transmission.mode_index(names[m]);
+  // The rule-based strategy's transmission modes 1, 2, 3, found by their roles in the data.
+  const transmission::ModeRole roles[3] = {transmission::ModeRole::input_split, transmission::ModeRole::compound_split,
+                                           transmission::ModeRole::lockup};
+  for (int m = 0; m < 3; ++m) mode_index[m] = transmission.mode_role_index(roles[m]);
   control_mode_.assign(transmission.mode_count(), 0);
-  for (int m = 2; m >= 0; --m) control_mode_[mode_index[m]] = m;  // the first of modes 1-3 naming it, as before
+  for (int m = 0; m < 3; ++m) control_mode_[mode_index[m]] = m;
 
   // Component inertias on their members; the vehicle's mass reflected at the wheels.
   transmission.add_external_inertia(m_engine, engine.params().inertia_kg_m2);

@@ -18,6 +18,16 @@ const char* role_name(Role r) {
   return "none";
 }
 
+const char* mode_role_name(ModeRole r) {
+  switch (r) {
+    case ModeRole::input_split: return "input_split";
+    case ModeRole::compound_split: return "compound_split";
+    case ModeRole::lockup: return "lockup";
+    case ModeRole::none: break;
+  }
+  return "none";
+}
+
 namespace {
 
 std::string where_of(const TomlReader& t, std::string_view key) {
@@ -36,6 +46,14 @@ Role read_role(TomlReader& t) {
   if (s == "generator") return Role::generator;
   if (s == "traction_motor") return Role::traction_motor;
   return Role::wheels;
+}
+
+ModeRole read_mode_role(TomlReader& t) {
+  if (!t.has("role")) return ModeRole::none;
+  const auto s = t.choice("role", {"input_split", "compound_split", "lockup"});
+  if (s == "input_split") return ModeRole::input_split;
+  if (s == "compound_split") return ModeRole::compound_split;
+  return ModeRole::lockup;
 }
 
 constexpr long long min_teeth = 5, max_teeth = 500;
@@ -155,6 +173,12 @@ TransmissionDescription read(TomlReader& r) {
     m.engaged = t.strings("engaged");
     m.where_free = where_of(t, "free");
     m.free = t.strings("free");
+    m.where_role = where_of(t, "role");
+    m.role = read_mode_role(t);
+    for (const auto& other : d.modes)
+      if (m.role != ModeRole::none && other.role == m.role)
+        throw io::DataError(m.where_role + ": role \"" + mode_role_name(m.role) + "\" already belongs to mode \"" +
+                            other.name + "\" (" + other.where + "): each role names one mode");
     t.finish();
     d.modes.push_back(std::move(m));
   }

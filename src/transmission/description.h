@@ -72,11 +72,17 @@ struct OneWayClutchDesc {
   std::string where;
 };
 
+// What a mode is for, read by the control strategies (none: a mode no strategy asks for by
+// role, e.g. a conventional gearbox's gears, named by the gearbox's own convention).
+enum class ModeRole { none, input_split, compound_split, lockup };
+const char* mode_role_name(ModeRole r);
+
 struct ModeDesc {
   std::string name, description;
+  ModeRole role = ModeRole::none;
   std::vector<std::string> engaged;  // clutch and brake names
   std::vector<std::string> free;     // member names chosen as free coordinates
-  std::string where, where_engaged, where_free;
+  std::string where, where_engaged, where_free, where_role;
 };
 
 struct TransmissionDescription {

@@ -8,12 +8,6 @@ namespace hevsim::transmission {
 
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-std::size_t find_mode(const Transmission& t, const std::string& name) {
-  for (std::size_t i = 0; i < t.mode_count(); ++i)
-    if (t.description().modes[i].name == name) return i;
-  return npos;
-}
 }  // namespace
 
 double figure(const std::vector<Figure>& figures, const std::string& key) {
@@ -27,7 +21,8 @@ std::vector<Figure> derived_figures(const Transmission& t, const FigureInputs& i
   auto add = [&](const std::string& key, double v, const std::string& unit, const std::string& what) {
     if (std::isfinite(v)) out.push_back({key, v, unit, what});
   };
-  const auto m1 = find_mode(t, "mode_1"), m2 = find_mode(t, "mode_2"), m3 = find_mode(t, "mode_3");
+  const auto m1 = t.find_mode_role(ModeRole::input_split), m2 = t.find_mode_role(ModeRole::compound_split),
+             m3 = t.find_mode_role(ModeRole::lockup);
   const auto ice = t.engine() != npos ? t.engine() : t.find_role(Role::engine);
   const auto out_w = t.find_role(Role::wheels);
   const auto pg = t.find_role(Role::generator);

@@ -9,7 +9,7 @@
 //          Ivar = w_traction_motor / w_generator, sampled per mode.
 // Figures that need a particular member or mode are left out when the data has none:
 // members are found by role (engine, generator, traction_motor, wheels) and by thesis
-// symbol ("2", "3"), modes by name ("mode_1", "mode_2", "mode_3").
+// symbol ("2", "3"), modes by role (input_split, compound_split, lockup).
 #include <cmath>
 #include <limits>
 #include <string>

@@ -219,6 +219,19 @@ std::size_t Transmission::mode_index(std::string_view name) const {
     if (desc_.modes[i].name == name) return i;
   throw std::invalid_argument(desc_.file.string() + ": no mode named \"" + std::string(name) + "\"");
 }
+std::size_t Transmission::find_mode_role(ModeRole role) const {
+  for (std::size_t i = 0; i < desc_.modes.size(); ++i)
+    if (desc_.modes[i].role == role) return i;
+  return npos;
+}
+std::size_t Transmission::mode_role_index(ModeRole role) const {
+  const auto i = find_mode_role(role);
+  if (i == npos)
+    throw io::DataError(desc_.file.string() + ": no [[mode]] has role = \"" + mode_role_name(role) +
+                        "\" (a power-split hybrid's rule-based strategy needs one input_split, one compound_split and one "
+                        "lockup mode)");
+  return i;
+}
 std::size_t Transmission::element_index(std::string_view name) const {
   for (std::size_t i = 0; i < elements_.size(); ++i)
     if (elements_[i].name == name) return i;

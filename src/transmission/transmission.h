@@ -152,6 +152,9 @@ class Transmission final {
   std::size_t role_index(Role role) const;
   std::size_t member_with_symbol(std::string_view symbol) const;  // npos if none
   std::size_t mode_index(std::string_view name) const;
+  // The mode with this role (npos when none has it), or throwing with the file.
+  std::size_t find_mode_role(ModeRole role) const;
+  std::size_t mode_role_index(ModeRole role) const;
   std::size_t engine() const { return owc_member_; }  // the one-way clutch's member (npos if none)
   std::size_t wheels() const { return wheels_member_; }
   bool has_one_way_clutch() const { return owc_member_ != npos; }

@@ -14,6 +14,7 @@
 #include "cycle/drive_cycle.h"
 #include "io/error.h"
 #include "hybrid/simulation.h"
+#include "testing/test_files.h"
 #include "vehicle/vehicle.h"
 
 namespace fs = std::filesystem;
@@ -329,4 +330,56 @@ TEST(Simulation, TheStepAllocatesNothing) {
   counting = false;
   EXPECT_EQ(allocations.load(), 0);
   EXPECT_GT(s.totals().distance_m, 10.0);  // the car did drive
+}
+
+namespace {
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
+
+std::string pergear_text() { return hevsim::testing::read_text(kData / "vehicles" / "reference-hev" / "pergear.toml"); }
+
+}  // namespace
+
+// The strategy finds its transmission modes by their roles in the data, not by their names:
+// the reference transmission with its modes renamed (and listed in another order) gives the
+// same NEDC to the last digit.
+TEST(ModeRoles, ModesAreFoundByRoleNotByName) {
+  std::string text = replaced(replaced(replaced(pergear_text(), "\"mode_1\"", "\"input\""), "\"mode_2\"", "\"compound\""),
+                              "\"mode_3\"", "\"locked\"");
+  // The lock-up mode first: its table moves ahead of the others.
+  const auto lock_at = text.find("[[mode]]\nname = \"locked\"");
+  ASSERT_NE(lock_at, std::string::npos);
+  const std::string lock_table = text.substr(lock_at);
+  text = text.substr(0, lock_at);
+  const auto first_mode = text.find("\n[[mode]]\n");
+  ASSERT_NE(first_mode, std::string::npos);
+  text.insert(first_mode + 1, lock_table + "\n");
+  auto renamed = spec();
+  renamed.transmission = transmission::parse_description(text, "renamed.toml");
+  ASSERT_EQ(renamed.transmission.modes.front().name, "locked");
+  const auto nedc = cycle::load_cycle(kData / "cycles" / "nedc.csv");
+  sim::RunOptions o;
+  o.record = false;
+  const auto a = run_cycle(*hybrid::HybridVehicle::build(spec()), nedc, o).summary;
+  const auto b = run_cycle(*hybrid::HybridVehicle::build(renamed), nedc, o).summary;
+  EXPECT_EQ(a.fuel_g, b.fuel_g);
+  EXPECT_EQ(a.soc_end, b.soc_end);
+  EXPECT_EQ(a.mode_time_s, b.mode_time_s);
+}
+
+// A role given twice, or missing, is refused with the file (and the line of the second role).
+TEST(ModeRoles, ARoleTwiceOrMissingIsRefused) {
+  const auto twice = replaced(pergear_text(), "role = \"lockup\"", "role = \"input_split\"");
+  const auto msg = hevsim::testing::error_of([&] { transmission::parse_description(twice, "twice.toml"); });
+  EXPECT_NE(msg.find("twice.toml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("already belongs to mode \"mode_1\""), std::string::npos) << msg;
+
+  auto missing = spec();
+  missing.transmission = transmission::parse_description(replaced(pergear_text(), "role = \"lockup\"\n", ""), "missing.toml");
+  const auto msg2 = hevsim::testing::error_of([&] { hybrid::HybridVehicle::build(missing); });
+  EXPECT_NE(msg2.find("missing.toml"), std::string::npos) << msg2;
+  EXPECT_NE(msg2.find("role = \"lockup\""), std::string::npos) << msg2;
 }

@@ -1,6 +1,6 @@
 # The executable: main.cpp plus one cmd_*.cpp per subcommand (each registers itself).
 file(GLOB HEVSIM_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(hevsim main.cpp ${HEVSIM_COMMAND_SOURCES})
-target_link_libraries(hevsim PRIVATE hevsim_io hevsim_transmission hevsim_vehicle hevsim_sim hevsim_scenarios hevsim_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt hevsim_warnings)
+target_link_libraries(hevsim PRIVATE hevsim_io hevsim_transmission hevsim_vehicle hevsim_sim hevsim_scenarios hevsim_optimal hevsim_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt hevsim_warnings)
 set_target_properties(hevsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_subdirectory(tests)

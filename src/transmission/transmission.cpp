@@ -525,6 +525,16 @@ inline double Transmission::drag_torque(const Drag& g, double w) {
   return -s * magnitude;
 }
 
+MemberVector Transmission::drag_nm(const MemberVector& speeds_rad_s) const {
+  MemberVector d = MemberVector::Zero(static_cast<Eigen::Index>(member_count()));
+  if (!drag_enabled_) return d;
+  for (std::size_t k = 0; k < dragged_count_; ++k) {
+    const auto m = dragged_[k];
+    d[static_cast<Eigen::Index>(m)] = drag_torque(drag_[m], speeds_rad_s[static_cast<Eigen::Index>(m)]);
+  }
+  return d;
+}
+
 // --- the step ---------------------------------------------------------------------------
 
 namespace {

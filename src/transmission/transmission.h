@@ -165,6 +165,9 @@ class Transmission final {
   const MemberVector& inertia_kgm2() const { return inertia_; }
   // Drag on/off (for energy tests and drag-free analyses).
   void set_drag_enabled(bool on) { drag_enabled_ = on; }
+  // The drag torque on each member at these speeds (as advance() applies it; zero with drag
+  // off): for quasi-static analyses such as the optimal-control bound (src/optimal).
+  MemberVector drag_nm(const MemberVector& speeds_rad_s) const;
 
   // Per mode and one-way-clutch state: the kinematics and constraints.
   const KinematicMap& kinematic_map(std::size_t mode, bool engine_held = false) const;    // T, w = T q

@@ -1,0 +1,252 @@
+// The DP fuel bound (src/optimal/dp.h): its grid file, its checks against the physics (a floor,
+// a constant-speed cruise reasoned by hand, the rule-based strategy above it), its SOC
+// constraint, its thread-count identity, its pruning and its grid convergence. Coarse grids
+// and short cycles keep each test within seconds (also under the sanitizers).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "cycle/drive_cycle.h"
+#include "io/error.h"
+#include "optimal/compare.h"
+#include "optimal/dp.h"
+#include "scenarios/scenario.h"
+#include "testing/test_files.h"
+#include "vehicle/vehicle.h"
+
+namespace hevsim::optimal {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kData = HEVSIM_TEST_DATA_DIR;
+
+const vehicle::VehicleSpec& spec() {
+  static const auto s = vehicle::load_vehicle(kData / "vehicles" / "reference-hev" / "vehicle.toml");
+  return s;
+}
+const sim::HybridVehicle& car() {
+  static const auto c = scenarios::build_hybrid(spec());
+  return *c;
+}
+
+// A coarse grid: enough for the checks, quick under the sanitizers.
+GridSettings coarse() {
+  GridSettings g;
+  g.soc_min = 0.45;
+  g.soc_max = 0.75;
+  g.soc_step = 0.002;
+  g.engine_speed_points = 16;
+  g.engine_torque_points = 10;
+  g.split_points = 9;
+  g.brake_fraction_points = 3;
+  return g;
+}
+
+// A cycle from arrays (km/h at 1 s).
+cycle::DriveCycle from_kmh(const std::string& name, const std::vector<double>& kmh) {
+  cycle::DriveCycle c;
+  c.name = name;
+  for (std::size_t i = 0; i < kmh.size(); ++i) {
+    c.time_s.push_back(static_cast<double>(i));
+    c.speed_m_s.push_back(kmh[i] / 3.6);
+  }
+  return c;
+}
+
+// Accelerate to 50 km/h in 10 s, cruise 30 s, brake to rest in 8 s, stand 5 s.
+cycle::DriveCycle accelerate_cruise_stop() {
+  std::vector<double> v;
+  for (int i = 0; i <= 10; ++i) v.push_back(5.0 * i);
+  for (int i = 0; i < 30; ++i) v.push_back(50.0);
+  for (int i = 1; i <= 8; ++i) v.push_back(50.0 - 50.0 * i / 8);
+  for (int i = 0; i < 5; ++i) v.push_back(0.0);
+  return from_kmh("accelerate-cruise-stop", v);
+}
+
+// The first ECE-15 (195 s) of the shipped EC city cycle.
+cycle::DriveCycle ece15() {
+  auto c = cycle::load_cycle(kData / "cycles" / "ece15x4.csv");
+  const auto n = static_cast<std::ptrdiff_t>(std::find_if(c.time_s.begin(), c.time_s.end(), [](double t) { return t > 195.0; }) -
+                                             c.time_s.begin());
+  c.time_s.resize(static_cast<std::size_t>(n));
+  c.speed_m_s.resize(static_cast<std::size_t>(n));
+  if (!c.grade.empty()) c.grade.resize(static_cast<std::size_t>(n));
+  c.name = "ece15";
+  return c;
+}
+
+TEST(OptimalGrid, TheShippedDefaultLoadsAndBadKeysAreRefusedWithTheirPlace) {
+  const auto g = load_grid(default_grid_file());
+  EXPECT_GT(g.soc_max, g.soc_min);
+  EXPECT_GT(g.soc_step, 0.0);
+  const std::string good =
+      "[soc]\nmin = 0.4\nmax = 0.8\nstep = 0.01\n[engine]\nspeed_points = 10\ntorque_points = 10\n"
+      "[machines]\nsplit_points = 5\n[brake]\nfraction_points = 2\n";
+  EXPECT_NO_THROW(parse_grid(good, "grid.toml"));
+  auto bad = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    t.replace(t.find(from), from.size(), to);
+    return testing::error_of([&] { parse_grid(t, "grid.toml"); });
+  };
+  EXPECT_NE(bad("step = 0.01", "step = 0").find("grid.toml:4: soc.step"), std::string::npos);
+  EXPECT_NE(bad("max = 0.8", "max = 0.3").find("soc.max"), std::string::npos);
+  EXPECT_NE(bad("split_points = 5", "split_points = 5\nsplit_pionts = 5").find("split_pionts"), std::string::npos);
+  EXPECT_NE(bad("speed_points = 10", "speed_points = 1").find("engine.speed_points"), std::string::npos);
+  // The grid must lie within the battery's SOC window, the start SOC within the grid.
+  GridSettings wide = coarse();
+  wide.soc_min = 0.1;
+  EXPECT_THROW(solve(car(), accelerate_cruise_stop(), 0.6, wide), io::DataError);
+  EXPECT_THROW(solve(car(), accelerate_cruise_stop(), 0.8, coarse()), io::DataError);
+}
+
+TEST(OptimalDp, EndsWhereItStartedAboveTheFloorWithAConsistentTrajectory) {
+  const auto c = accelerate_cruise_stop();
+  const auto r = solve(car(), c, 0.6, coarse());
+  ASSERT_EQ(r.trajectory.size(), c.time_s.size() - 1);
+  // SOC_N >= SOC_0, and no more above it than one stage's smallest step of charge.
+  EXPECT_GE(r.soc_end, 0.6 - 1e-9);
+  EXPECT_LT(r.soc_end - 0.6, 2e-4);
+  EXPECT_GT(r.fuel_g, r.floor_g);
+  EXPECT_GT(r.floor_g, 0.0);
+  // The backward pass's cost-to-go and the forward trajectory's fuel agree to the grid's error
+  // (large on this coarse grid, where a stage moves the SOC by a fraction of a node).
+  EXPECT_NEAR(r.fuel_g, r.cost_to_go_g, 0.05 * r.fuel_g);
+  double fuel = 0;
+  const auto& bat = car().battery;
+  for (const auto& p : r.trajectory) {
+    fuel += p.control.fuel_g_s * p.stage.dt_s;
+    auto b = bat.state_at(p.soc_start);
+    // Within the pack's limits at its SOC, and the SOC advanced as the forward model does.
+    EXPECT_LE(p.control.battery_power_w, bat.max_discharge_power_w(b));
+    EXPECT_LE(-p.control.battery_power_w, bat.max_charge_power_w(b));
+    bat.advance(b, p.stage.dt_s, bat.solve(b, p.control.battery_power_w));
+    EXPECT_DOUBLE_EQ(b.soc, p.soc_end);
+    EXPECT_GE(p.soc_start, 0.45 - 1e-12);
+    EXPECT_LE(p.soc_start, 0.75 + 1e-12);
+    // Machines within their torque limits.
+    EXPECT_LE(std::abs(p.control.generator_torque_nm), car().generator.max_torque_nm(p.control.generator_speed_rad_s) + 1e-9);
+    EXPECT_LE(std::abs(p.control.traction_motor_torque_nm),
+              car().traction_motor.max_torque_nm(p.control.traction_motor_speed_rad_s) + 1e-9);
+    if (p.control.fuel_on) {
+      EXPECT_GE(p.control.engine_speed_rad_s, car().engine.params().idle_speed_rad_s - 1e-9);
+      EXPECT_LE(p.control.engine_torque_nm, car().engine.max_torque_nm(p.control.engine_speed_rad_s) + 1e-9);
+    }
+  }
+  EXPECT_DOUBLE_EQ(fuel, r.fuel_g);
+}
+
+TEST(OptimalDp, OneAndTwoThreadsGiveTheSameResultBitForBit) {
+  const auto c = accelerate_cruise_stop();
+  SolveOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const auto a = solve(car(), c, 0.6, coarse(), one), b = solve(car(), c, 0.6, coarse(), two);
+  EXPECT_EQ(a.threads, 1u);
+  EXPECT_EQ(b.threads, 2u);
+  EXPECT_EQ(a.fuel_g, b.fuel_g);
+  EXPECT_EQ(a.soc_end, b.soc_end);
+  EXPECT_EQ(a.cost_to_go_g, b.cost_to_go_g);
+  ASSERT_EQ(a.cost_to_go_start.size(), b.cost_to_go_start.size());
+  for (std::size_t i = 0; i < a.cost_to_go_start.size(); ++i) EXPECT_EQ(a.cost_to_go_start[i], b.cost_to_go_start[i]) << i;
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    EXPECT_EQ(a.trajectory[k].soc_end, b.trajectory[k].soc_end) << k;
+    EXPECT_EQ(a.trajectory[k].control.battery_power_w, b.trajectory[k].control.battery_power_w) << k;
+  }
+}
+
+TEST(OptimalDp, PruningDominatedControlsChangesNothing) {
+  const auto c = accelerate_cruise_stop();
+  SolveOptions all;
+  all.prune = false;
+  const auto pruned = solve(car(), c, 0.6, coarse()), full = solve(car(), c, 0.6, coarse(), all);
+  EXPECT_LT(pruned.mean_kept, 0.5 * full.mean_kept);
+  EXPECT_NEAR(pruned.cost_to_go_g, full.cost_to_go_g, 1e-9 * full.cost_to_go_g);
+  EXPECT_NEAR(pruned.fuel_g, full.fuel_g, 1e-9 * full.fuel_g);
+}
+
+// At a constant speed every stage offers the same controls, each a fuel rate f_i and an SOC
+// change per stage ds_i. Keeping the SOC over the cruise, the least mean fuel is the lower
+// convex hull of (ds, f) at ds = 0: the best pair of controls, one charging and one not,
+// mixed in the proportion that nets zero (the engine at an efficient point part of the time,
+// electric drive the rest). The DP can only approach it (whole stages, the grid), and never
+// beat it; and the hull itself lies above the road load at the engine's best efficiency.
+TEST(OptimalDp, ConstantSpeedCruiseMeetsTheConvexHullOfItsControls) {
+  const double kmh = 60.0;
+  const int seconds = 120;
+  const auto c = from_kmh("cruise", std::vector<double>(seconds + 1, kmh));
+  const double soc0 = 0.6;
+  const auto r = solve(car(), c, soc0, coarse());
+
+  const auto g = coarse();
+  ControlSet set(car(), g);
+  Stage s;
+  s.dt_s = 1.0;
+  s.speed_m_s = kmh / 3.6;
+  std::vector<Control> controls;
+  set.controls(s, controls);
+  const auto& bat = car().battery;
+  const auto b = bat.state_at(soc0);
+  struct P {
+    double ds, f;
+  };
+  std::vector<P> pts;
+  for (const auto& u : controls) {
+    if (u.battery_power_w > bat.max_discharge_power_w(b) || -u.battery_power_w > bat.max_charge_power_w(b)) continue;
+    auto n = b;
+    bat.advance(n, 1.0, bat.solve(n, u.battery_power_w));
+    pts.push_back({n.soc - soc0, u.fuel_g_s});
+  }
+  double hull = std::numeric_limits<double>::infinity();
+  for (const auto& p : pts) {
+    if (p.ds == 0.0) hull = std::min(hull, p.f);
+    if (p.ds >= 0.0) continue;
+    for (const auto& q : pts)
+      if (q.ds > 0.0) hull = std::min(hull, p.f + (q.f - p.f) * (0.0 - p.ds) / (q.ds - p.ds));
+  }
+  const double per_s = r.fuel_g / seconds;
+  EXPECT_GE(per_s, hull * (1.0 - 1e-3));
+  EXPECT_LE(per_s, hull * 1.03);
+  // The hull above the physical floor: road load and auxiliaries at the best efficiency.
+  const auto best = engine_best_point(car().engine);
+  const double road_w = components::road_load_power_w(car().body(), kmh / 3.6, 0.0, car().mass_kg());
+  const double floor = (road_w + car().body().auxiliary_load_w) / (best.efficiency * car().engine.params().fuel_lhv_j_per_g);
+  EXPECT_GT(hull, floor);
+  EXPECT_NEAR(r.floor_g / seconds, floor, 1e-9 * floor);
+  // Mixing: the optimum alternates the engine on and off, or runs it steadily; either way it ends
+  // where it started.
+  EXPECT_GE(r.soc_end, soc0 - 1e-9);
+  EXPECT_LT(r.soc_end - soc0, 2e-4);
+}
+
+// Halving the SOC step moves the bound less and less (ECE-15, coarse engine grid: 29.37 g at
+// 0.002, 28.92 g at 0.001, 28.75 g at 0.0005).
+TEST(OptimalDp, TheBoundConvergesAsTheSocGridIsRefined) {
+  const auto c = ece15();
+  std::vector<double> fuel;
+  for (double step : {0.002, 0.001, 0.0005}) {
+    auto g = coarse();
+    g.soc_step = step;
+    fuel.push_back(solve(car(), c, 0.6, g).fuel_g);
+  }
+  EXPECT_LT(std::abs(fuel[2] - fuel[1]), std::abs(fuel[1] - fuel[0]));
+  EXPECT_LT(std::abs(fuel[2] - fuel[1]), 0.01 * fuel[2]);
+  EXPECT_LT(std::abs(fuel[1] - fuel[0]), 0.03 * fuel[2]);
+}
+
+// The rule-based strategy, corrected to zero battery balance, is a feasible strategy of the
+// same car: the bound lies below it.
+TEST(OptimalDp, TheBoundLiesBelowTheRuleBasedBatteryCorrectedFigure) {
+  const auto c = ece15();
+  const auto r = solve(car(), c, 0.6, coarse());
+  const auto rb = rule_based(spec(), c);
+  EXPECT_EQ(rb.engine_temp_c, spec().engine->thermal.thermostat_temp_c);
+  EXPECT_LT(r.fuel_l_per_100km, rb.corrected_l_per_100km);
+  EXPECT_GT(r.fuel_g, r.floor_g);
+  EXPECT_GT(gap_percent(rb.corrected_l_per_100km, r.fuel_l_per_100km), 0.0);
+}
+
+}  // namespace
+}  // namespace hevsim::optimal

@@ -1,1 +1,25 @@
 hevsim_add_tests(optimal_tests SOURCES dp_test.cpp LIBS hevsim_optimal)
+
+if(HEVSIM_BUILD_TESTS)
+  # The command end to end on the EC city cycle with a coarse grid: the text, --json and --out.
+  set(grid ${CMAKE_CURRENT_SOURCE_DIR}/coarse_grid.toml)
+  add_test(NAME cli_optimal_text COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid} --threads 2)
+  set_tests_properties(cli_optimal_text PROPERTIES
+    PASS_REGULAR_EXPRESSION "DP minimum.*l/100 km.*rule-based.*battery-corrected.*gap +\\+[0-9.]+ % of the bound")
+  add_test(NAME cli_optimal_out COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid}
+    --no-rule-based --json --out ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out)
+  set_tests_properties(cli_optimal_out PROPERTIES PASS_REGULAR_EXPRESSION "\"fuel_l_per_100km\": [0-9.]+")
+  add_test(NAME cli_optimal_out_files COMMAND ${CMAKE_COMMAND} -E cat
+    ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out/summary.json ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out/trajectory.csv)
+  set_tests_properties(cli_optimal_out_files PROPERTIES DEPENDS cli_optimal_out
+    PASS_REGULAR_EXPRESSION "\"soc_end\".*time_s,dt_s,speed_kmh,.*battery_power_kw,soc_start,soc_end")
+  # A bad grid file: exit code 2 naming the file, the line and the key.
+  add_test(NAME cli_optimal_bad_grid
+    COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim>
+            "-DARGS=optimal,reference-hev,ece15x4,--grid,${CMAKE_CURRENT_SOURCE_DIR}/bad_grid_step.toml"
+            "-DEXPECT=bad_grid_step\\.toml:5: soc\\.step: expected a number in" -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
+  # A start SOC outside the grid.
+  add_test(NAME cli_optimal_bad_soc
+    COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim> "-DARGS=optimal,reference-hev,ece15x4,--grid,${grid},--soc-start,0.9"
+            "-DEXPECT=--soc-start: expected a SOC within the grid" -P ${PROJECT_SOURCE_DIR}/cmake/expect_error.cmake)
+endif()

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "components/body.h"
 #include "cycle/drive_cycle.h"
 #include "io/error.h"
 #include "optimal/compare.h"
@@ -99,6 +100,65 @@ TEST(OptimalGrid, TheShippedDefaultLoadsAndBadKeysAreRefusedWithTheirPlace) {
   wide.soc_min = 0.1;
   EXPECT_THROW(solve(car(), accelerate_cruise_stop(), 0.6, wide), io::DataError);
   EXPECT_THROW(solve(car(), accelerate_cruise_stop(), 0.8, coarse()), io::DataError);
+}
+
+// Every control the DP generates is a quasi-static solution of the vehicle's own transmission:
+// applying its engine, machine, road-load and brake torques to the transmission's dynamics
+// (Transmission::advance over a tiny step) accelerates the wheels with the car and leaves the
+// engine's speed where it is (held by the one-way clutch in the electric modes).
+TEST(OptimalControls, AreQuasiStaticSolutionsOfTheTransmissionsDynamics) {
+  const auto& v = car();
+  const auto& t = v.transmission;
+  ControlSet set(v, coarse());
+  const double r = v.body().wheel_radius_m;
+  struct Case {
+    double kmh, accel;
+    bool at_rest;
+  };
+  int checked[control::operating_mode_count] = {};
+  for (const Case cs : {Case{30.0, 1.0, false}, Case{50.0, -1.4, false}, Case{100.0, 0.0, false}, Case{115.0, 0.3, false},
+                        Case{0.0, 0.0, true}}) {
+    Stage s;
+    s.dt_s = 1.0;
+    s.speed_m_s = cs.kmh / 3.6;
+    s.accel_m_s2 = cs.accel;
+    s.at_rest = cs.at_rest;
+    std::vector<Control> controls;
+    set.controls(s, controls);
+    ASSERT_FALSE(controls.empty());
+    const double road_nm = components::road_load_force_n(v.body(), s.speed_m_s, 0.0, v.mass_kg()) * r;
+    for (std::size_t i = 0; i < controls.size(); ++i) {
+      const Control& c = controls[i];
+      const int m = static_cast<int>(c.mode);
+      const bool electric = c.mode == control::OperatingMode::electric_1 || c.mode == control::OperatingMode::electric_2;
+      if (!electric && i % 7 != 0) continue;
+      const std::size_t mode = v.mode_index[c.mode == control::OperatingMode::lockup ? 2 : m % 2];
+      auto state = t.state_at(mode, s.speed_m_s / r, c.engine_speed_rad_s);
+      ASSERT_EQ(state.engine_held, electric);
+      transmission::MemberVector applied = transmission::MemberVector::Zero(static_cast<Eigen::Index>(t.member_count()));
+      applied[static_cast<Eigen::Index>(v.m_engine)] = c.engine_torque_nm;
+      applied[static_cast<Eigen::Index>(v.m_generator)] = c.generator_torque_nm;
+      applied[static_cast<Eigen::Index>(v.m_traction_motor)] = c.traction_motor_torque_nm;
+      applied[static_cast<Eigen::Index>(v.m_wheels)] = -road_nm;
+      const double brake = s.at_rest ? v.body().friction_brake_max_torque_nm : c.brake_nm;
+      const auto res = t.advance(state, applied, 1e-7, brake);
+      const auto acc = res.acceleration_rad_s2;
+      EXPECT_NEAR(acc[static_cast<Eigen::Index>(v.m_wheels)], s.accel_m_s2 / r, 1e-6) << control::name(c.mode) << " " << cs.kmh;
+      // In lock-up the engine turns with the wheels (its speed over theirs fixed).
+      const double engine_accel = c.mode == control::OperatingMode::lockup ? c.engine_speed_rad_s / (s.speed_m_s / r) * s.accel_m_s2 / r : 0.0;
+      EXPECT_NEAR(acc[static_cast<Eigen::Index>(v.m_engine)], engine_accel, 1e-6) << control::name(c.mode) << " " << cs.kmh;
+      EXPECT_EQ(state.engine_held, electric) << control::name(c.mode) << " " << cs.kmh;
+      // The bus: the battery gives the machines' DC power and the auxiliaries'.
+      EXPECT_NEAR(c.battery_power_w,
+                  v.generator.electric_power_w(c.generator_speed_rad_s, c.generator_torque_nm) +
+                      v.traction_motor.electric_power_w(c.traction_motor_speed_rad_s, c.traction_motor_torque_nm) +
+                      v.body().auxiliary_load_w,
+                  1e-6);
+      ++checked[m];
+    }
+  }
+  for (int m = 0; m < control::operating_mode_count; ++m)
+    EXPECT_GT(checked[m], 0) << control::name(static_cast<control::OperatingMode>(m));
 }
 
 TEST(OptimalDp, EndsWhereItStartedAboveTheFloorWithAConsistentTrajectory) {

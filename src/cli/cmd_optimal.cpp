@@ -22,7 +22,7 @@ namespace {
 
 struct OptimalArgs {
   std::string vehicle, cycle, out_dir, grid_file;
-  double soc_start = 0.6, soc_step = 0.0, rule_engine_temp_c = -1000.0, mass_kg = 0.0;
+  double soc_start = 0.6, soc_step = 0.0, start_cost_g = -1.0, rule_engine_temp_c = -1000.0, mass_kg = 0.0;
   unsigned threads = 0;
   bool json = false, no_rule_based = false;
 };
@@ -39,6 +39,10 @@ void print_text(const optimal::Result& r, const std::optional<optimal::RuleBased
                            "{} generator torques; {} brake shares\n",
                            r.grid.soc_min, r.grid.soc_max, r.soc_step, r.soc_nodes, r.grid.engine_speed_points,
                            r.grid.engine_torque_points, r.grid.split_points, r.grid.brake_fraction_points);
+  std::cout << fmt::format("  engine          {} starts{}\n", r.engine_starts,
+                           r.grid.engine_start_g > 0
+                               ? fmt::format(", {:.2f} g each, {:.1f} g of the minimum", r.grid.engine_start_g, r.start_cost_g)
+                               : std::string(" (free: no start cost)"));
   std::cout << fmt::format("  controls        {:.0f} per stage, {:.0f} kept after pruning; {} threads, {:.2f} s\n",
                            r.mean_controls, r.mean_kept, r.threads, r.solve_s);
   std::cout << fmt::format("  physical floor  {:8.1f} g   (road load at the engine's best efficiency, lossless regeneration)\n",
@@ -66,6 +70,10 @@ const CommandRegistration reg(36, [](CLI::App& app) {
   cmd->add_option("--grid", args->grid_file, "The DP grid (TOML; default data/optimal/default.toml)");
   cmd->add_option("--soc-step", args->soc_step, "SOC node spacing, instead of the grid file's soc.step")
       ->check(number_in(1e-4, 0.1));
+  cmd->add_option("--start-cost-g", args->start_cost_g,
+                  "Fuel charged per engine start, g, instead of the grid file's cost.engine_start_g (above 0 the engine's "
+                  "on/off state joins the SOC in the DP's state)")
+      ->check(number_in(0.0, 100.0, "g"));
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores; the result does not depend on it)")
       ->check(count_in(1, 1024));
   cmd->add_option("--mass-kg", args->mass_kg, "Vehicle mass, kg (default: the vehicle's test mass)")
@@ -83,6 +91,7 @@ const CommandRegistration reg(36, [](CLI::App& app) {
     auto grid = optimal::load_grid(args->grid_file.empty() ? optimal::default_grid_file()
                                                            : std::filesystem::path(args->grid_file));
     if (args->soc_step > 0) grid.soc_step = args->soc_step;
+    if (args->start_cost_g >= 0) grid.engine_start_g = args->start_cost_g;
     const auto trace = cycle::load_cycle(io::resolve_cycle(args->cycle));
     if (!args->out_dir.empty())
       for (const char* f : {"trajectory.csv", "summary.json"}) io::check_output_file(std::filesystem::path(args->out_dir) / f);

@@ -49,6 +49,7 @@ nlohmann::json GridSettings::to_json() const {
           {"engine_torque_points", engine_torque_points},
           {"split_points", split_points},
           {"brake_fraction_points", brake_fraction_points},
+          {"engine_start_g", engine_start_g},
           {"file", file.string()}};
 }
 
@@ -73,6 +74,9 @@ GridSettings read_grid(io::TomlReader r) {
   auto brake = r.table("brake");
   g.brake_fraction_points = static_cast<int>(brake.integer("fraction_points", 1, 100));
   brake.finish();
+  auto cost = r.table("cost");
+  g.engine_start_g = cost.number("engine_start_g", io::between(0.0, 100.0));
+  cost.finish();
   r.finish();
   g.file = r.file();
   return g;
@@ -374,7 +378,8 @@ namespace {
 
 struct Boundary {
   bool on = false;
-  double soc = 0, cost = inf;
+  double soc = 0;
+  double cost[2] = {inf, inf};  // per engine state (engine off / fuelled in the stage before)
   std::size_t first_node = 0;  // the first node at or above it
 };
 
@@ -395,7 +400,7 @@ class Solver {
     n_ = std::max<std::size_t>(n_, 2);
     h_ = (g.soc_max - g.soc_min) / d(n_ - 1);
     inv_h_ = 1.0 / h_;
-    if (d(n_) * d(stages_.size() + 1) > max_grid_values)
+    if (d(n_) * d(stages_.size() + 1) * (g.engine_start_g > 0 ? 2.0 : 1.0) > max_grid_values)
       throw io::DataError(fmt::format("optimal: {} stages x {} SOC nodes exceed the {:g} grid values a solve may keep: "
                                       "a coarser soc.step or a shorter cycle",
                                       stages_.size(), n_, max_grid_values));
@@ -415,6 +420,7 @@ class Solver {
       max_discharge_ = std::max(max_discharge_, b.discharge.power_w);
     }
     if (!std::isfinite(charge_threshold_)) charge_threshold_ = 0.0;
+    layers_ = g.engine_start_g > 0 ? 2 : 1;
     threads_ = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
     threads_ = static_cast<unsigned>(std::min<std::size_t>(threads_, n_));
   }
@@ -442,14 +448,21 @@ class Solver {
   std::vector<components::BatteryState> nodes_;
   double charge_threshold_ = 0, max_charge_ = 0, max_discharge_ = 0;
   unsigned threads_ = 1;
+  int layers_ = 1;  // engine states in the DP's state: 2 with a start cost
   std::vector<std::vector<Control>> kept_;  // per stage, sorted by battery power
   double generated_ = 0;
   std::vector<double> J_;                   // (stages + 1) x nodes
   std::vector<Boundary> bound_;
 
   double node_soc(std::size_t i) const { return nodes_[i].soc; }
-  double* row(std::size_t k) { return J_.data() + k * n_; }
-  const double* row(std::size_t k) const { return J_.data() + k * n_; }
+  // The cost-to-go of stage k, engine state e (0: the engine was off in the stage before, 1: fuelled;
+  // one layer only when starts are free).
+  double* row(std::size_t k, int e = 0) { return J_.data() + (k * layers_ + static_cast<std::size_t>(e)) * n_; }
+  const double* row(std::size_t k, int e = 0) const {
+    return J_.data() + (k * layers_ + static_cast<std::size_t>(e)) * n_;
+  }
+  int next_layer(const Control& c) const { return layers_ == 2 && c.fuel_on ? 1 : 0; }
+  double start_cost(int e, const Control& c) const { return layers_ == 2 && e == 0 && c.fuel_on ? grid_.engine_start_g : 0.0; }
 
   // The SOC after a stage at terminal power p (Battery::solve, then Battery::advance's step).
   double next_soc(const components::BatteryState& b, double p, double dt) const {
@@ -464,16 +477,16 @@ class Solver {
 
   // The cost-to-go of stage k at SOC s (linear between nodes, the boundary line below the first
   // feasible node, +inf outside).
-  double interp(std::size_t k, double s) const {
-    const double* J = row(k);
+  double interp(std::size_t k, int e, double s) const {
+    const double* J = row(k, e);
     const Boundary& b = bound_[k];
     if (b.on) {
       if (s < b.soc - boundary_tolerance) return inf;
-      if (b.first_node >= n_) return b.cost;
+      if (b.first_node >= n_) return b.cost[e];
       const double s1 = node_soc(b.first_node);
       if (s < s1) {
-        if (s <= b.soc) return b.cost;
-        return b.cost + (J[b.first_node] - b.cost) * (s - b.soc) / (s1 - b.soc);
+        if (s <= b.soc) return b.cost[e];
+        return b.cost[e] + (J[b.first_node] - b.cost[e]) * (s - b.soc) / (s1 - b.soc);
       }
     } else if (s < nodes_[0].soc) {
       return inf;
@@ -493,7 +506,7 @@ class Solver {
   }
 
   // The best control at SOC state b in stage k (its cost and index into `list`; -1: none).
-  std::pair<double, std::ptrdiff_t> best(std::size_t k, const components::BatteryState& b,
+  std::pair<double, std::ptrdiff_t> best(std::size_t k, int e, const components::BatteryState& b,
                                          const std::vector<Control>& list) const {
     const double dt = stages_[k].dt_s;
     double best_cost = inf;
@@ -501,7 +514,8 @@ class Solver {
     for (std::size_t u = 0; u < list.size(); ++u) {
       const Control& c = list[u];
       if (!feasible(b, c.battery_power_w)) continue;
-      const double cost = c.fuel_g_s * dt + interp(k + 1, next_soc(b, c.battery_power_w, dt));
+      const double cost =
+          c.fuel_g_s * dt + start_cost(e, c) + interp(k + 1, next_layer(c), next_soc(b, c.battery_power_w, dt));
       if (cost < best_cost) {
         best_cost = cost;
         best_i = static_cast<std::ptrdiff_t>(u);
@@ -524,17 +538,20 @@ class Solver {
       return in[a].fuel_g_s < in[b].fuel_g_s;
     });
     std::vector<Control> out;
-    double lowest_fuel = inf;
+    // With a start cost the engine's state is part of the next state: controls are compared
+    // only with those of the same engine state.
+    double lowest_fuel[2] = {inf, inf};
     for (const auto i : order) {
       const Control& c = in[i];
       if (!opt_.prune) {
         out.push_back(c);
         continue;
       }
+      double& lowest = lowest_fuel[next_layer(c)];
       if (-c.battery_power_w > charge_threshold_) {  // not feasible at every node: kept
         out.push_back(c);
-      } else if (c.fuel_g_s < lowest_fuel) {
-        lowest_fuel = c.fuel_g_s;
+      } else if (c.fuel_g_s < lowest) {
+        lowest = c.fuel_g_s;
         out.push_back(c);
       }
     }
@@ -622,7 +639,7 @@ class Solver {
     b.on = true;
     b.soc = hi;
     const auto st = bat_.state_at(hi);
-    b.cost = best(k, st, list_for(st)).first;
+    for (int e = 0; e < layers_; ++e) b.cost[e] = best(k, e, st, list_for(st)).first;
     b.first_node = static_cast<std::size_t>(std::max(0.0, std::ceil((hi - lo_soc) * inv_h_)));
     b.first_node = std::min(b.first_node, n_);
     while (b.first_node < n_ && node_soc(b.first_node) < hi) ++b.first_node;
@@ -631,11 +648,14 @@ class Solver {
 
   void backward() {
     const std::size_t N = stages_.size();
-    J_.assign((N + 1) * n_, inf);
+    J_.assign((N + 1) * layers_ * n_, inf);
     bound_.assign(N + 1, {});
-    // Terminal set: SOC_N >= SOC_0.
-    for (std::size_t i = 0; i < n_; ++i) row(N)[i] = node_soc(i) >= soc0_ ? 0.0 : inf;
-    bound_[N] = {soc0_ > nodes_[0].soc, soc0_, 0.0, 0};
+    // Terminal set: SOC_N >= SOC_0 (either engine state).
+    for (int e = 0; e < layers_; ++e)
+      for (std::size_t i = 0; i < n_; ++i) row(N, e)[i] = node_soc(i) >= soc0_ ? 0.0 : inf;
+    bound_[N].on = soc0_ > nodes_[0].soc;
+    bound_[N].soc = soc0_;
+    bound_[N].cost[0] = bound_[N].cost[1] = 0.0;
     while (bound_[N].first_node < n_ && node_soc(bound_[N].first_node) < soc0_) ++bound_[N].first_node;
 
     const unsigned T = threads_;
@@ -657,18 +677,20 @@ class Solver {
         sync.arrive_and_wait();
         if (failed) return;
         bool have_full = false;
-        double* J = row(k);
-        for (std::size_t i = lo; i < hi; ++i) {
-          if (bound_[k].on && node_soc(i) < bound_[k].soc) {
-            J[i] = inf;
-            continue;
+        for (int e = 0; e < layers_; ++e) {
+          double* J = row(k, e);
+          for (std::size_t i = lo; i < hi; ++i) {
+            if (bound_[k].on && node_soc(i) < bound_[k].soc) {
+              J[i] = inf;
+              continue;
+            }
+            const auto& b = nodes_[i];
+            if (!prunable_at(b) && !have_full) {
+              full_list = full(k);
+              have_full = true;
+            }
+            J[i] = best(k, e, b, prunable_at(b) ? kept_[k] : full_list).first;
           }
-          const auto& b = nodes_[i];
-          if (!prunable_at(b) && !have_full) {
-            full_list = full(k);
-            have_full = true;
-          }
-          J[i] = best(k, b, prunable_at(b) ? kept_[k] : full_list).first;
         }
         sync.arrive_and_wait();
       }
@@ -693,34 +715,40 @@ class Solver {
     res.soc_step = h_;
     res.soc_start = soc0_;
     res.threads = threads_;
-    res.cost_to_go_g = interp(0, soc0_);
+    res.cost_to_go_g = interp(0, 0, soc0_);  // the engine off at the start
     res.cost_to_go_start.assign(row(0), row(0) + n_);
     if (!std::isfinite(res.cost_to_go_g))
       throw io::DataError(fmt::format("optimal: no control sequence from SOC {} ends at SOC {} within the grid [{}, {}]",
                                       soc0_, soc0_, grid_.soc_min, grid_.soc_max));
     double s = soc0_, fuel = 0, kept = 0;
+    int e = 0;
+    bool was_on = false;
     for (std::size_t k = 0; k < stages_.size(); ++k) {
       auto b = bat_.state_at(s);
       std::vector<Control> full_list;
       if (!prunable_at(b)) full_list = full(k);
       const auto& list = prunable_at(b) ? kept_[k] : full_list;
-      const auto [cost, u] = best(k, b, list);
+      const auto [cost, u] = best(k, e, b, list);
       if (u < 0 || !std::isfinite(cost))
         throw std::logic_error(fmt::format("optimal: no feasible control at t = {} s, SOC {}", stages_[k].time_s, s));
       const Control& c = list[static_cast<std::size_t>(u)];
       const double next = next_soc(b, c.battery_power_w, stages_[k].dt_s);
       res.trajectory.push_back({stages_[k], c, s, next});
       fuel += c.fuel_g_s * stages_[k].dt_s;
+      if (c.fuel_on && !was_on) ++res.engine_starts;
+      was_on = c.fuel_on;
+      e = next_layer(c);
       kept += d(kept_[k].size());
       s = next;
     }
     res.soc_end = s;
-    res.fuel_g = fuel;
+    res.start_cost_g = grid_.engine_start_g * res.engine_starts;
+    res.fuel_g = fuel + res.start_cost_g;
     res.mean_controls = generated_ / d(stages_.size());
     res.mean_kept = kept / d(stages_.size());
     res.distance_m = cycle_.distance_m();
     const auto& ep = v_.engine.params();
-    res.fuel_l_per_100km = res.distance_m > 0 ? fuel / ep.fuel_density_g_per_l / (res.distance_m / 1000.0) * 100.0 : 0.0;
+    res.fuel_l_per_100km = res.distance_m > 0 ? res.fuel_g / ep.fuel_density_g_per_l / (res.distance_m / 1000.0) * 100.0 : 0.0;
     res.co2_g_per_km = res.fuel_l_per_100km * ep.co2_kg_per_l * 10.0;
     const auto mid = bat_.state_at(0.5 * (soc0_ + s));
     res.battery_energy_change_kj = (s - soc0_) * mid.voc_v / inv_q_ / 1000.0;
@@ -786,6 +814,8 @@ nlohmann::json Result::to_json() const {
   j["delta_soc"] = soc_end - soc_start;
   j["battery_energy_change_kj"] = battery_energy_change_kj;
   j["floor_g"] = floor_g;
+  j["engine_starts"] = engine_starts;
+  j["start_cost_g"] = start_cost_g;
   j["grid"] = grid.to_json();
   j["grid"]["soc_nodes"] = soc_nodes;
   j["grid"]["soc_step_used"] = soc_step;

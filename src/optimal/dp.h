@@ -82,6 +82,9 @@ struct GridSettings {
   int engine_torque_points = 25;  // 0 ... full load at that speed
   int split_points = 21;          // generator torque where one equation leaves two machine torques
   int brake_fraction_points = 5;  // friction-brake share of a deceleration 0 ... 1 (engine off)
+  // Fuel charged per engine start (g; 0: starts are free). Above 0 the engine's state (fuelled in
+  // the stage before or not) joins the SOC in the DP's state; the car starts with it off.
+  double engine_start_g = 0.0;
   std::filesystem::path file;     // where they came from (empty: built in code, tests)
   nlohmann::json to_json() const;
 };
@@ -145,11 +148,13 @@ struct Result {
   std::size_t soc_nodes = 0, stages = 0;
   double soc_step = 0;                 // the grid's actual step (the range divided evenly)
   double soc_start = 0, soc_end = 0;
-  double fuel_g = 0;                   // the forward pass's trajectory
+  double fuel_g = 0;                   // the forward pass's trajectory (with its start costs)
   double cost_to_go_g = 0;             // the cost-to-go interpolated at SOC_0 (the backward pass's figure)
   double distance_m = 0, fuel_l_per_100km = 0, co2_g_per_km = 0;
   double battery_energy_change_kj = 0; // stored energy, end less start (>= 0: SOC_N >= SOC_0)
   double floor_g = 0;                  // physical floor (floor_fuel_g)
+  int engine_starts = 0;               // off -> fuelled transitions of the trajectory (from off)
+  double start_cost_g = 0;             // engine_start_g x starts (part of fuel_g)
   double mean_controls = 0, mean_kept = 0;  // per stage: generated, kept after pruning
   unsigned threads = 1;
   double solve_s = 0;                  // wall time of the solve

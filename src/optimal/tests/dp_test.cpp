@@ -84,7 +84,7 @@ TEST(OptimalGrid, TheShippedDefaultLoadsAndBadKeysAreRefusedWithTheirPlace) {
   EXPECT_GT(g.soc_step, 0.0);
   const std::string good =
       "[soc]\nmin = 0.4\nmax = 0.8\nstep = 0.01\n[engine]\nspeed_points = 10\ntorque_points = 10\n"
-      "[machines]\nsplit_points = 5\n[brake]\nfraction_points = 2\n";
+      "[machines]\nsplit_points = 5\n[brake]\nfraction_points = 2\n[cost]\nengine_start_g = 0.5\n";
   EXPECT_NO_THROW(parse_grid(good, "grid.toml"));
   auto bad = [&](const std::string& from, const std::string& to) {
     std::string t = good;
@@ -225,6 +225,34 @@ TEST(OptimalDp, PruningDominatedControlsChangesNothing) {
   EXPECT_LT(pruned.mean_kept, 0.5 * full.mean_kept);
   EXPECT_NEAR(pruned.cost_to_go_g, full.cost_to_go_g, 1e-9 * full.cost_to_go_g);
   EXPECT_NEAR(pruned.fuel_g, full.fuel_g, 1e-9 * full.fuel_g);
+}
+
+// A fuel cost per engine start (the engine's state joins the SOC): fewer starts, more fuel, and
+// still bit for bit on 1 and 2 threads, and exact under pruning.
+TEST(OptimalDp, AStartCostMeansFewerStartsAndIsStillExactAndThreadIndependent) {
+  const auto c = ece15();
+  const auto free = solve(car(), c, 0.6, coarse());
+  EXPECT_EQ(free.start_cost_g, 0.0);
+  auto g = coarse();
+  g.engine_start_g = 1.0;
+  SolveOptions one, two, all;
+  one.threads = 1;
+  two.threads = 2;
+  all.prune = false;
+  const auto a = solve(car(), c, 0.6, g, one), b = solve(car(), c, 0.6, g, two);
+  EXPECT_GT(free.engine_starts, 0);
+  EXPECT_LE(a.engine_starts, free.engine_starts);
+  EXPECT_GT(a.fuel_g, free.fuel_g);
+  EXPECT_DOUBLE_EQ(a.start_cost_g, 1.0 * a.engine_starts);
+  EXPECT_LT(a.fuel_g, free.fuel_g + 1.0 * free.engine_starts + 1e-9);  // the free optimum's starts, charged, bound it
+  EXPECT_EQ(a.fuel_g, b.fuel_g);
+  EXPECT_EQ(a.cost_to_go_start, b.cost_to_go_start);
+  EXPECT_GE(a.soc_end, 0.6 - 1e-9);
+  // Pruning within each engine state stays exact (a short cycle: the full sets are slow).
+  const auto short_cycle = accelerate_cruise_stop();
+  const auto p = solve(car(), short_cycle, 0.6, g), f = solve(car(), short_cycle, 0.6, g, all);
+  EXPECT_NEAR(p.cost_to_go_g, f.cost_to_go_g, 1e-9 * f.cost_to_go_g);
+  EXPECT_NEAR(p.fuel_g, f.fuel_g, 1e-9 * f.fuel_g);
 }
 
 // At a constant speed every stage offers the same controls, each a fuel rate f_i and an SOC

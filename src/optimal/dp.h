@@ -3,7 +3,9 @@
 // least fuel that ends with the battery where it started (issue 19, first part).
 //
 // Problem. Stages are the cycle's own sample intervals [t_k, t_k+1] (1 s for the shipped
-// cycles). The state is the battery's SOC on a uniform grid; the controls are the operating
+// cycles). The state is the battery's SOC on a uniform grid (and, with a fuel cost per engine
+// start, GridSettings::engine_start_g > 0, whether the engine was fuelled in the stage before:
+// two layers of the grid, the car starting with the engine off); the controls are the operating
 // mode (electric 1 and 2: modes 1 and 2 with the one-way clutch holding the engine; hybrid 1
 // and 2: the power-split modes, engine speed free; lock-up), the engine's speed and torque
 // (fuelled, or dragged without fuel in lock-up) and, while the car decelerates, the share of

@@ -129,9 +129,6 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   run_.applied_nm(ig_) = run_.generator_out.torque_nm;
   run_.applied_nm(it_) = run_.traction_motor_out.torque_nm;
   run_.applied_nm(iw_) = wheel_load_nm;
-  // The speeds the step starts from (after a shift's engagement), for the mid-step powers.
-  const double w0_engine = run_.transmission.speed_rad_s(ie_), w0_gen = run_.transmission.speed_rad_s(ig_),
-               w0_tm = run_.transmission.speed_rad_s(it_), w0_wheels = run_.transmission.speed_rad_s(iw_);
   if (!repeat_rest) {
     run_.rest.mode = run_.transmission.mode;
     run_.rest.engine_held = run_.transmission.engine_held;
@@ -143,14 +140,15 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
     run_.rest.brake_nm = brake_nm;
   }
 
-  // 7. Integrate component states; energy audit at mid-step speeds. The machines' electric
-  // power over the step is their shaft power at the mid-step speeds plus their loss, so that
-  // the battery sees the same energy the shafts exchanged and the audit closes. The loss is
-  // the one at the step's start (the speed moves by a fraction of a per cent in a step, the
-  // loss by less: re-reading the maps at the mid-step speed moved the cycles' fuel by at most
-  // 1.4e-5 of it, on the FTP-75, and cost two map lookups a step).
-  const double wm_engine = 0.5 * (w0_engine + run_.transmission.speed_rad_s(ie_)), wm_gen = 0.5 * (w0_gen + run_.transmission.speed_rad_s(ig_)),
-               wm_tm = 0.5 * (w0_tm + run_.transmission.speed_rad_s(it_)), wm_wheels = 0.5 * (w0_wheels + run_.transmission.speed_rad_s(iw_));
+  // 7. Integrate component states; energy audit at the step's mean speeds (the mid-step speeds;
+  // a step split at a one-way-clutch or brake catch weights its parts), those the transmission's
+  // powers use. The machines' electric power over the step is their shaft power at these speeds
+  // plus their loss, so that the battery sees the same energy the shafts exchanged and the audit
+  // closes. The loss is the one at the step's start (the speed moves by a fraction of a per cent
+  // in a step, the loss by less: re-reading the maps at the mid-step speed moved the cycles' fuel
+  // by at most 1.4e-5 of it, on the FTP-75, and cost two map lookups a step).
+  const auto& mean = run_.step.mean_speed_rad_s;  // a repeated rest step's are the last step's
+  const double wm_engine = mean(ie_), wm_gen = mean(ig_), wm_tm = mean(it_), wm_wheels = mean(iw_);
   run_.generator_out.electric_power_w = run_.generator_out.torque_nm * wm_gen + run_.generator_out.loss_w;
   run_.traction_motor_out.electric_power_w = run_.traction_motor_out.torque_nm * wm_tm + run_.traction_motor_out.loss_w;
   // The limits were applied to the bus at the step's start speeds (step 5); the battery carries

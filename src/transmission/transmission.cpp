@@ -635,6 +635,7 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
   }
   out.drag_nm.resize(n);
   out.acceleration_rad_s2.resize(n);
+  out.mean_speed_rad_s.resize(n);
   const auto wi = wheels();
   const auto ei = owc_member_;
   const double B = wi == npos ? 0.0 : brake_nm;
@@ -645,6 +646,7 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
   double* w = state.speed_rad_s.data();
   double* drag = out.drag_nm.data();
   double* wdot = out.acceleration_rad_s2.data();
+  double* mean = out.mean_speed_rad_s.data();
   const double* applied = applied_nm.data();
   const double* inertia = inertia_.data();
   bool eh = state.engine_held && ei != npos;
@@ -716,7 +718,13 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
     if (dof > 0) times_t(v->T, q, n, w1);
     else for (Index i = 0; i < n; ++i) w1[i] = 0.0;
     double p_in = 0.0, p_drag = 0.0;
-    for (Index i = 0; i < n; ++i) p_in += applied[i] * (0.5 * (w[i] + w1[i]));
+    for (Index i = 0; i < n; ++i) {
+      const double mid = 0.5 * (w[i] + w1[i]);
+      p_in += applied[i] * mid;
+      mean[i] = sub == 0 ? mid : mean[i] + h * mid;  // a split step: h-weighted sum (first term below)
+    }
+    if (sub == 0 && h < remaining)
+      for (Index i = 0; i < n; ++i) mean[i] *= h;
     // Over the dragged members only, in member order: the others' zero terms leave the sum as it is.
     for (std::size_t k = 0; k < dragged; ++k) {
       const auto m = static_cast<Index>(dragged_[k]);
@@ -763,6 +771,8 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
     out.substeps = sub + 1;
   }
   state.engine_held = eh;
+  if (out.substeps > 1)
+    for (Index i = 0; i < n; ++i) mean[i] /= dt_s;
   out.power_in_w = e_in / dt_s;
   out.drag_loss_w = e_drag / dt_s;
   out.brake_loss_w = e_brake / dt_s;

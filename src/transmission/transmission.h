@@ -98,6 +98,8 @@ struct TransmissionState {
 
 struct StepResult {
   MemberVector acceleration_rad_s2;  // at the end of the step (last sub-step)
+  MemberVector mean_speed_rad_s;     // step average of each speed, the powers' speeds (a split step
+                                     // weights its sub-steps' mid speeds; else the mid-step speed)
   MemberVector drag_nm;              // drag torque on each member (last sub-step)
   MemberVector constraint_nm;        // total constraint torque on each member, -A' lambda
   ElementVector reaction_nm;         // per element(); 0 for elements not engaged

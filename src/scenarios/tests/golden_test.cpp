@@ -59,13 +59,19 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 // - The fuel map below its first torque row follows the map's Willans line instead of the first
 //   row's clamped value (issue 21; the engine at low load and idle): fuel -1.20 %, -2.38 %,
 //   -0.66 %, -1.67 %; SOC, mode times and starts unchanged (the fuel map feeds no control decision).
+// - The audit's and the machines' powers at the step's mean speeds (a step split at a one-way-
+//   clutch or brake catch weights its parts) instead of the whole step's mid speeds (issue 22):
+//   NEDC 383.2647400713419 -> 383.26475054690576 g (+2.7e-8), SOC 0.5710268390318392 ->
+//   0.5710268146680957; FTP-75 632.0393478632283 -> 632.0393693013436 g (+3.4e-8), SOC
+//   0.5148712422467001 -> 0.5148712062719898; WLTC 3b 899.1083283476892 -> 899.1083361754106 g
+//   (+8.7e-9), SOC 0.589629220655385 -> 0.5896292076569699; US06, mode times and starts unchanged.
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
-        Golden{"nedc", 383.2647400713419, 0.5710268390318392, {0.00, 693.82, 0.00, 361.21, 124.97}, 5, 0.00},
-        Golden{"ftp75", 632.0393478632283, 0.5148712422467001, {32.26, 892.07, 126.50, 767.86, 55.31}, 22, 0.00},
+        Golden{"nedc", 383.26475054690576, 0.5710268146680957, {0.00, 693.82, 0.00, 361.21, 124.97}, 5, 0.00},
+        Golden{"ftp75", 632.0393693013436, 0.5148712062719898, {32.26, 892.07, 126.50, 767.86, 55.31}, 22, 0.00},
         Golden{"us06", 624.1644669782276, 0.6360054312527106, {2.62, 98.23, 24.89, 460.15, 14.11}, 10, 11.66},
-        Golden{"wltc3b", 899.1083283476892, 0.589629220655385, {0.00, 808.74, 22.87, 856.69, 111.70}, 18, 0.00}),
+        Golden{"wltc3b", 899.1083361754106, 0.5896292076569699, {0.00, 808.74, 22.87, 856.69, 111.70}, 18, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });
 
 }  // namespace

@@ -99,7 +99,9 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   run_.generator_out = v_.generator.evaluate(w_gen, run_.control_out.generator_torque_nm, run_.generator);
   run_.traction_motor_out = v_.traction_motor.evaluate(w_tm, run_.control_out.traction_motor_torque_nm, run_.traction_motor);
   double bus = run_.generator_out.electric_power_w + run_.traction_motor_out.electric_power_w + body.auxiliary_load_w;
+  bool limited = false;
   if (const double allowed = v_.battery.allowed_power_w(run_.battery, bus); std::abs(allowed - bus) > 1e-6) {
+    limited = true;
     ++run_.totals.battery_limited_steps;
     const double tm_power_w = allowed - run_.generator_out.electric_power_w - body.auxiliary_load_w;
     run_.traction_motor_out = v_.traction_motor.evaluate(
@@ -133,7 +135,52 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
     run_.rest.mode = run_.transmission.mode;
     run_.rest.engine_held = run_.transmission.engine_held;
     const bool was_still = (run_.transmission.speed_rad_s.array() == 0.0).all();
+    const transmission::TransmissionState start = run_.transmission;
     tx.advance(run_.transmission, run_.applied_nm, h, brake_nm, run_.step, transmission::StepDetail::powers);
+    // The battery's bound at the speeds the step used: step 5 held the bus at the start speeds,
+    // but the machines draw their shaft power at the step's mean speeds. A draw beyond the bound
+    // (beyond the matched load the battery cannot deliver it at all) is cut at the traction
+    // motor, then the generator, and the step taken again: a secant on the machine's torque.
+    auto step_bus_w = [&] {
+      const auto& wm = run_.step.mean_speed_rad_s;
+      return run_.generator_out.torque_nm * wm(ig_) + run_.generator_out.loss_w + run_.traction_motor_out.torque_nm * wm(it_) +
+             run_.traction_motor_out.loss_w + body.auxiliary_load_w;
+    };
+    constexpr double bus_tolerance_w = 1e-3;
+    double step_bus = step_bus_w();
+    if (const double bound = v_.battery.allowed_power_w(run_.battery, step_bus); std::abs(bound - step_bus) > bus_tolerance_w) {
+      if (!limited) ++run_.totals.battery_limited_steps;
+      auto within = [&] { return std::abs(v_.battery.allowed_power_w(run_.battery, step_bus) - step_bus) <= bus_tolerance_w; };
+      struct Cut {
+        const components::Machine& machine;
+        components::MachineOutput& out;
+        components::Machine::Lookup& lookup;
+        double start_rad_s;
+        Eigen::Index member;
+      };
+      for (const Cut& c : {Cut{v_.traction_motor, run_.traction_motor_out, run_.traction_motor, w_tm, it_},
+                           Cut{v_.generator, run_.generator_out, run_.generator, w_gen, ig_}}) {
+        // A cut: between the machine's torque and zero, never more torque nor the other sign.
+        const double lo = std::min(0.0, c.out.torque_nm), hi = std::max(0.0, c.out.torque_nm);
+        const double wm = run_.step.mean_speed_rad_s(c.member);
+        double t_a = c.out.torque_nm, bus_a = step_bus;
+        double t = c.machine.torque_for_electric_power_nm(wm, bound - step_bus + c.out.torque_nm * wm + c.out.loss_w, c.lookup);
+        if (std::clamp(t, lo, hi) == c.out.torque_nm) t = 0.0;  // no guess near standstill: the full cut first
+        for (int k = 0; k < 6 && std::abs(step_bus - bound) > bus_tolerance_w; ++k) {
+          t = std::clamp(t, lo, hi);
+          if (t == c.out.torque_nm) break;  // nothing more to cut here
+          c.out = c.machine.evaluate(c.start_rad_s, t, c.lookup);
+          run_.applied_nm(c.member) = c.out.torque_nm;
+          run_.transmission = start;
+          tx.advance(run_.transmission, run_.applied_nm, h, brake_nm, run_.step, transmission::StepDetail::powers);
+          const double bus_b = step_bus_w();
+          t = bus_b == bus_a ? 0.0 : c.out.torque_nm - (bus_b - bound) * (c.out.torque_nm - t_a) / (bus_b - bus_a);
+          t_a = c.out.torque_nm;
+          bus_a = step_bus = bus_b;
+        }
+        if (within()) break;
+      }
+    }
     run_.rest.at_rest = was_still && run_.transmission.mode == run_.rest.mode && run_.transmission.engine_held == run_.rest.engine_held &&
                (run_.transmission.speed_rad_s.array() == 0.0).all();
     run_.rest.step_s = h;
@@ -151,8 +198,7 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   const double wm_engine = mean(ie_), wm_gen = mean(ig_), wm_tm = mean(it_), wm_wheels = mean(iw_);
   run_.generator_out.electric_power_w = run_.generator_out.torque_nm * wm_gen + run_.generator_out.loss_w;
   run_.traction_motor_out.electric_power_w = run_.traction_motor_out.torque_nm * wm_tm + run_.traction_motor_out.loss_w;
-  // The limits were applied to the bus at the step's start speeds (step 5); the battery carries
-  // what the machines draw over the step, else the bus would not balance.
+  // The battery carries what the machines draw over the step (within its bound, step 6).
   run_.battery_out = v_.battery.solve(run_.battery, run_.generator_out.electric_power_w + run_.traction_motor_out.electric_power_w + body.auxiliary_load_w);
   v_.engine.advance(run_.engine, h, run_.engine_out, w_engine);
   v_.battery.advance(run_.battery, h, run_.battery_out);

@@ -10,7 +10,9 @@
 //   5. limits: engine, machines, then the battery; a request the battery cannot meet
 //      is cut back at the traction motor (then the generator), so that the electric bus
 //      balances exactly;
-//   6. transmission dynamics with engine, machine, road-load and brake torques;
+//   6. transmission dynamics with engine, machine, road-load and brake torques; a step whose
+//      machines draw more than the battery's bound at the speeds the step used is cut back
+//      the same way and taken again;
 //   7. integrate the engine's thermal state and the battery's SOC; energy audit.
 // Scenarios drive it through one loop (sim/run_loop.h): run_cycle() with the driver model on
 // a speed trace, the performance manoeuvres with their own pedal programmes, each with an
@@ -43,10 +45,10 @@ inline constexpr double default_step_s = 0.01;
 inline constexpr double min_step_s = 0.001;
 inline constexpr double max_step_s = 0.02;
 // A run whose energy audit does not close to this share of the turnover is an error, not a
-// result. Most runs close to 1e-7, but runs where the battery or machine limits bind leave up
-// to about 3e-4 (measured: US06 with the limits lifted 3.1e-4, a one-string battery at 1900 kg
-// 1.1e-4), so the bound is 1e-3.
-inline constexpr double max_audit_residual = 1e-3;
+// result. Measured, largest of the eight shipped cycles: the reference hybrid 4e-14, at 2000 kg
+// 3e-14, with one battery string 3e-14 (at 2000 kg too), with --lift-limits 1.4e-11, one string
+// lifted 6e-6 (US06; its other cycles 6e-12).
+inline constexpr double max_audit_residual = 1e-4;
 
 struct InitialState {
   double soc = 0.6;

@@ -55,12 +55,10 @@ sim::RunResult run(const std::string& cycle, double soc = 0.6, int repeat = 1, b
 }  // namespace
 
 // With one battery string, a high SOC floor and a heavy car the battery's limits bind in many
-// steps. The limits are applied to the bus at the step's start speeds; over the step the
-// machines draw their shaft power at the mid-step speeds, and the battery must carry exactly
-// that. When the battery clamped that draw to its limit again, the machines worked with energy
-// no source delivered: the audit leaked 1.45e-3 of the turnover on this 60 s cycle. Carried,
-// it leaks 1.8e-4 (what remains is the limited step's re-solved machine torque; a bound of
-// 5e-4 holds it with margin and fails on the clamped bus).
+// steps. The limits are applied to the bus at the step's start speeds, but the machines draw
+// their shaft power at the step's mean speeds; a draw beyond the battery's matched load cannot
+// be delivered, and the battery's clamp leaked energy no source gave. The step is cut back and
+// taken again at the speeds it used, so the audit closes to rounding.
 TEST(Simulation, AuditClosesWhereTheBatteryLimitsBind) {
   const fs::path vehicle_toml = kData / "vehicles" / "reference-hev" / "vehicle.toml";
   const auto limited = vehicle::load_vehicle(
@@ -74,7 +72,21 @@ TEST(Simulation, AuditClosesWhereTheBatteryLimitsBind) {
   o.record = false;
   const auto r = sim::run_cycle(*car, cycle::load_cycle(cycle_csv), o).summary;
   EXPECT_GT(r.battery_limited_steps, 20);
-  EXPECT_LT(std::abs(r.audit.residual_relative()), 5e-4);
+  EXPECT_LT(std::abs(r.audit.residual_relative()), 1e-9);
+}
+
+// The same on US06 with a one-string battery (its matched load, about 22 kW, binds for seconds
+// at a time): the run closes its audit to rounding, far within max_audit_residual.
+TEST(Simulation, OneStringBatteryOnUs06ClosesItsAudit) {
+  const fs::path vehicle_toml = kData / "vehicles" / "reference-hev" / "vehicle.toml";
+  const auto one_string =
+      vehicle::load_vehicle(vehicle_toml, {{vehicle::role_file(vehicle_toml, "battery"), "parallel_strings", 1, std::nullopt}});
+  auto car = sim::HybridVehicle::build(one_string);
+  sim::RunOptions o;
+  o.record = false;
+  const auto r = sim::run_cycle(*car, cycle::load_cycle(kData / "cycles" / "us06.csv"), o).summary;
+  EXPECT_GT(r.battery_limited_steps, 1000);
+  EXPECT_LT(std::abs(r.audit.residual_relative()), 1e-9);
 }
 
 class ReferenceCycle : public ::testing::TestWithParam<const char*> {};

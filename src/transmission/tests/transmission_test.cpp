@@ -1,6 +1,7 @@
 // Physics of the general planetary solver applied to the shipped Pergear data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <random>
@@ -347,6 +348,8 @@ TEST(Pergear, OneWayClutchNeverLetsTheEngineTurnBackwards) {
     for (int k = 0; k < 5000; ++k) {
       const auto r = t.advance(s, tau, 1e-3);
       ASSERT_GE(s.speed_rad_s[ice], 0.0) << mode << " step " << k;
+      // The mean speeds carry the step's input power, also on a step split at the catch.
+      EXPECT_NEAR(tau.dot(r.mean_speed_rad_s), r.power_in_w, 1e-9 * std::max(1.0, std::abs(r.power_in_w)));
       if (r.engine_caught) {
         caught = true;
         // The catch happens at w_engine = 0: no jump in the other speeds.

@@ -163,8 +163,10 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
         // A cut: between the machine's torque and zero, never more torque nor the other sign.
         const double lo = std::min(0.0, c.out.torque_nm), hi = std::max(0.0, c.out.torque_nm);
         const double wm = run_.step.mean_speed_rad_s(c.member);
+        const double draw_w = c.out.torque_nm * wm + c.out.loss_w;
+        if ((draw_w - c.machine.loss_w(c.start_rad_s, 0.0, c.lookup)) * (step_bus - bound) <= 0.0) continue;  // a cut would not help
         double t_a = c.out.torque_nm, bus_a = step_bus;
-        double t = c.machine.torque_for_electric_power_nm(wm, bound - step_bus + c.out.torque_nm * wm + c.out.loss_w, c.lookup);
+        double t = c.machine.torque_for_electric_power_nm(wm, bound - step_bus + draw_w, c.lookup);
         if (std::clamp(t, lo, hi) == c.out.torque_nm) t = 0.0;  // no guess near standstill: the full cut first
         for (int k = 0; k < 6 && std::abs(step_bus - bound) > bus_tolerance_w; ++k) {
           t = std::clamp(t, lo, hi);

@@ -45,9 +45,9 @@ inline constexpr double default_step_s = 0.01;
 inline constexpr double min_step_s = 0.001;
 inline constexpr double max_step_s = 0.02;
 // A run whose energy audit does not close to this share of the turnover is an error, not a
-// result. Measured, largest of the eight shipped cycles: the reference hybrid 4e-14, at 2000 kg
-// 3e-14, with one battery string 3e-14 (at 2000 kg too), with --lift-limits 1.4e-11, one string
-// lifted 1.8e-10 (US06).
+// result. Measured (largest over the eight shipped cycles): the reference hybrid 4e-14, at
+// 2000 kg 3e-14, with one battery string 3e-14 (at 2000 kg too), --lift-limits 1.4e-11, one
+// string lifted 1.8e-10; the conventional cars 5e-9.
 inline constexpr double max_audit_residual = 1e-4;
 
 struct InitialState {

@@ -10,7 +10,9 @@
 //   5. limits: engine, machines, then the battery; a request the battery cannot meet
 //      is cut back at the traction motor (then the generator), so that the electric bus
 //      balances exactly;
-//   6. transmission dynamics with engine, machine, road-load and brake torques;
+//   6. transmission dynamics with engine, machine, road-load and brake torques; a step whose
+//      machines draw more than the battery's bound at the speeds the step used is cut back
+//      the same way and taken again;
 //   7. integrate the engine's thermal state and the battery's SOC; energy audit.
 // Scenarios drive it through one loop (sim/run_loop.h): run_cycle() with the driver model on
 // a speed trace, the performance manoeuvres with their own pedal programmes, each with an

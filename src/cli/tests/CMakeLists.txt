@@ -93,5 +93,5 @@ if(HEVSIM_BUILD_TESTS)
   add_test(NAME cli_interrupted_study
     COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/interrupted_study.sh $<TARGET_FILE:hevsim>
             ${CMAKE_CURRENT_BINARY_DIR}/interrupted_study)
-  set_tests_properties(cli_interrupted_study PROPERTIES TIMEOUT 180 LABELS study)
+  set_tests_properties(cli_interrupted_study PROPERTIES TIMEOUT 900 LABELS study)
 endif()

@@ -220,7 +220,7 @@ TEST(Performance, TopSpeedIsWhereTheEnginesFullLoadPowerMeetsTheRoadLoad) {
   const auto r = run_top_speed(spec, definition(), c);
   ASSERT_TRUE(r.sustained);
   ASSERT_FALSE(r.series.rows<hybrid::Sample>().empty());
-  const auto& s = r.series.rows<hybrid::Sample>().back();
+  const auto s = r.series.rows<hybrid::Sample>().back();
   const double v_top = r.top_speed_kmh * kmh_to_m_s;
 
   // Not from the battery; the engine at full load.

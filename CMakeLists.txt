@@ -17,7 +17,7 @@ option(HEVSIM_FUZZ "Build the libFuzzer targets (clang++ only; every library wit
 include(cmake/warnings.cmake)
 include(cmake/python.cmake)
 
-find_package(fmt REQUIRED)
+find_package(fmt REQUIRED)  # used as fmt::fmt-header-only: one shared library fewer at start-up
 find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)

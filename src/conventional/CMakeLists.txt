@@ -7,5 +7,5 @@ target_link_libraries(hevsim_conventional_calibration PUBLIC hevsim_numerics hev
 add_library(hevsim_conventional vehicle.cpp control.cpp simulation.cpp sample.cpp)
 target_include_directories(hevsim_conventional PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hevsim_conventional PUBLIC hevsim_sim hevsim_vehicle hevsim_components hevsim_conventional_calibration
-  PRIVATE fmt::fmt hevsim_warnings)
+  PRIVATE fmt::fmt-header-only hevsim_warnings)
 add_subdirectory(tests)

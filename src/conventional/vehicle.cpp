@@ -41,9 +41,9 @@ ConventionalVehicle::ConventionalVehicle(vehicle::VehicleSpec spec, const vehicl
     if (!(overall_ratio[static_cast<std::size_t>(k)] < overall_ratio[static_cast<std::size_t>(k - 1)]))
       throw io::DataError(tf.string() + ": modes: expected gear ratios falling from gear 1 up");
 
-  transmission.add_external_inertia(m_engine, engine.params().inertia_kg_m2);
   const double r = spec_.body.wheel_radius_m;
-  transmission.add_external_inertia(m_wheels, mass_kg_ * r * r + spec_.body.wheel_inertia_kg_m2);
+  transmission.add_external_inertias(
+      {{m_engine, engine.params().inertia_kg_m2}, {m_wheels, mass_kg_ * r * r + spec_.body.wheel_inertia_kg_m2}});
 }
 
 std::unique_ptr<ConventionalVehicle> ConventionalVehicle::build(const vehicle::VehicleSpec& spec,

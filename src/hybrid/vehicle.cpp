@@ -116,11 +116,11 @@ HybridVehicle::HybridVehicle(vehicle::VehicleSpec spec, const vehicle::BuildOpti
   for (int m = 0; m < 3; ++m) control_mode_[mode_index[m]] = m;
 
   // Component inertias on their members; the vehicle's mass reflected at the wheels.
-  transmission.add_external_inertia(m_engine, engine.params().inertia_kg_m2);
-  transmission.add_external_inertia(m_generator, generator.params().inertia_kg_m2);
-  transmission.add_external_inertia(m_traction_motor, traction_motor.params().inertia_kg_m2);
   const double r = spec_.body.wheel_radius_m;
-  transmission.add_external_inertia(m_wheels, mass_kg_ * r * r + spec_.body.wheel_inertia_kg_m2);
+  transmission.add_external_inertias({{m_engine, engine.params().inertia_kg_m2},
+                                      {m_generator, generator.params().inertia_kg_m2},
+                                      {m_traction_motor, traction_motor.params().inertia_kg_m2},
+                                      {m_wheels, mass_kg_ * r * r + spec_.body.wheel_inertia_kg_m2}});
 
   plant = derive_plant_figures(spec_, mass_kg_, transmission, engine, generator, traction_motor, mode_index);
   try {

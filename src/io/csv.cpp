@@ -21,30 +21,38 @@ namespace hevsim::io {
 
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
+// The cells of a line, as views into it: n commas give n + 1 cells.
+void split(std::string_view line, std::vector<std::string_view>& cells) {
+  cells.clear();
+  std::size_t begin = 0;
+  for (std::size_t comma = line.find(','); comma != std::string_view::npos; comma = line.find(',', begin)) {
+    cells.push_back(line.substr(begin, comma - begin));
+    begin = comma + 1;
+  }
+  cells.push_back(line.substr(begin));
 }
 
-std::string trim(std::string s) {
+std::string_view trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
+  if (b == std::string_view::npos) return {};
   const auto e = s.find_last_not_of(" \t\r");
   return s.substr(b, e - b + 1);
 }
 
-double parse_cell(const std::filesystem::path& file, int line, std::size_t col, const std::string& name,
-                  const std::string& raw) {
-  const std::string s = trim(raw);
-  const std::string key = "column " + std::to_string(col + 1) + (name.empty() ? "" : " (" + name + ")");
-  if (s.empty()) fail(file, line, key, "expected a number, found an empty cell");
+// The message key of a cell, built only for an error.
+std::string cell_key(std::size_t col, std::string_view name) {
+  return "column " + std::to_string(col + 1) + (name.empty() ? "" : " (" + std::string(name) + ")");
+}
+
+double parse_cell(const std::filesystem::path& file, int line, std::size_t col, std::string_view name,
+                  std::string_view raw) {
+  const std::string_view s = trim(raw);
+  if (s.empty()) fail(file, line, cell_key(col, name), "expected a number, found an empty cell");
   // Plain decimals only (io/number.h): no hex floats, inf, nan or a leading '+'.
   const auto v = parse_plain_decimal(s);
-  if (!v) fail(file, line, key, "expected a finite number written as a plain decimal (like 12.5, -3 or 1.2e-3), found \"" + s + "\"");
+  if (!v)
+    fail(file, line, cell_key(col, name),
+         "expected a finite number written as a plain decimal (like 12.5, -3 or 1.2e-3), found \"" + std::string(s) + "\"");
   return *v;
 }
 
@@ -52,8 +60,9 @@ std::string fmt_rows(std::size_t n) {
   return "expected at least 2 rows of data below the header, found " + std::to_string(n);
 }
 
+// The lines that are not blank or comments, trimmed, as views into the file's text.
 struct Lines {
-  std::vector<std::string> text;
+  std::vector<std::string_view> text;
   std::vector<int> number;
 };
 
@@ -68,16 +77,18 @@ std::string read_text(const std::filesystem::path& file) {
 
 Lines split_lines(const std::filesystem::path& file, std::string_view text) {
   refuse_byte_order_mark(file, text);  // as in TOML files
-  std::istringstream in{std::string(text)};
   Lines out;
-  std::string line;
   int n = 0;
-  while (std::getline(in, line)) {
+  for (std::size_t begin = 0; begin < text.size();) {
+    const auto newline = text.find('\n', begin);
+    const auto end = newline == std::string_view::npos ? text.size() : newline;
     ++n;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    out.text.push_back(t);
-    out.number.push_back(n);
+    const std::string_view t = trim(text.substr(begin, end - begin));
+    if (!t.empty() && t[0] != '#') {
+      out.text.push_back(t);
+      out.number.push_back(n);
+    }
+    begin = end + 1;
   }
   if (out.text.empty())
     fail(file, std::max(n, 1), "", "expected a header row and data rows, found an empty file (or only comments)");
@@ -93,7 +104,9 @@ CsvTable parse_csv(std::string_view text, const std::filesystem::path& file) {
   CsvTable t;
   t.file = file;
   t.header_line = lines.number[0];
-  for (auto& h : split(lines.text[0])) t.header.push_back(trim(h));
+  std::vector<std::string_view> cells;
+  split(lines.text[0], cells);
+  for (const auto h : cells) t.header.emplace_back(trim(h));
   for (std::size_t j = 0; j < t.header.size(); ++j) {
     if (t.header[j].empty())
       fail(file, lines.number[0], "column " + std::to_string(j + 1), "expected a column name, found an empty cell");
@@ -102,11 +115,12 @@ CsvTable parse_csv(std::string_view text, const std::filesystem::path& file) {
         fail(file, lines.number[0], t.header[j], "column name appears twice");
   }
   for (std::size_t i = 1; i < lines.text.size(); ++i) {
-    const auto cells = split(lines.text[i]);
+    split(lines.text[i], cells);
     if (cells.size() != t.header.size())
       fail(file, lines.number[i], "", "expected " + std::to_string(t.header.size()) + " cells as in the header, found " +
                                           std::to_string(cells.size()));
     std::vector<double> row;
+    row.reserve(cells.size());
     for (std::size_t j = 0; j < cells.size(); ++j) row.push_back(parse_cell(file, lines.number[i], j, t.header[j], cells[j]));
     t.rows.push_back(std::move(row));
     t.lines.push_back(lines.number[i]);
@@ -158,8 +172,9 @@ CsvGrid parse_grid_csv(std::string_view text, const std::filesystem::path& file,
   CsvGrid g;
   g.file = file;
   g.header_line = lines.number[0];
-  const auto head = split(lines.text[0]);
-  const std::string axes = trim(head[0]);
+  std::vector<std::string_view> head, cells;
+  split(lines.text[0], head);
+  const std::string axes(trim(head[0]));
   const auto slash = axes.find('/');
   if (slash == std::string::npos)
     fail(file, lines.number[0], "column 1",
@@ -174,19 +189,20 @@ CsvGrid parse_grid_csv(std::string_view text, const std::filesystem::path& file,
     if (!g.column_axis.empty() && !(v > g.column_axis.back()))
       fail(file, lines.number[0], "column " + std::to_string(j + 1),
            std::string("expected the column axis (") + g.column_axis_name + ") strictly increasing, found " +
-               trim(head[j]) + " after " + std::to_string(g.column_axis.back()) +
+               std::string(trim(head[j])) + " after " + std::to_string(g.column_axis.back()) +
                (v == g.column_axis.back() ? " (duplicated value)" : ""));
     g.column_axis.push_back(v);
   }
+  g.values.reserve((lines.text.size() - 1) * (head.size() - 1));
   for (std::size_t i = 1; i < lines.text.size(); ++i) {
-    const auto cells = split(lines.text[i]);
+    split(lines.text[i], cells);
     if (cells.size() != head.size())
       fail(file, lines.number[i], "", "expected " + std::to_string(head.size()) + " cells as in the header, found " +
                                           std::to_string(cells.size()));
     const double r = parse_cell(file, lines.number[i], 0, g.row_axis_name, cells[0]);
     if (!g.row_axis.empty() && !(r > g.row_axis.back()))
       fail(file, lines.number[i], "column 1",
-           std::string("expected the row axis (") + g.row_axis_name + ") strictly increasing, found " + trim(cells[0]) +
+           std::string("expected the row axis (") + g.row_axis_name + ") strictly increasing, found " + std::string(trim(cells[0])) +
                " after " + std::to_string(g.row_axis.back()) + (r == g.row_axis.back() ? " (duplicated value)" : ""));
     g.row_axis.push_back(r);
     g.lines.push_back(lines.number[i]);

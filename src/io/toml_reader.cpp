@@ -3,6 +3,9 @@
 #define TOML_HEADER_ONLY 0
 #define TOML_IMPLEMENTATION
 #define TOML_ENABLE_FORMATTERS 0
+// Floats with std::from_chars (GCC 12 has it; toml++ assumes GCC does not and falls back to a
+// string stream per number, most of the parse time of a data file).
+#define TOML_FLOAT_CHARCONV 1
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -10,6 +13,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "io/error.h"
 #include "io/output.h"
@@ -248,15 +252,20 @@ std::vector<std::string> TomlReader::keys() const {
 }
 
 namespace {
-const toml::node& require(const TomlReader& r, const toml::table& t, std::string_view key, const char* expected) {
+// expected: what the key should hold, as text or as a callable making it (only for the error).
+template <class Expected>
+const toml::node& require(const TomlReader& r, const toml::table& t, std::string_view key, const Expected& expected) {
   const toml::node* n = t.get(key);
-  if (!n) r.fail(key, std::string("missing key (expected ") + expected + ")");
+  if (!n) {
+    if constexpr (std::is_invocable_v<Expected>) r.fail(key, "missing key (expected " + expected() + ")");
+    else r.fail(key, std::string("missing key (expected ") + expected + ")");
+  }
   return *n;
 }
 }  // namespace
 
 double TomlReader::number(std::string_view key, Range range) {
-  const toml::node& n = require(*this, *impl_->table, key, range_text(range).c_str());
+  const toml::node& n = require(*this, *impl_->table, key, [&] { return range_text(range); });
   mark_read(key);
   std::optional<double> v;
   if (n.is_floating_point()) v = *n.value<double>();
@@ -272,12 +281,12 @@ double TomlReader::number_or(std::string_view key, double fallback, Range range)
 }
 
 long long TomlReader::integer(std::string_view key, long long min, long long max) {
-  const std::string expected = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  const toml::node& n = require(*this, *impl_->table, key, expected.c_str());
+  const auto expected = [&] { return "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]"; };
+  const toml::node& n = require(*this, *impl_->table, key, expected);
   mark_read(key);
-  if (!n.is_integer()) fail(key, "expected " + expected + ", found " + type_name(n));
+  if (!n.is_integer()) fail(key, "expected " + expected() + ", found " + type_name(n));
   const auto v = *n.value<int64_t>();
-  if (v < min || v > max) fail(key, "expected " + expected + ", found " + type_name(n));
+  if (v < min || v > max) fail(key, "expected " + expected() + ", found " + type_name(n));
   return v;
 }
 
@@ -311,11 +320,11 @@ std::string TomlReader::choice(std::string_view key, const std::vector<std::stri
 }
 
 std::vector<double> TomlReader::numbers(std::string_view key, Range range) {
-  const std::string expected = "an array of numbers (" + range_text(range) + " each)";
-  const toml::node& n = require(*this, *impl_->table, key, expected.c_str());
+  const auto expected = [&] { return "an array of numbers (" + range_text(range) + " each)"; };
+  const toml::node& n = require(*this, *impl_->table, key, expected);
   mark_read(key);
   const toml::array* a = n.as_array();
-  if (!a) fail(key, "expected " + expected + ", found " + type_name(n));
+  if (!a) fail(key, "expected " + expected() + ", found " + type_name(n));
   std::vector<double> out;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::node& e = *a->get(i);

@@ -17,7 +17,7 @@ set(HEVSIM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 pybind11_add_module(hevsim_python MODULE NO_EXTRAS module.cpp)
 set_target_properties(hevsim_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HEVSIM_PYTHON_DIR}/hevsim)
 target_link_libraries(hevsim_python PRIVATE hevsim_scenarios hevsim_sim hevsim_vehicle hevsim_transmission hevsim_io
-  nlohmann_json::nlohmann_json fmt::fmt hevsim_warnings)
+  nlohmann_json::nlohmann_json fmt::fmt-header-only hevsim_warnings)
 
 file(GLOB HEVSIM_PYTHON_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/hevsim/*.py ${PROJECT_SOURCE_DIR}/python/hevsim/*.pyi
      ${PROJECT_SOURCE_DIR}/python/hevsim/py.typed)

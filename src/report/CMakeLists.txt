@@ -19,5 +19,5 @@ target_compile_definitions(hevsim_report PRIVATE HEVSIM_PLOTLY_JS="${HEVSIM_PLOT
 target_include_directories(hevsim_report SYSTEM PRIVATE ${MATIO_INCLUDE_DIRS})
 target_include_directories(hevsim_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hevsim_report PUBLIC hevsim_sim hevsim_scenarios hevsim_io nlohmann_json::nlohmann_json
-  PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS} fmt::fmt hevsim_warnings)
+  PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS} fmt::fmt-header-only hevsim_warnings)
 add_subdirectory(tests)

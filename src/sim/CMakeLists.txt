@@ -3,5 +3,5 @@
 add_library(hevsim_sim run.cpp energy_audit.cpp time_series.cpp)
 target_include_directories(hevsim_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hevsim_sim PUBLIC hevsim_cycle hevsim_transmission hevsim_driver hevsim_io
-  nlohmann_json::nlohmann_json PRIVATE fmt::fmt hevsim_warnings)
+  nlohmann_json::nlohmann_json PRIVATE fmt::fmt-header-only hevsim_warnings)
 add_subdirectory(tests)

@@ -246,8 +246,20 @@ void Transmission::set_external_inertia(std::size_t member, double inertia_kgm2)
   for (auto& v : variants_) fill_dynamics(v);
 }
 void Transmission::add_external_inertia(std::size_t member, double inertia_kgm2) {
-  if (member >= member_count()) throw std::invalid_argument("add_external_inertia: no such member");
-  set_external_inertia(member, external_inertia_[static_cast<Index>(member)] + inertia_kgm2);
+  add_external_inertias({{member, inertia_kgm2}});
+}
+void Transmission::add_external_inertias(std::initializer_list<ExternalInertia> inertias) {
+  MemberVector external = external_inertia_;
+  for (const auto& [member, inertia_kgm2] : inertias) {
+    if (member >= member_count()) throw std::invalid_argument("add_external_inertia: no such member");
+    const double total = external[static_cast<Index>(member)] + inertia_kgm2;
+    if (!(total >= 0.0) || !std::isfinite(total))
+      throw std::invalid_argument("add_external_inertia: expected a finite inertia >= 0");
+    external[static_cast<Index>(member)] = total;
+  }
+  external_inertia_ = external;
+  inertia_ = own_inertia_ + external_inertia_;
+  for (auto& v : variants_) fill_dynamics(v);
 }
 
 void Transmission::build_variants() {

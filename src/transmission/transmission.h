@@ -48,6 +48,7 @@
 // the simulation starts (setting one recomputes the per-mode matrices).
 #include <array>
 #include <cstddef>
+#include <initializer_list>
 #include <limits>
 #include <span>
 #include <string>
@@ -166,6 +167,12 @@ class Transmission final {
   // (allocates: call at set-up, not in the loop).
   void set_external_inertia(std::size_t member, double inertia_kgm2);
   void add_external_inertia(std::size_t member, double inertia_kgm2);
+  // Several at once: the variants' dynamics are computed once, not once per member.
+  struct ExternalInertia {
+    std::size_t member;
+    double inertia_kgm2;
+  };
+  void add_external_inertias(std::initializer_list<ExternalInertia> inertias);
   // Total inertia per member (own + external).
   const MemberVector& inertia_kgm2() const { return inertia_; }
   // Drag on/off (for energy tests and drag-free analyses).

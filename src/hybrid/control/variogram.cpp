@@ -97,13 +97,13 @@ Variogram build_variogram(const PlantFigures& p, const ControlCalibration& cal) 
         ": variogram.level_out_pedals: fewer than 2 of these pedals level the car in lock-up within the grid at a "
         "mass of " + std::to_string(static_cast<long>(p.mass_kg)) +
         " kg; expected pedals whose engine torque meets the road load (or a vehicle the engine can carry)");
+  const numerics::Table1D zero_line(zero_w, zero_e, numerics::Extrapolation::linear, "line 0");
   auto line_0 = [&](double w) {
     if (w <= zero_w.front()) {
       // From idle at standstill to the first level-out point.
       return clamp_engine(idle + (zero_e.front() - idle) * w / zero_w.front());
     }
-    const numerics::Table1D t(zero_w, zero_e, numerics::Extrapolation::linear, "line 0");
-    return clamp_engine(t(w));
+    return clamp_engine(zero_line(w));
   };
 
   // The level-out points are grid points, so the lines pass exactly through them.

@@ -53,7 +53,10 @@ int ConventionalControl::engine_speed_gear(const ConventionalControlState& st, c
     for (int j = n; j >= 1; --j)
       if (engine_speed_in(j, w) < peak) best = j;
     // Kickdown, but not straight after a shift: the speed lost while the clutch was open
-    // makes the driver floor the pedal for a moment, which must not undo the upshift.
+    // makes the driver floor the pedal for a moment, which must not undo the upshift. After a
+    // part-load downshift it waits too: on a cycle the extra shifts lose more speed with the
+    // clutch open than they gain (worse trace following, more fuel); the price is a slower
+    // 80-120 km/h (README, "The conventional car").
     return best < k && st.time_in_gear_s >= c_.min_time_in_gear_s ? best : k;
   }
   if (st.time_in_gear_s < c_.min_time_in_gear_s) return k;

@@ -4,31 +4,27 @@ namespace hevsim::conventional {
 
 const std::vector<sim::Field<Sample>>& Sample::fields() {
   using S = Sample;
-  static const std::vector<sim::Field<Sample>> f = {
-      {"time_s", &S::time_s},
-      {"target_speed_kmh", &S::target_speed_kmh},
-      {"speed_kmh", &S::speed_kmh},
-      {"acceleration_m_s2", &S::acceleration_m_s2},
-      {"distance_m", &S::distance_m},
-      {"grade_percent", &S::grade_percent},
-      {"pedal", &S::pedal},
-      {"brake", &S::brake},
-      {"gear", &S::gear},
-      {"clutch_phase", &S::clutch_phase},
-      {"clutch_locked", &S::clutch_locked},
-      {"engine_speed_rpm", &S::engine_speed_rpm},
-      {"engine_set_point_rpm", &S::engine_set_point_rpm},
-      {"engine_torque_nm", &S::engine_torque_nm},
-      {"fuel_rate_g_s", &S::fuel_rate_g_s},
-      {"coolant_temp_c", &S::coolant_temp_c},
-      {"cold_factor", &S::cold_factor},
-      {"clutch_input_speed_rpm", &S::clutch_input_speed_rpm},
-      {"clutch_torque_nm", &S::clutch_torque_nm},
-      {"friction_brake_torque_nm", &S::friction_brake_torque_nm},
-      {"wheel_torque_nm", &S::wheel_torque_nm},
-      {"traction_force_n", &S::traction_force_n},
-      {"transmission_drag_w", &S::transmission_drag_w},
-  };
+  static const std::vector<sim::Field<Sample>> f = [] {
+    auto columns = sim::trace_fields<S>();
+    columns.insert(columns.end(), {
+        {"gear", &S::gear},
+        {"clutch_phase", &S::clutch_phase},
+        {"clutch_locked", &S::clutch_locked},
+        {"engine_speed_rpm", &S::engine_speed_rpm},
+        {"engine_set_point_rpm", &S::engine_set_point_rpm},
+        {"engine_torque_nm", &S::engine_torque_nm},
+        {"fuel_rate_g_s", &S::fuel_rate_g_s},
+        {"coolant_temp_c", &S::coolant_temp_c},
+        {"cold_factor", &S::cold_factor},
+        {"clutch_input_speed_rpm", &S::clutch_input_speed_rpm},
+        {"clutch_torque_nm", &S::clutch_torque_nm},
+        {"friction_brake_torque_nm", &S::friction_brake_torque_nm},
+        {"wheel_torque_nm", &S::wheel_torque_nm},
+        {"traction_force_n", &S::traction_force_n},
+        {"transmission_drag_w", &S::transmission_drag_w},
+    });
+    return columns;
+  }();
   return f;
 }
 

@@ -47,7 +47,7 @@ struct ConventionalRunState {
   // Totals beyond sim::RunTotals.
   double kinetic_energy_start_j = 0, max_engine_rad_s = 0, clutch_slip_j = 0, impulse_j = 0;
   int clutch_locks = 0;
-  std::array<double, kMaxGears + 1> gear_time_s{};
+  std::array<double, kMaxGears + 1> gear_time_s{};  // clutch locked in gear k (1 .. n), open or slipping (0)
   sim::RunTotals totals;
 };
 
@@ -84,8 +84,6 @@ class ConventionalSimulation {
   double max_engine_speed_rad_s() const { return run_.max_engine_rad_s; }
   double clutch_slip_loss_j() const { return run_.clutch_slip_j; }
   bool regulated() const { return run_.regulated != nullptr; }
-  // Time per gear with the clutch locked (index 1 .. n), and with the clutch open or slipping (0).
-  const std::array<double, kMaxGears + 1>& gear_time_s() const { return run_.gear_time_s; }
   nlohmann::json details_json() const;
 
  private:

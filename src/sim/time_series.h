@@ -39,6 +39,15 @@ struct Field {
   }
 };
 
+// The columns every record opens with (DrivelineSample's trace and pedals), for S's fields().
+template <class S>
+std::vector<Field<S>> trace_fields() {
+  return {{"time_s", &S::time_s},         {"target_speed_kmh", &S::target_speed_kmh},
+          {"speed_kmh", &S::speed_kmh},   {"acceleration_m_s2", &S::acceleration_m_s2},
+          {"distance_m", &S::distance_m}, {"grade_percent", &S::grade_percent},
+          {"pedal", &S::pedal},           {"brake", &S::brake}};
+}
+
 class TimeSeries {
  public:
   // The first sample appended fixes the columns (its type's fields()); later samples must be of
@@ -69,7 +78,6 @@ class TimeSeries {
   // A column by name (std::out_of_range naming it if the record has no such column).
   std::span<const double> column(std::string_view name) const;
   std::span<double> column(std::string_view name);
-  double value(std::size_t row, std::string_view name) const { return column(name)[row]; }
   // The samples back as the architecture's type S (std::logic_error if S is not the type
   // recorded), for code that reads one architecture's columns row by row.
   template <class S>

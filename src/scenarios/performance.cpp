@@ -284,17 +284,18 @@ struct Recorder {
 template <class A>
 SustainedState evaluate_window(const typename A::Vehicle& v, const sim::TimeSeries& series, double window_s, double grade,
                                const PerformanceDefinition& def) {
-  const auto s = series.rows<typename A::Sim::Sample>();
   SustainedState st;
-  if (s.empty()) return st;
-  const double t_end = s.back().time_s;
-  std::size_t first = s.size() - 1;
-  while (first > 0 && s[first - 1].time_s >= t_end - window_s - 1e-9) --first;
-  const auto n = static_cast<double>(s.size() - first);
+  if (series.empty()) return st;
+  // Only the window's rows are read back (this runs at every check of a long test).
+  const auto time_s = series.column("time_s");
+  const double t_end = time_s.back();
+  std::size_t first = time_s.size() - 1;
+  while (first > 0 && time_s[first - 1] >= t_end - window_s - 1e-9) --first;
+  const auto s = series.rows<typename A::Sim::Sample>(first, time_s.size());
+  const auto n = static_cast<double>(s.size());
   st.speed_min_kmh = std::numeric_limits<double>::infinity();
   st.speed_max_kmh = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = first; i < s.size(); ++i) {
-    const auto& x = s[i];
+  for (const auto& x : s) {
     const double w = x.engine_speed_rpm * rpm_to_rad_s;
     const double t_full = v.engine.max_torque_nm(w);
     st.mean_speed_kmh += x.speed_kmh / n;
@@ -307,8 +308,8 @@ SustainedState evaluate_window(const typename A::Vehicle& v, const sim::TimeSeri
     st.engine_speed_rpm += x.engine_speed_rpm / n;
     st.traction_force_n += x.traction_force_n / n;
   }
-  st.speed_change_kmh = s.back().speed_kmh - s[first].speed_kmh;
-  st.soc_start = soc(s[first]);
+  st.speed_change_kmh = s.back().speed_kmh - s.front().speed_kmh;
+  st.soc_start = soc(s.front());
   st.soc_end = soc(s.back());
   st.transmission_mode = transmission_mode(s.back());
   st.road_load_n = components::road_load_force_n(v.body(), st.mean_speed_kmh * kmh_to_m_s, grade, v.mass_kg());

@@ -6,6 +6,7 @@
 // own, enums and flags as integers, with a static fields() list naming every column with its
 // unit. A TimeSeries takes the samples of one type and keeps them as named columns, so that
 // the exports (CSV, MAT-file, NumPy) and the plots read any architecture's record alike.
+#include <algorithm>
 #include <cstddef>
 #include <filesystem>
 #include <span>
@@ -82,11 +83,18 @@ class TimeSeries {
   // recorded), for code that reads one architecture's columns row by row.
   template <class S>
   std::vector<S> rows() const {
+    return rows<S>(0, rows_);
+  }
+  // Rows [begin, end) only.
+  template <class S>
+  std::vector<S> rows(std::size_t begin, std::size_t end) const {
     const auto& fields = S::fields();
     check_type(static_cast<const void*>(&fields));
-    std::vector<S> out(rows_);
+    end = std::min(end, rows_);
+    begin = std::min(begin, end);
+    std::vector<S> out(end - begin);
     for (std::size_t j = 0; j < fields.size(); ++j)
-      for (std::size_t i = 0; i < rows_; ++i) fields[j].assign(out[i], columns_[j].values[i]);
+      for (std::size_t i = begin; i < end; ++i) fields[j].assign(out[i - begin], columns_[j].values[i]);
     return out;
   }
 

@@ -40,6 +40,11 @@ void print_text(const sim::RunSummary& s) {
                            s.engine_temp_end_c, s.engine_starts);
   std::cout << fmt::format("  trace error     max {:.2f} km/h, rms {:.2f} km/h, {:.1f} s outside +-2 km/h\n",
                            s.trace_error_max_kmh, s.trace_error_rms_kmh, s.missed_s);
+  const auto& d = s.drivability;
+  std::cout << fmt::format("  drivability     {} stops, {} stalls, {} traction reversals under pedal, jerk rms {:.2f} p99 "
+                           "{:.2f} m/s3\n",
+                           d.engine_stops.value_or(0), d.stalls.value_or(0), d.traction_reversals, d.jerk_rms_m_s3,
+                           d.jerk_p99_m_s3);
   std::cout << "  time in mode   ";
   for (const auto& [mode, t] : s.mode_time_s) std::cout << fmt::format(" {} {:.0f} s", mode, t);
   std::cout << "\n  energy audit (kJ):\n";

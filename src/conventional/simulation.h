@@ -87,6 +87,10 @@ class ConventionalSimulation {
   // Time per gear with the clutch locked (index 1 .. n), and with the clutch open or slipping (0).
   const std::array<double, kMaxGears + 1>& gear_time_s() const { return run_.gear_time_s; }
   nlohmann::json details_json() const;
+  // The drivability meter's view (sim/drivability.h): the engine runs the whole run (no start
+  // nor stop; a fuel cut-off on overrun is not a stop), no lock-up nor controlled loops.
+  sim::DrivabilityScope drivability_scope() const { return {}; }
+  sim::DrivabilityReading drivability_reading() const;
 
  private:
   double project(std::size_t mode);  // returns the kinetic-energy loss

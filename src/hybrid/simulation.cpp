@@ -242,6 +242,30 @@ std::vector<std::pair<std::string, double>> Simulation::mode_time_s() const {
   return t;
 }
 
+sim::DrivabilityScope Simulation::drivability_scope() const {
+  return {true, true, true, true, v_.calibration.start.min_run_s};
+}
+
+sim::DrivabilityReading Simulation::drivability_reading() const {
+  using control::OperatingMode;
+  const auto& c = run_.control_out;
+  sim::DrivabilityReading r;
+  r.speed_m_s = speed_m_s();
+  r.acceleration_m_s2 = run_.acceleration_m_s2;
+  r.traction_force_n = sim::wheel_drive_torque_nm(v_.transmission, run_.step, run_.applied_nm, iw_) / v_.body().wheel_radius_m;
+  r.pedal = run_.command.pedal;
+  r.brake = run_.command.brake;
+  r.engine_running = c.fuel_on;
+  r.lockup = transmission_mode() == 3;
+  r.speed_loop = c.mode == OperatingMode::hybrid_1 || c.mode == OperatingMode::hybrid_2;
+  r.engine_rad_s = run_.transmission.speed_rad_s(ie_);
+  r.engine_set_rad_s = c.set_point_rad_s;
+  r.power_loop = c.fuel_on && run_.command.brake <= 0.0;
+  r.battery_w = run_.battery_out.terminal_power_w;
+  r.battery_set_w = c.battery_power_set_w;
+  return r;
+}
+
 Sample Simulation::sample(double target_speed_m_s) const {
   Sample x{sim::driveline_sample({run_.totals, target_speed_m_s, speed_m_s(), run_.acceleration_m_s2, run_.grade, run_.command, v_.transmission, run_.step,
                                run_.applied_nm, iw_, v_.body().wheel_radius_m})};

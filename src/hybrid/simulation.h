@@ -92,6 +92,9 @@ class Simulation {
   // The last step as a time-series sample (target speed is the caller's).
   Sample sample(double target_speed_m_s) const;
   const HybridVehicle& vehicle() const { return v_; }
+  // The drivability meter's view (sim/drivability.h).
+  sim::DrivabilityScope drivability_scope() const;
+  sim::DrivabilityReading drivability_reading() const;
 
   // The run's state, to copy (a snapshot) and to restore (resume from the snapshot).
   const HybridRunState& state() const { return run_; }

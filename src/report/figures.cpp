@@ -399,8 +399,26 @@ Table run_key_figures(const sim::RunSummary& s) {
   return t;
 }
 
+Table run_drivability(const sim::RunSummary& s) {
+  const auto& d = s.drivability;
+  Table t{"Drivability", {"figure", "value"}, {}};
+  auto add = [&](std::string k, std::string v) { t.rows.push_back({std::move(k), std::move(v)}); };
+  auto count = [](const std::optional<int>& n) { return n ? std::to_string(*n) : std::string("-"); };
+  auto value = [](const std::optional<double>& x, int digits) { return x ? num(*x, digits) : std::string("-"); };
+  add("engine starts / stops", std::to_string(d.engine_starts) + " / " + count(d.engine_stops));
+  add("stalls (stop within the minimum run time)", count(d.stalls));
+  add("traction reversals under pedal", std::to_string(d.traction_reversals));
+  add("jerk rms / p99 / max, m/s3", num(d.jerk_rms_m_s3, 2) + " / " + num(d.jerk_p99_m_s3, 2) + " / " + num(d.jerk_max_m_s3, 1));
+  add("lock-up engagements", count(d.lockup_engagements));
+  add("engine speed error rms / max, rpm",
+      value(d.engine_speed_error_rms_rpm, 0) + " / " + value(d.engine_speed_error_max_rpm, 0));
+  add(fmt::format("time outside the battery power set point +-{:.0f} kW, s", sim::battery_band_w / 1000.0),
+      value(d.battery_outside_band_s, 1));
+  return t;
+}
+
 void add_run(Report& r, const sim::RunSummary& s, const sim::TimeSeries& ts, const VehicleView& v, const std::string& p) {
-  Section sec{fmt::format("{} on {}", s.vehicle, s.cycle), "", {run_key_figures(s)}, {}};
+  Section sec{fmt::format("{} on {}", s.vehicle, s.cycle), "", {run_key_figures(s), run_drivability(s)}, {}};
   add_time_series(sec, ts, p);
   add_operating_maps(sec, ts, v, p, true);
   if (v.hybrid) add_duty(sec, ts, v.limits ? *v.limits : scenarios::DutyLimits::of(v.hybrid->spec()), p);

@@ -108,6 +108,8 @@ void add_comparison(Report& r, const std::vector<scenarios::VehicleComparison>& 
 
 // Key figures as a table (the study's terminal output uses the same rows).
 Table run_key_figures(const sim::RunSummary& s);
+// The run's drivability figures (sim/drivability.h).
+Table run_drivability(const sim::RunSummary& s);
 Table fuel_table(const std::vector<scenarios::CycleFuelResult>& entries,
                  const std::vector<scenarios::CombinedFuelResult>& combined);
 Table performance_table(const std::vector<scenarios::SummaryRow>& rows);

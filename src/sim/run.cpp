@@ -11,10 +11,13 @@ namespace hevsim::sim {
 
 using units::m_s_to_kmh;
 
+double wheel_drive_torque_nm(const transmission::Transmission& tx, const transmission::StepResult& step,
+                             const transmission::MemberVector& applied_nm, Eigen::Index iw) {
+  return tx.inertia_kgm2()(iw) * step.acceleration_rad_s2(iw) - applied_nm(iw) - step.wheel_brake_nm - step.drag_nm(iw);
+}
+
 DrivelineSample driveline_sample(const DrivelineReading& d) {
-  const auto iw = d.wheels;
-  const double w_torque = d.transmission.inertia_kgm2()(iw) * d.step.acceleration_rad_s2(iw) - d.applied_nm(iw) -
-                          d.step.wheel_brake_nm - d.step.drag_nm(iw);
+  const double w_torque = wheel_drive_torque_nm(d.transmission, d.step, d.applied_nm, d.wheels);
   DrivelineSample x{};
   x.time_s = d.totals.time_s;
   x.target_speed_kmh = d.target_speed_m_s * m_s_to_kmh;
@@ -135,6 +138,7 @@ nlohmann::json RunSummary::to_json() const {
       {"max_shift_slip_relative", max_shift_slip_relative},
       {"max_shift_slip_rad_s", max_shift_slip_rad_s},
       {"battery_limited_steps", battery_limited_steps},
+      {"drivability", drivability.to_json()},
       {"min_speed_kmh", min_speed_m_s * m_s_to_kmh},
       {"takeoff_stall_s", takeoff_stall_s},
       {"repetitions", reps},

@@ -16,6 +16,7 @@
 #include "cycle/drive_cycle.h"
 #include "driver/driver.h"
 #include "numerics/units.h"
+#include "sim/drivability.h"
 #include "sim/energy_audit.h"
 #include "sim/run_loop.h"
 #include "sim/time_series.h"
@@ -91,6 +92,7 @@ struct RunSummary {
   double min_speed_m_s = 0, min_speed_at_s = 0;        // rolling back when negative
   double takeoff_stall_s = 0, takeoff_stall_at_s = 0;  // RunTotals
   EnergyAudit audit;
+  DrivabilityFigures drivability;
   std::vector<RepetitionSummary> repetitions;
   nlohmann::json details;  // architecture-specific figures (conventional car: gears, clutch); null for the hybrid
   nlohmann::json to_json() const;
@@ -116,6 +118,10 @@ struct DrivelineReading {
   double wheel_radius_m;
 };
 DrivelineSample driveline_sample(const DrivelineReading& d);
+// The powertrain's torque on the wheels in the last transmission step (what accelerates the car
+// against its road load, drag and brake): the time series' wheel_torque_nm.
+double wheel_drive_torque_nm(const transmission::Transmission& tx, const transmission::StepResult& step,
+                             const transmission::MemberVector& applied_nm, Eigen::Index wheels);
 
 // The most time-series samples a run records (about 28 h of driving at the default 0.1 s; some
 // 360 MB in memory, 550 MB as CSV): a run that would record more is refused before it starts.
@@ -147,7 +153,8 @@ cycle::DriveCycle repeated(const cycle::DriveCycle& c, int repeat);
 // The cycle loop shared by the hybrid and the conventional car (Sim: hybrid::Simulation or
 // conventional::ConventionalSimulation, constructed from (Vehicle&, InitialState), with its
 // sample type Sim::Sample, sample(target), mode_time_s() and totals(); Vehicle offers
-// driver_params, driver_feel(), engine, spec(), mass_kg()). A Sim with set_cycle() is told
+// driver_params, driver_feel(), engine, spec(), mass_kg()); its drivability_scope() and
+// drivability_reading() feed the drivability meter. A Sim with set_cycle() is told
 // the cycle (regulated gear tables); one with details_json() adds its own figures.
 template <class Sim, class Vehicle>
 RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, const RunOptions& o) {
@@ -185,6 +192,7 @@ RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, 
   double rep_fuel0 = 0, rep_dist0 = 0;
   int rep_index = 0;
 
+  DrivabilityMeter drivability(sim.drivability_scope());
   cycle::TraceLookup lookup(trace);
   // 2. Driver: feedback on the trace at the end of the step, feed-forward from ahead.
   double target = 0.0;
@@ -198,6 +206,7 @@ RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, 
     const long k = st.k;
     const double t = st.t_s, h = st.h_s;
     if (car.speed_m_s() < min_speed) min_speed = car.speed_m_s(), min_speed_t = t + h;
+    drivability.observe(car.drivability_reading(), h);
     // Trace following.
     const double err_kmh = (car.speed_m_s() - target) * m_s_to_kmh;
     err_sq += err_kmh * err_kmh * h;
@@ -249,6 +258,7 @@ RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, 
   s.max_shift_slip_relative = tot.max_shift_slip_relative;
   s.max_shift_slip_rad_s = tot.max_shift_slip_rad_s;
   s.battery_limited_steps = tot.battery_limited_steps;
+  s.drivability = drivability.figures();
   if constexpr (requires { sim.details_json(); }) s.details = sim.details_json();
   check_run(s);
   s.min_speed_m_s = min_speed;

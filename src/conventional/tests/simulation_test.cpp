@@ -190,6 +190,14 @@ TEST(ConventionalCar, CyclesCloseTheEnergyAuditAndFollowTheTrace) {
       EXPECT_DOUBLE_EQ(s.audit.battery_stored_change_j, 0.0);
       EXPECT_GT(s.audit.engagement_loss_j, 0.0);              // the clutch slips at every launch
       EXPECT_GT(s.details.at("clutch_slip_loss_kj").get<double>(), 0.0);
+      // Drivability: no start (the engine runs the whole run), jerk measured, the hybrid's
+      // figures null.
+      const auto d = s.to_json().at("drivability");
+      EXPECT_EQ(d.at("engine_starts"), 0);
+      EXPECT_GT(d.at("jerk_rms_m_s3").get<double>(), 0.0);
+      for (const char* k : {"engine_stops", "stalls", "lockup_engagements", "engine_speed_error_rms_rpm",
+                            "battery_outside_set_point_s"})
+        EXPECT_TRUE(d.at(k).is_null()) << k;
     }
 }
 

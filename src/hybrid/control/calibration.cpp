@@ -122,6 +122,7 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     // The generator cranks towards 100 ... 5000 rpm (below 100 rpm no engine fires).
     c.start.crank_target_rad_s = t.number("crank_target_rpm", io::between(100, 5000)) * rpm_to_rad_s;
     c.start.stop_below_rad_s = t.number("stop_below_rpm", io::between(10, 5000)) * rpm_to_rad_s;
+    c.start.min_run_s = t.number("min_run_s", io::between(0, 600));
     t.finish();
   }
   {

@@ -41,6 +41,7 @@ struct ElectricPropulsionRules {
 struct EngineStartRules {
   double crank_target_rad_s = 0.0;  // generator cranks the engine towards this speed
   double stop_below_rad_s = 0.0;    // a stopping engine below this is let down to rest
+  double min_run_s = 0.0;           // a fired engine runs at least this long (a stop sooner is a stall)
 };
 
 struct SpeedControllerGains {

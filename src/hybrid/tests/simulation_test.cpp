@@ -116,6 +116,20 @@ TEST_P(ReferenceCycle, FollowsTheTraceAndClosesTheEnergyAudit) {
   // (1 rad/s absolute, or 0.2 % relative at speed).
   EXPECT_GT(r.mode_shifts, 0);
   EXPECT_LE(r.max_shift_slip_rad_s, 1.0);
+  // The drivability figures: every start of the control unit's is a fuelled start (restarts
+  // of an engine being let down count too), an engine stopped as often as started (give or
+  // take the last), the loops' figures present.
+  const auto& d = r.drivability;
+  EXPECT_GE(d.engine_starts, r.engine_starts);
+  ASSERT_TRUE(d.engine_stops && d.stalls && d.lockup_engagements && d.engine_speed_error_rms_rpm &&
+              d.battery_outside_band_s);
+  EXPECT_LE(std::abs(*d.engine_stops - d.engine_starts), 1);
+  EXPECT_LE(*d.stalls, *d.engine_stops);
+  EXPECT_GT(d.jerk_rms_m_s3, 0.0);
+  EXPECT_LE(d.jerk_p99_m_s3, d.jerk_max_m_s3);
+  EXPECT_GT(*d.engine_speed_error_rms_rpm, 0.0);
+  EXPECT_LE(*d.engine_speed_error_rms_rpm, *d.engine_speed_error_max_rpm);
+  EXPECT_TRUE(r.to_json().at("drivability").at("stalls").is_number());
 }
 
 INSTANTIATE_TEST_SUITE_P(Cycles, ReferenceCycle, ::testing::Values("nedc", "ftp75", "hwfet"));

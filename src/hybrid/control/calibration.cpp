@@ -123,6 +123,7 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     c.start.crank_target_rad_s = t.number("crank_target_rpm", io::between(100, 5000)) * rpm_to_rad_s;
     c.start.stop_below_rad_s = t.number("stop_below_rpm", io::between(10, 5000)) * rpm_to_rad_s;
     c.start.min_run_s = t.number("min_run_s", io::between(0, 600));
+    c.start.min_off_s = t.number("min_off_s", io::between(0, 600));
     t.finish();
   }
   {

@@ -42,6 +42,7 @@ struct EngineStartRules {
   double crank_target_rad_s = 0.0;  // generator cranks the engine towards this speed
   double stop_below_rad_s = 0.0;    // a stopping engine below this is let down to rest
   double min_run_s = 0.0;           // a fired engine runs at least this long (a stop sooner is a stall)
+  double min_off_s = 0.0;           // a stopped engine stays off this long unless full pedal or the SOC limit
 };
 
 struct SpeedControllerGains {

@@ -57,7 +57,7 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
 
   // 1. Supervisor.
   const SupervisorDecision sup = supervisor_.step(
-      state.supervisor, {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode});
+      state.supervisor, {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode, dt_s});
   if (sup.engine_fired) state.split.engine_speed = {};
   const EngineState engine_state = sup.engine_state;
   out.effective_pedal = sup.effective_pedal;
@@ -81,9 +81,15 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
     out.raw_set_point_rad_s = mode.raw_set_point_rad_s;
     out.set_point_rad_s = mode.set_point_rad_s;
     out.holding_line = mode.holding_line;
-    const HybridEnergyRequest energy =
+    HybridEnergyRequest energy =
         energy_.hybrid_request(state.energy, sup.effective_pedal, in.engine_rad_s, tmode, in.soc, brake.braking,
                                brake.regen_possible, regen_line_w, in.battery_max_charge_w, in.battery_max_discharge_w);
+    // Fired but not yet at idle: the engine runs itself up (the PI through the generator helps)
+    // before the machines charge from it. Charging at once, with the compensation's torque
+    // asked of an engine near its firing speed, drags it back below the firing speed (a stall
+    // and a start again, in a loop). The battery's assist stays.
+    if (sup.running_up && !brake.regen_possible)
+      energy.battery_power_set_w = std::max(energy.battery_power_set_w, 0.0);
     out.battery_power_set_w = energy.battery_power_set_w;
     torques = tmode < 2 ? split_.hybrid(state.split, maps, split_in, tmode, mode.set_point_rad_s,
                                         energy.engine_pedal_torque_nm, energy.engine_full_load_nm,

@@ -19,18 +19,24 @@ SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& 
   // Electric propulsion and engine start/stop.
   if (standstill || (in.pedal <= 0.0 && v < cal_.electric.reentry_speed_m_s)) s.electric_allowed = true;
   const bool soc_ok = in.soc > cal_.electric.soc_min;
-  const bool wants_engine =
-      in.pedal >= 0.999 || !soc_ok || v > cal_.electric.max_speed_m_s(in.pedal, s.electric_max_speed_hint);
+  const bool urgent = in.pedal >= 0.999 || !soc_ok;
+  const bool wants_engine = urgent || v > cal_.electric.max_speed_m_s(in.pedal, s.electric_max_speed_hint);
+  if (s.engine_state == EngineState::running) s.run_s += in.dt_s;
+  if (s.engine_state == EngineState::off) s.off_s += in.dt_s;
+  const bool may_stop = s.run_s >= cal_.start.min_run_s;
+  const bool may_start = urgent || s.off_s >= cal_.start.min_off_s;
   switch (s.engine_state) {
     case EngineState::off:
       if (standstill && (in.pedal > 0.0 || !soc_ok))
         s.electric_mode = (in.pedal > cal_.electric.mode_1_pedal_min || !soc_ok) ? 0 : 1;
-      if (wants_engine || !s.electric_allowed) s.engine_state = EngineState::cranking;
+      if ((wants_engine || !s.electric_allowed) && may_start) s.engine_state = EngineState::cranking;
       break;
     case EngineState::cranking:
       if (in.engine_rad_s >= plant_.engine_firing_rad_s) {
         s.engine_state = EngineState::running;
         s.electric_allowed = false;
+        s.run_s = 0.0;
+        s.running_up = true;
         d.engine_fired = true;
       }
       break;
@@ -43,18 +49,27 @@ SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& 
         // Stop the engine, shift at rest, start again in mode 1.
         s.engine_state = EngineState::stopping;
         s.electric_mode = 0;
-      } else if (s.electric_allowed && !wants_engine && in.soc > cal_.electric.soc_min + cal_.electric.soc_stop_margin &&
-                 tmode != 2) {
+      } else if (may_stop && s.electric_allowed && !wants_engine &&
+                 in.soc > cal_.electric.soc_min + cal_.electric.soc_stop_margin && tmode != 2) {
         s.engine_state = EngineState::stopping;
         s.electric_mode = std::min(tmode, 1);
       }
       break;
     case EngineState::stopping:
-      if (wants_engine)
+      if (wants_engine) {
+        // Fuelled again while let down: a start, with its minimum run time.
         s.engine_state = in.engine_rad_s >= plant_.engine_firing_rad_s ? EngineState::running : EngineState::cranking;
-      else if (in.engine_held) s.engine_state = EngineState::off;
+        s.run_s = 0.0;
+      } else if (in.engine_held) {
+        s.engine_state = EngineState::off;
+        s.off_s = 0.0;
+      }
       break;
   }
+  // Latched until the engine first reaches idle: at low speed its set point is idle, and a
+  // condition on the speed alone would switch the charging on and off about it.
+  if (s.engine_state != EngineState::running || in.engine_rad_s >= plant_.engine_idle_rad_s) s.running_up = false;
+  d.running_up = s.running_up;
   d.engine_state = s.engine_state;
   return d;
 }

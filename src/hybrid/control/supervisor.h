@@ -6,7 +6,10 @@
 // re-entry speed) and runs the engine's start/stop state machine: the generator cranks the
 // engine through the planetary set, fuel on above the firing speed, a stopping engine is let
 // down to rest where the one-way clutch holds it; a start on full pedal, above the pedal's
-// electric speed limit or below the SOC limit.
+// electric speed limit or below the SOC limit. A fired engine is not stopped by a decision
+// within its minimum run time, and a stopped one is not started again by the speed limit
+// within its minimum off time (full pedal and the SOC limit start it at once): a start the
+// supervisor would undo within seconds is not made.
 #include "hybrid/control/calibration.h"
 #include "hybrid/control/modes.h"
 #include "hybrid/control/plant.h"
@@ -18,6 +21,9 @@ struct SupervisorState {
   int electric_mode = 1;  // 0 electric 1, 1 electric 2
   bool max_performance = false;
   bool electric_allowed = true;
+  double run_s = 0.0;   // time since the engine fired
+  bool running_up = false;  // fired, not yet at idle since
+  double off_s = 1e9;   // time since the engine was stopped (long ago at the start)
   numerics::SegmentHint electric_max_speed_hint;
 };
 
@@ -29,6 +35,7 @@ struct SupervisorInputs {
   double engine_rad_s = 0.0;
   bool engine_held = true;
   int transmission_mode = 0;  // 0 mode 1, 1 mode 2, 2 mode 3
+  double dt_s = 0.0;
 };
 
 struct SupervisorDecision {
@@ -36,6 +43,7 @@ struct SupervisorDecision {
   bool max_performance = false;
   EngineState engine_state = EngineState::off;
   bool engine_fired = false;  // the engine reached its firing speed this step (the PI starts anew)
+  bool running_up = false;    // fired and not yet at idle since: run it up before charging from it
 };
 
 class Supervisor {

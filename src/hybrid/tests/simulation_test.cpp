@@ -409,3 +409,33 @@ TEST(ModeRoles, ARoleTwiceOrMissingIsRefused) {
   EXPECT_NE(msg2.find("missing.toml"), std::string::npos) << msg2;
   EXPECT_NE(msg2.find("role = \"lockup\""), std::string::npos) << msg2;
 }
+
+// Issue 18 item 1, start/stall loops: with the SOC at the electric limit (0.47 against 0.45)
+// the city cycle used to fire and stop the engine five times in 5 s (four stalls). The rule: no
+// stall (no stop within the minimum run time), so that no two starts are closer than the
+// minimum run time and the starts are at most one per minimum run time and off time of the run;
+// on the city cycles (one acceleration and one deceleration below the electric speed limits
+// per trip) at most one start per trip of the trace (standstill to standstill) plus one.
+TEST(StartStop, NoStallAndAtMostOneStartPerTripOnTheCitySuburbanAndAggressiveCycles) {
+  const auto& cal = *spec().hybrid_control;
+  ASSERT_GT(cal.start.min_run_s, 0.0);
+  ASSERT_GT(cal.start.min_off_s, 0.0);
+  struct Case {
+    const char* cycle;
+    double soc;
+  };
+  for (const Case& c : {Case{"ece15x4", 0.47}, Case{"ece15x4", 0.30}, Case{"udds", 0.47}, Case{"ftp75", 0.60},
+                        Case{"ftp75", 0.47}, Case{"wltc3b", 0.47}}) {
+    SCOPED_TRACE(std::string(c.cycle) + " from SOC " + std::to_string(c.soc));
+    const auto trace = cycle::load_cycle(kData / "cycles" / (std::string(c.cycle) + ".csv"));
+    int trips = 0;
+    for (std::size_t i = 1; i < trace.speed_m_s.size(); ++i)
+      if (trace.speed_m_s[i - 1] <= 0.0 && trace.speed_m_s[i] > 0.0) ++trips;
+    const auto d = run(c.cycle, c.soc).summary.drivability;
+    EXPECT_EQ(d.stalls.value(), 0);
+    EXPECT_LE(d.engine_starts, 1.0 + trace.duration_s() / (cal.start.min_run_s + cal.start.min_off_s));
+    if (std::string(c.cycle) != "ftp75" && std::string(c.cycle) != "wltc3b") {
+      EXPECT_LE(d.engine_starts, trips + 1);
+    }
+  }
+}

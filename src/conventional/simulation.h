@@ -85,6 +85,10 @@ class ConventionalSimulation {
   double clutch_slip_loss_j() const { return run_.clutch_slip_j; }
   bool regulated() const { return run_.regulated != nullptr; }
   nlohmann::json details_json() const;
+  // The drivability meter's view (sim/drivability.h): the engine runs the whole run (no start
+  // nor stop; a fuel cut-off on overrun is not a stop), no lock-up nor controlled loops.
+  sim::DrivabilityScope drivability_scope() const { return {}; }
+  sim::DrivabilityReading drivability_reading() const;
 
  private:
   double project(std::size_t mode);  // returns the kinetic-energy loss

@@ -116,6 +116,20 @@ TEST_P(ReferenceCycle, FollowsTheTraceAndClosesTheEnergyAudit) {
   // (1 rad/s absolute, or 0.2 % relative at speed).
   EXPECT_GT(r.mode_shifts, 0);
   EXPECT_LE(r.max_shift_slip_rad_s, 1.0);
+  // The drivability figures: every start of the control unit's is a fuelled start (restarts
+  // of an engine being let down count too), an engine stopped as often as started (give or
+  // take the last), the loops' figures present.
+  const auto& d = r.drivability;
+  EXPECT_GE(d.engine_starts, r.engine_starts);
+  ASSERT_TRUE(d.engine_stops && d.stalls && d.lockup_engagements && d.engine_speed_error_rms_rpm &&
+              d.battery_outside_band_s);
+  EXPECT_LE(std::abs(*d.engine_stops - d.engine_starts), 1);
+  EXPECT_LE(*d.stalls, *d.engine_stops);
+  EXPECT_GT(d.jerk_rms_m_s3, 0.0);
+  EXPECT_LE(d.jerk_p99_m_s3, d.jerk_max_m_s3);
+  EXPECT_GT(*d.engine_speed_error_rms_rpm, 0.0);
+  EXPECT_LE(*d.engine_speed_error_rms_rpm, *d.engine_speed_error_max_rpm);
+  EXPECT_TRUE(r.to_json().at("drivability").at("stalls").is_number());
 }
 
 INSTANTIATE_TEST_SUITE_P(Cycles, ReferenceCycle, ::testing::Values("nedc", "ftp75", "hwfet"));
@@ -394,4 +408,34 @@ TEST(ModeRoles, ARoleTwiceOrMissingIsRefused) {
   const auto msg2 = hevsim::testing::error_of([&] { hybrid::HybridVehicle::build(missing); });
   EXPECT_NE(msg2.find("missing.toml"), std::string::npos) << msg2;
   EXPECT_NE(msg2.find("role = \"lockup\""), std::string::npos) << msg2;
+}
+
+// Issue 18 item 1, start/stall loops: with the SOC at the electric limit (0.47 against 0.45)
+// the city cycle used to fire and stop the engine five times in 5 s (four stalls). The rule: no
+// stall (no stop within the minimum run time), so that no two starts are closer than the
+// minimum run time and the starts are at most one per minimum run time and off time of the run;
+// on the city cycles (one acceleration and one deceleration below the electric speed limits
+// per trip) at most one start per trip of the trace (standstill to standstill) plus one.
+TEST(StartStop, NoStallAndAtMostOneStartPerTripOnTheCitySuburbanAndAggressiveCycles) {
+  const auto& cal = *spec().hybrid_control;
+  ASSERT_GT(cal.start.min_run_s, 0.0);
+  ASSERT_GT(cal.start.min_off_s, 0.0);
+  struct Case {
+    const char* cycle;
+    double soc;
+  };
+  for (const Case& c : {Case{"ece15x4", 0.47}, Case{"ece15x4", 0.30}, Case{"udds", 0.47}, Case{"ftp75", 0.60},
+                        Case{"ftp75", 0.47}, Case{"wltc3b", 0.47}}) {
+    SCOPED_TRACE(std::string(c.cycle) + " from SOC " + std::to_string(c.soc));
+    const auto trace = cycle::load_cycle(kData / "cycles" / (std::string(c.cycle) + ".csv"));
+    int trips = 0;
+    for (std::size_t i = 1; i < trace.speed_m_s.size(); ++i)
+      if (trace.speed_m_s[i - 1] <= 0.0 && trace.speed_m_s[i] > 0.0) ++trips;
+    const auto d = run(c.cycle, c.soc).summary.drivability;
+    EXPECT_EQ(d.stalls.value(), 0);
+    EXPECT_LE(d.engine_starts, 1.0 + trace.duration_s() / (cal.start.min_run_s + cal.start.min_off_s));
+    if (std::string(c.cycle) != "ftp75" && std::string(c.cycle) != "wltc3b") {
+      EXPECT_LE(d.engine_starts, trips + 1);
+    }
+  }
 }

@@ -1,9 +1,14 @@
 // hevsim optimal VEHICLE CYCLE: the dynamic-programming bound on fuel over a cycle for a
-// battery that ends where it started (src/optimal/dp.h), beside the rule-based strategy's
-// battery-corrected figure on the same cycle.
+// battery that ends where it started (src/optimal/dp.h), beside the battery-corrected figures
+// of the rule-based strategy and of ECMS (its factor tuned to the cycle, and adaptive) on the
+// same cycle, each strategy's gap to the bound, and the check that the bound lies below them.
 #include <fmt/format.h>
 
 #include <iostream>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/ranges.h>
 
 #include "cli/command.h"
 #include "cli/options.h"
@@ -14,6 +19,7 @@
 #include "io/output.h"
 #include "optimal/compare.h"
 #include "optimal/dp.h"
+#include "optimal/ecms_tuning.h"
 #include "scenarios/scenario.h"
 #include "vehicle/vehicle.h"
 
@@ -24,10 +30,24 @@ struct OptimalArgs {
   std::string vehicle, cycle, out_dir, grid_file;
   double soc_start = 0.6, soc_step = 0.0, start_cost_g = -1.0, rule_engine_temp_c = -1000.0, mass_kg = 0.0;
   unsigned threads = 0;
-  bool json = false, no_rule_based = false;
+  bool json = false, no_rule_based = false, no_ecms = false;
 };
 
-void print_text(const optimal::Result& r, const std::optional<optimal::RuleBasedFigure>& rb) {
+// The strategies beside the bound, in the order printed.
+struct Strategies {
+  std::optional<optimal::RuleBasedFigure> rule_based, ecms_tuned, ecms_adaptive;
+  std::optional<optimal::EcmsTuning> tuning;
+  double adaptive_soc_end = 0;
+  std::vector<std::pair<std::string, const optimal::RuleBasedFigure*>> list() const {
+    std::vector<std::pair<std::string, const optimal::RuleBasedFigure*>> out;
+    if (rule_based) out.emplace_back("rule-based", &*rule_based);
+    if (ecms_tuned) out.emplace_back("ECMS tuned", &*ecms_tuned);
+    if (ecms_adaptive) out.emplace_back("ECMS adaptive", &*ecms_adaptive);
+    return out;
+  }
+};
+
+void print_text(const optimal::Result& r, const Strategies& st) {
   std::cout << fmt::format("{} on {}: {:.2f} km, {} stages; dynamic-programming fuel bound (warm engine, quasi-static)\n",
                            r.vehicle, r.cycle, r.distance_m / 1000.0, r.stages);
   std::cout << fmt::format("  DP minimum      {:8.1f} g   {:6.3f} l/100 km   {:6.1f} g CO2/km\n", r.fuel_g,
@@ -47,14 +67,30 @@ void print_text(const optimal::Result& r, const std::optional<optimal::RuleBased
                            r.mean_controls, r.mean_kept, r.threads, r.solve_s);
   std::cout << fmt::format("  physical floor  {:8.1f} g   (road load at the engine's best efficiency, lossless regeneration)\n",
                            r.floor_g);
-  if (rb) {
-    std::cout << fmt::format("  rule-based      {:8.1f} g   {:6.3f} l/100 km   {:6.1f} g CO2/km   (battery-corrected, "
-                             "{} runs, engine {:.0f} C at the start{})\n",
-                             rb->corrected_fuel_g, rb->corrected_l_per_100km, rb->corrected_co2_g_per_km, rb->runs,
-                             rb->engine_temp_c, rb->extrapolated ? ", extrapolated" : "");
-    std::cout << fmt::format("  gap             {:+.1f} % of the bound\n",
-                             optimal::gap_percent(rb->corrected_l_per_100km, r.fuel_l_per_100km));
+  for (const auto& [label, f] : st.list()) {
+    std::cout << fmt::format("  {:<15} {:8.1f} g   {:6.3f} l/100 km   {:6.1f} g CO2/km   gap {:+6.1f} % of the bound "
+                             "(battery-corrected, {} runs{})\n",
+                             label, f->corrected_fuel_g, f->corrected_l_per_100km, f->corrected_co2_g_per_km,
+                             optimal::gap_percent(f->corrected_l_per_100km, r.fuel_l_per_100km), f->runs,
+                             f->extrapolated ? ", extrapolated" : "");
   }
+  if (st.tuning)
+    std::cout << fmt::format("  ECMS factor     s = {:.4f} tuned by bisection ({} runs): SOC {:.4f} -> {:.4f}{}\n", st.tuning->s,
+                             st.tuning->runs, st.tuning->soc_start, st.tuning->soc_end,
+                             st.tuning->found ? "" : " (not within the tolerance)");
+  if (!st.list().empty()) {
+    const auto& f = *st.list().front().second;
+    std::cout << fmt::format("  strategies      warm start ({:.0f} C), SOC regression to zero battery balance\n", f.engine_temp_c);
+  }
+}
+
+// The bound must lie below every strategy's corrected figure (a strategy is a feasible control
+// of the same car): the strategies it does not lie below.
+std::vector<std::string> violations(const optimal::Result& r, const Strategies& st) {
+  std::vector<std::string> out;
+  for (const auto& [label, f] : st.list())
+    if (!(r.fuel_l_per_100km <= f->corrected_l_per_100km)) out.push_back(label);
+  return out;
 }
 
 const CommandRegistration reg(36, [](CLI::App& app) {
@@ -82,6 +118,7 @@ const CommandRegistration reg(36, [](CLI::App& app) {
                   "Coolant temperature at the start of the rule-based runs, C (default: the thermostat's, a warm start as the DP's)")
       ->check(number_in(-40.0, 130.0, "C"));
   cmd->add_flag("--no-rule-based", args->no_rule_based, "Skip the rule-based comparison");
+  cmd->add_flag("--no-ecms", args->no_ecms, "Skip the ECMS comparison (its factor's tuning and the adaptive variant)");
   cmd->add_option("--out", args->out_dir, "Write summary.json and trajectory.csv (the optimal trajectory) to this folder");
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] {
@@ -99,24 +136,46 @@ const CommandRegistration reg(36, [](CLI::App& app) {
     optimal::SolveOptions opt;
     opt.threads = args->threads;
     const auto result = optimal::solve(*car, trace, args->soc_start, grid, opt);
-    std::optional<optimal::RuleBasedFigure> rb;
-    if (!args->no_rule_based) {
-      rb = optimal::rule_based(spec, trace,
-                               args->rule_engine_temp_c > -100 ? std::optional<double>(args->rule_engine_temp_c) : std::nullopt,
-                               args->mass_kg > 0 ? std::optional<double>(args->mass_kg) : std::nullopt);
+    const auto temp = args->rule_engine_temp_c > -100 ? std::optional<double>(args->rule_engine_temp_c) : std::nullopt;
+    const auto mass = args->mass_kg > 0 ? std::optional<double>(args->mass_kg) : std::nullopt;
+    Strategies st;
+    if (!args->no_rule_based) st.rule_based = optimal::rule_based(spec, trace, temp, mass);
+    if (!args->no_ecms) {
+      const double t0 = temp.value_or(spec.engine->thermal.thermostat_temp_c);
+      st.tuning = optimal::tune_equivalence(spec, trace, args->soc_start, t0, mass);
+      st.ecms_tuned = optimal::corrected_figure(optimal::with_ecms(spec, control::Equivalence::constant, st.tuning->s), trace,
+                                                fmt::format("ECMS, constant factor s = {} tuned to the cycle, SOC regression "
+                                                            "to zero battery balance", st.tuning->s),
+                                                temp, mass);
+      st.ecms_adaptive = optimal::corrected_figure(optimal::with_ecms(spec, control::Equivalence::adaptive), trace,
+                                                   "ECMS, adaptive factor (SOC feedback), SOC regression to zero battery balance",
+                                                   temp, mass);
     }
     auto summary = result.to_json();
-    if (rb) {
-      summary["rule_based"] = rb->to_json();
-      summary["gap_percent"] = optimal::gap_percent(rb->corrected_l_per_100km, result.fuel_l_per_100km);
-    }
+    const auto bad = violations(result, st);
+    auto add = [&](const char* key, const std::optional<optimal::RuleBasedFigure>& f) {
+      if (!f) return;
+      summary[key] = f->to_json();
+      summary[key]["gap_percent"] = optimal::gap_percent(f->corrected_l_per_100km, result.fuel_l_per_100km);
+    };
+    add("rule_based", st.rule_based);
+    if (st.rule_based) summary["gap_percent"] = summary["rule_based"]["gap_percent"];
+    add("ecms_tuned", st.ecms_tuned);
+    add("ecms_adaptive", st.ecms_adaptive);
+    if (st.tuning) summary["ecms_tuning"] = st.tuning->to_json();
+    summary["checks"] = {{"bound_below_strategies", bad.empty()}, {"above_bound", bad}};
     if (!args->out_dir.empty()) {
       const std::filesystem::path dir = args->out_dir;
       io::write_file_atomic(dir / "trajectory.csv", result.trajectory_csv());
       io::write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
     }
     if (args->json) print_json(summary);
-    else print_text(result, rb);
+    else print_text(result, st);
+    // After the output (which shows the figures), a failed check is an error (exit code 3).
+    if (!bad.empty())
+      throw std::runtime_error(fmt::format("optimal: check failed: the DP bound {:.3f} l/100 km lies above the {} figure (a "
+                                           "strategy cannot beat the optimum: a grid too coarse, or a plant mismatch)",
+                                           result.fuel_l_per_100km, fmt::join(bad, ", ")));
   });
 });
 

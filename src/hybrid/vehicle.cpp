@@ -76,9 +76,13 @@ control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, dou
   p.engine_max_power_rad_s = ep.max_power_speed_rad_s;
   p.engine_max_torque_rad_s = ep.peak_torque_speed_rad_s;
   p.engine_peak_torque_nm = ep.peak_torque_nm;
+  p.engine_fuel_rate_hot_g_s = ep.fuel_rate_hot_g_s;
+  p.engine_fuel_lhv_j_per_g = ep.fuel_lhv_j_per_g;
   p.generator_continuous_power_w = generator.params().continuous_power_w;
   p.generator_peak_torque_nm = generator.params().peak_torque_nm;
   p.traction_motor_peak_torque_nm = tm.params().peak_torque_nm;
+  p.generator_max_rad_s = generator.params().max_speed_rad_s;
+  p.traction_motor_max_rad_s = tm.params().max_speed_rad_s;
   const auto& b = spec.body;
   p.wheel_radius_m = b.wheel_radius_m;
   p.mass_kg = mass_kg;

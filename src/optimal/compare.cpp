@@ -5,7 +5,7 @@
 namespace hevsim::optimal {
 
 nlohmann::json RuleBasedFigure::to_json() const {
-  return {{"method", "rule-based forward simulation, SOC regression to zero battery balance"},
+  return {{"method", method},
           {"engine_temp_c", engine_temp_c},
           {"corrected_l_per_100km", corrected_l_per_100km},
           {"corrected_co2_g_per_km", corrected_co2_g_per_km},
@@ -18,11 +18,23 @@ nlohmann::json RuleBasedFigure::to_json() const {
 RuleBasedFigure rule_based(const vehicle::VehicleSpec& spec, const cycle::DriveCycle& cycle,
                            std::optional<double> engine_temp_c, std::optional<double> mass_kg,
                            const scenarios::FuelSettings& settings) {
-  if (!spec.engine) throw io::DataError(spec.file.string() + ": the rule-based comparison needs an engine");
+  if (spec.hybrid_control && spec.hybrid_control->strategy != control::StrategyKind::rule_based) {
+    auto v = spec;  // the rule-based strategy whatever control.toml chooses
+    v.hybrid_control->strategy = control::StrategyKind::rule_based;
+    return corrected_figure(v, cycle, RuleBasedFigure{}.method, engine_temp_c, mass_kg, settings);
+  }
+  return corrected_figure(spec, cycle, RuleBasedFigure{}.method, engine_temp_c, mass_kg, settings);
+}
+
+RuleBasedFigure corrected_figure(const vehicle::VehicleSpec& spec, const cycle::DriveCycle& cycle, std::string method,
+                                 std::optional<double> engine_temp_c, std::optional<double> mass_kg,
+                                 const scenarios::FuelSettings& settings) {
+  if (!spec.engine) throw io::DataError(spec.file.string() + ": the strategies' comparison needs an engine");
   scenarios::FuelRunner runner;
   runner.spec = &spec;
   runner.mass_kg = mass_kg;
   RuleBasedFigure f;
+  f.method = std::move(method);
   f.engine_temp_c = engine_temp_c.value_or(spec.engine->thermal.thermostat_temp_c);
   const auto reg = scenarios::run_regression(runner, cycle, f.engine_temp_c, settings);
   f.corrected_l_per_100km = reg.corrected_l_per_100km;

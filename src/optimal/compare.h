@@ -5,6 +5,7 @@
 // regression` and `hevsim compare` report), started warm unless told otherwise so that it
 // compares like for like with the DP's warm engine.
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,7 @@
 namespace hevsim::optimal {
 
 struct RuleBasedFigure {
+  std::string method = "rule-based forward simulation, SOC regression to zero battery balance";
   double engine_temp_c = 0;
   double corrected_l_per_100km = 0, corrected_co2_g_per_km = 0;
   double corrected_fuel_g = 0;  // the corrected figure over the cycle's distance
@@ -28,6 +30,12 @@ struct RuleBasedFigure {
 RuleBasedFigure rule_based(const vehicle::VehicleSpec& spec, const cycle::DriveCycle& cycle,
                            std::optional<double> engine_temp_c = std::nullopt,
                            std::optional<double> mass_kg = std::nullopt, const scenarios::FuelSettings& settings = {});
+
+// The same figure for the strategy the vehicle's control.toml (or a variant of it) chooses.
+RuleBasedFigure corrected_figure(const vehicle::VehicleSpec& spec, const cycle::DriveCycle& cycle, std::string method,
+                                 std::optional<double> engine_temp_c = std::nullopt,
+                                 std::optional<double> mass_kg = std::nullopt,
+                                 const scenarios::FuelSettings& settings = {});
 
 // How far the rule-based figure lies above the bound, in per cent of the bound.
 inline double gap_percent(double rule_based_l_per_100km, double bound_l_per_100km) {

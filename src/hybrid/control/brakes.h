@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hybrid/control/modes.h"
+#include "hybrid/control/plant.h"
+
 namespace hevsim::control {
 
 struct BrakeDemand {
@@ -48,6 +51,27 @@ inline double hill_hold_torque_nm(HillHoldState& s, double grade, bool standstil
     return 0.0;
   }
   return hold_wheel_torque_nm + std::abs(drive_wheel_torque_nm);
+}
+
+// The hill hold for the torques a strategy commands: the drive's wheel torque by virtual power
+// (the electric modes' kinematics while the engine is held and not running), against what holds
+// the car on the grade.
+inline double hill_hold_torque_nm(HillHoldState& s, const PlantFigures& plant, double grade, bool standstill,
+                                  bool braking, bool engine_held, EngineState engine_state, int transmission_mode,
+                                  double engine_nm, double generator_nm, double traction_motor_nm) {
+  if (!(grade > 0.0)) {
+    s.armed = false;
+    return 0.0;
+  }
+  const double theta = std::atan(grade);
+  const double hold_nm = plant.mass_kg * plant.gravity_m_s2 *
+                         (std::sin(theta) + plant.rolling_coefficient * std::cos(theta)) * plant.wheel_radius_m;
+  const bool held_engine = engine_held && engine_state != EngineState::running;
+  const auto& per_wheel = held_engine ? plant.electric[std::min(transmission_mode, 1)].per_wheel
+                                      : plant.hybrid[transmission_mode].per_wheel;
+  const double q_drive =
+      per_wheel[engine] * engine_nm + per_wheel[generator] * generator_nm + per_wheel[traction_motor] * traction_motor_nm;
+  return hill_hold_torque_nm(s, grade, standstill, braking, q_drive, hold_nm);
 }
 
 // The friction brakes' torque: what the regenerative braking leaves of the demand.

@@ -54,9 +54,40 @@ numerics::Table2D socogram_table(TomlReader& t, const char* key) {
 const char* to_string(StrategyKind kind) {
   switch (kind) {
     case StrategyKind::rule_based: return "rule-based";
+    case StrategyKind::ecms: return "ecms";
   }
   return "?";
 }
+
+const char* to_string(Equivalence e) {
+  switch (e) {
+    case Equivalence::constant: return "constant";
+    case Equivalence::adaptive: return "adaptive";
+  }
+  return "?";
+}
+
+namespace {
+EcmsCalibration read_ecms(TomlReader& t) {
+  EcmsCalibration e;
+  const std::string kind = t.choice("equivalence", {to_string(Equivalence::constant), to_string(Equivalence::adaptive)});
+  e.equivalence = kind == to_string(Equivalence::adaptive) ? Equivalence::adaptive : Equivalence::constant;
+  // Beyond 0.01 ... 20 no car's fuel and electric paths compare (a factor near 1 / (engine x
+  // electric path efficiency), 2 ... 4).
+  e.s = t.number("s", io::between(0.01, 20));
+  e.kp_per_soc = t.number("kp_per_soc", io::between(0, 1000));
+  e.soc_target = t.number("soc_target", io::fraction);
+  e.s_min = t.number("s_min", io::between(0.01, 20));
+  e.s_max = t.number("s_max", io::between(0.01, 20));
+  if (!(e.s_max >= e.s_min)) t.fail("s_max", "expected s_max >= s_min = " + std::to_string(e.s_min));
+  e.decision_period_s = t.number("decision_period_s", io::between(0.001, 10));
+  e.engine_speed_points = static_cast<int>(t.integer("engine_speed_points", 2, 500));
+  e.engine_torque_points = static_cast<int>(t.integer("engine_torque_points", 2, 500));
+  e.switch_margin_w = t.number("switch_margin_kw", io::between(0, 100)) * 1000.0;
+  t.finish();
+  return e;
+}
+}  // namespace
 
 ControlCalibration load_control_calibration(const std::filesystem::path& file) {
   using units::kmh_to_m_s;
@@ -66,8 +97,8 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
   c.file = file;
   // The strategy; the calibration below is the rule-based strategy's (the default).
   if (root.has("strategy")) {
-    const std::string kind = root.choice("strategy", {to_string(StrategyKind::rule_based)});
-    if (kind == to_string(StrategyKind::rule_based)) c.strategy = StrategyKind::rule_based;
+    const std::string kind = root.choice("strategy", {to_string(StrategyKind::rule_based), to_string(StrategyKind::ecms)});
+    c.strategy = kind == to_string(StrategyKind::ecms) ? StrategyKind::ecms : StrategyKind::rule_based;
   }
 
   {
@@ -144,6 +175,9 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     c.regen_speed_min_m_s = t.number("regen_speed_min_kmh", io::between(0, 100)) * kmh_to_m_s;
     t.finish();
   }
+  // ECMS (ecms.h): it shares the supervisor, the brakes and the electric drive above.
+  if (auto t = root.optional_table("ecms")) c.ecms = read_ecms(*t);
+  else if (c.strategy == StrategyKind::ecms) root.fail("strategy", "expected an [ecms] table for strategy = \"ecms\"");
   root.finish();
   return c;
 }

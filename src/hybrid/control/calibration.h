@@ -56,8 +56,23 @@ struct Socogram {
 };
 
 // The control strategies a control.toml can choose (`strategy`).
-enum class StrategyKind { rule_based };
+enum class StrategyKind { rule_based, ecms };
 const char* to_string(StrategyKind kind);
+
+// The equivalent consumption minimisation strategy's calibration (control.toml [ecms], ecms.h).
+enum class Equivalence { constant, adaptive };
+const char* to_string(Equivalence e);
+struct EcmsCalibration {
+  Equivalence equivalence = Equivalence::constant;
+  double s = 2.5;              // equivalence factor: W of fuel power per W of battery power (adaptive: s0)
+  double kp_per_soc = 0.0;     // adaptive: s = s0 + kp (soc_target - soc)
+  double soc_target = 0.6;     // adaptive
+  double s_min = 0.0, s_max = 10.0;  // adaptive: bounds of s
+  double decision_period_s = 0.5;    // the operating point is chosen anew this often
+  int engine_speed_points = 30;      // idle ... maximum speed
+  int engine_torque_points = 15;     // 0 ... full load
+  double switch_margin_w = 500.0;     // another engine speed or mode must be this much cheaper
+};
 
 struct ControlCalibration {
   std::filesystem::path file;
@@ -72,6 +87,7 @@ struct ControlCalibration {
   SpeedControllerGains engine_speed;
   Socogram socogram;
   double regen_speed_min_m_s = 0.0;  // below this the friction brakes take over
+  EcmsCalibration ecms;              // [ecms]: read when present (required with strategy = "ecms")
 };
 
 ControlCalibration load_control_calibration(const std::filesystem::path& control_toml);

@@ -106,19 +106,9 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
   }
 
   // 4. Friction brakes, and the hill hold: the drive's wheel torque by virtual power.
-  double hold_brake_nm = 0.0;
-  if (in.grade > 0.0) {
-    const double theta = std::atan(in.grade);
-    const double hold_nm = plant_.mass_kg * plant_.gravity_m_s2 *
-                           (std::sin(theta) + plant_.rolling_coefficient * std::cos(theta)) * plant_.wheel_radius_m;
-    const bool held_engine = in.engine_held && engine_state != EngineState::running;
-    const auto& per_wheel = held_engine ? plant_.electric[std::min(tmode, 1)].per_wheel : plant_.hybrid[tmode].per_wheel;
-    const double q_drive = per_wheel[engine] * torques.engine_nm + per_wheel[generator] * torques.generator_nm +
-                           per_wheel[traction_motor] * torques.traction_motor_nm;
-    hold_brake_nm = hill_hold_torque_nm(state.hill_hold, in.grade, standstill, brake.braking, q_drive, hold_nm);
-  } else {
-    state.hill_hold.armed = false;
-  }
+  const double hold_brake_nm =
+      hill_hold_torque_nm(state.hill_hold, plant_, in.grade, standstill, brake.braking, in.engine_held, engine_state,
+                          tmode, torques.engine_nm, torques.generator_nm, torques.traction_motor_nm);
   out.hill_hold = state.hill_hold.armed;
   out.engine_torque_nm = torques.engine_nm;
   out.fuel_on = engine_state == EngineState::running;
@@ -138,6 +128,7 @@ namespace {
 ControlStrategy make_strategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram) {
   switch (cal.strategy) {
     case StrategyKind::rule_based: return RuleBasedStrategy(plant, cal, variogram);
+    case StrategyKind::ecms: return EcmsStrategy(plant, cal, variogram);
   }
   return RuleBasedStrategy(plant, cal, variogram);
 }

@@ -6,7 +6,8 @@
 //   torque, traction-motor torque, friction-brake torque, wanted transmission mode.
 //
 // It runs one control strategy, chosen in control.toml (`strategy`): a closed set, so that a
-// new strategy is a new alternative of ControlStrategy and ControlState, beside the others.
+// new strategy is a new alternative of ControlStrategy and ControlState, beside the others
+// (the rule-based strategy below; ECMS, ecms.h).
 //
 // The rule-based strategy of the thesis (sections 4.2-4.4) runs its parts in this order:
 //   1. supervisor (supervisor.h): pedal interpretation, electric propulsion, engine start/stop;
@@ -24,6 +25,7 @@
 
 #include "hybrid/control/brakes.h"
 #include "hybrid/control/calibration.h"
+#include "hybrid/control/ecms.h"
 #include "hybrid/control/energy_management.h"
 #include "hybrid/control/machine_maps.h"
 #include "hybrid/control/mode_control.h"
@@ -102,8 +104,8 @@ class RuleBasedStrategy {
 };
 
 // The strategies, and their run states in the same order.
-using ControlStrategy = std::variant<RuleBasedStrategy>;
-using ControlState = std::variant<RuleBasedState>;
+using ControlStrategy = std::variant<RuleBasedStrategy, EcmsStrategy>;
+using ControlState = std::variant<RuleBasedState, EcmsState>;
 
 // The control software with its calibration: immutable, shared by every run of a vehicle.
 class ControlUnit {

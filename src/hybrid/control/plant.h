@@ -39,11 +39,15 @@ struct PlantFigures {
   numerics::Table1D engine_full_load_nm;  // against speed in rad/s
   double engine_idle_rad_s = 0.0, engine_max_rad_s = 0.0, engine_firing_rad_s = 0.0;
   double engine_max_power_rad_s = 0.0, engine_max_torque_rad_s = 0.0, engine_peak_torque_nm = 0.0;
+  // The hot fuel map over (speed rad/s, torque N m), g/s, and the fuel's heating value (ECMS).
+  numerics::Table2D engine_fuel_rate_hot_g_s;
+  double engine_fuel_lhv_j_per_g = 0.0;
 
   // Machines (peak and continuous ratings)
   double generator_continuous_power_w = 0.0;
   double generator_peak_torque_nm = 0.0;
   double traction_motor_peak_torque_nm = 0.0;
+  double generator_max_rad_s = 0.0, traction_motor_max_rad_s = 0.0;
 
   // Road load on level road, for the calibration generator
   double wheel_radius_m = 0.0, mass_kg = 0.0, cd_a_m2 = 0.0, rolling_coefficient = 0.0;

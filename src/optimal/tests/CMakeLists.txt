@@ -1,11 +1,12 @@
-hevsim_add_tests(optimal_tests SOURCES dp_test.cpp LIBS hevsim_optimal)
+hevsim_add_tests(optimal_tests SOURCES dp_test.cpp ecms_test.cpp LIBS hevsim_optimal)
 
 if(HEVSIM_BUILD_TESTS)
-  # The command end to end on the EC city cycle with a coarse grid: the text, --json and --out.
+  # The command end to end on the EC city cycle with a coarse grid: the text (the bound, the
+  # rule-based figure, ECMS tuned and adaptive), --json and --out.
   set(grid ${CMAKE_CURRENT_SOURCE_DIR}/coarse_grid.toml)
   add_test(NAME cli_optimal_text COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid} --threads 2)
   set_tests_properties(cli_optimal_text PROPERTIES
-    PASS_REGULAR_EXPRESSION "DP minimum.*l/100 km.*rule-based.*battery-corrected.*gap +\\+[0-9.]+ % of the bound")
+    PASS_REGULAR_EXPRESSION "DP minimum.*l/100 km.*rule-based.*gap +\\+[0-9.]+ % of the bound.*battery-corrected.*ECMS tuned.*ECMS adaptive.*ECMS factor +s = [0-9.]+ tuned by bisection")
   add_test(NAME cli_optimal_out COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid}
     --no-rule-based --json --out ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out)
   set_tests_properties(cli_optimal_out PROPERTIES PASS_REGULAR_EXPRESSION "\"fuel_l_per_100km\": [0-9.]+")

@@ -1,0 +1,278 @@
+#include "hybrid/control/ecms.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hybrid/control/control_unit.h"
+
+namespace hevsim::control {
+
+EcmsStrategy::EcmsStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram)
+    : plant_(plant),
+      cal_(cal),
+      ecms_(cal.ecms),
+      supervisor_(plant, cal),
+      energy_(plant, cal),
+      split_(plant, cal, variogram),
+      pi_(cal.engine_speed) {}
+
+EcmsState EcmsStrategy::initial_state(bool engine_running, int transmission_mode) const {
+  EcmsState s;
+  s.supervisor.engine_state = engine_running ? EngineState::running : EngineState::off;
+  s.supervisor.electric_mode = std::min(transmission_mode, 1);
+  s.supervisor.electric_allowed = !engine_running;
+  s.wanted_mode = transmission_mode;
+  return s;
+}
+
+double EcmsStrategy::equivalence(double soc) const {
+  if (ecms_.equivalence == Equivalence::constant) return ecms_.s;
+  return std::clamp(ecms_.s + ecms_.kp_per_soc * (ecms_.soc_target - soc), ecms_.s_min, ecms_.s_max);
+}
+
+double EcmsStrategy::wheel_torque_demand_nm(double pedal, int e, TorqueSplitState& split) const {
+  return plant_.electric[e].per_wheel[traction_motor] *
+         split_.electric_motor_torque_nm(e)(std::clamp(pedal, 0.0, 1.0), split.ev_torque_hints[e]);
+}
+
+EcmsPoint EcmsStrategy::best_point(int mode, double w_lo, double w_hi, const EcmsConditions& c, const MachineMaps& maps,
+                                   numerics::Hint2D& fuel_hint) const {
+  EcmsPoint best;
+  const auto& k = plant_.hybrid[mode];
+  const double w = c.wheel_rad_s, tw = c.wheel_torque_nm;
+  const double b_e = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
+  const double a_e = k.per_engine[engine], a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+  const int nt = ecms_.engine_torque_points;
+  auto consider = [&](double we, double te, double tg, double tm, double wg, double wm,
+                      const MachineMaps::TorqueLimits& lim) {
+    if (tg < lim.generator_min_nm || tg > lim.generator_max_nm || tm < lim.traction_motor_min_nm ||
+        tm > lim.traction_motor_max_nm)
+      return;
+    const double p = maps.generator_electric_power_w(wg, tg) + maps.traction_motor_electric_power_w(wm, tm) +
+                     c.auxiliary_power_w;
+    if (p > c.battery_max_discharge_w || p < c.battery_max_charge_w) return;
+    const double fuel = std::max(0.0, plant_.engine_fuel_rate_hot_g_s(we, te, fuel_hint));
+    const double cost = fuel * plant_.engine_fuel_lhv_j_per_g + c.equivalence * p;
+    if (cost < best.cost_w) best = {true, mode, we, te, tg, tm, fuel, p, cost};
+  };
+  auto machines_turn = [&](double wg, double wm) {
+    return std::abs(wg) <= plant_.generator_max_rad_s && std::abs(wm) <= plant_.traction_motor_max_rad_s;
+  };
+  if (!k.engine_coordinate) {  // lock-up: the engine turns with the wheels
+    const double we = b_e * w, wg = b6 * w, wm = b8 * w;
+    if (we < plant_.engine_idle_rad_s || we > plant_.engine_max_rad_s || !machines_turn(wg, wm)) return best;
+    const auto lim = maps.torque_limits(wg, wm);
+    const double t_max = plant_.engine_full_load_nm(we);
+    const bool by_generator = std::abs(b6) >= std::abs(b8);
+    for (int j = 0; j < nt; ++j) {
+      const double te = t_max * j / (nt - 1);
+      const double rest = tw - b_e * te;
+      consider(we, te, by_generator ? rest / b6 : 0.0, by_generator ? 0.0 : rest / b8, wg, wm, lim);
+    }
+    return best;
+  }
+  const double det = a6 * b8 - a8 * b6;
+  if (std::abs(det) < 1e-12) return best;
+  const int ns = w_hi > w_lo ? ecms_.engine_speed_points : 1;
+  for (int i = 0; i < ns; ++i) {
+    const double we = ns == 1 ? w_lo : w_lo + (w_hi - w_lo) * i / (ns - 1);
+    const double wg = k.speed(generator, w, we), wm = k.speed(traction_motor, w, we);
+    if (!machines_turn(wg, wm)) continue;
+    const auto lim = maps.torque_limits(wg, wm);
+    const double t_max = plant_.engine_full_load_nm(we);
+    for (int j = 0; j < nt; ++j) {
+      const double te = t_max * j / (nt - 1);
+      // Engine coordinate unaccelerated, the wheels' coordinate the demand.
+      const double re = -a_e * te, rw = tw - b_e * te;
+      consider(we, te, (re * b8 - a8 * rw) / det, (a6 * rw - b6 * re) / det, wg, wm, lim);
+    }
+  }
+  return best;
+}
+
+void EcmsStrategy::decide(EcmsState& s, const MachineMaps& maps, const EcmsConditions& c, int tmode) const {
+  const double idle = plant_.engine_idle_rad_s, top = plant_.engine_max_rad_s, w = c.wheel_rad_s;
+  const double w12 = w / plant_.itot_shift_1_2, w23 = w / plant_.itot_lockup;
+  auto in_range = [&](double we) { return we >= idle && we <= top; };
+  // The present mode's best, the demand scaled down until a point is admissible.
+  EcmsConditions cc = c;
+  EcmsPoint cur;
+  for (const double scale : {1.0, 0.75, 0.5, 0.25, 0.0}) {
+    cc.wheel_torque_nm = c.wheel_torque_nm * scale;
+    cur = best_point(tmode, idle, top, cc, maps, s.fuel_hint);
+    if (cur.ok) break;
+  }
+  // The engine speed held unless another is cheaper by the margin: each change of speed is a
+  // transient the quasi-static choice does not see (the engine's inertia, the wheel torque the
+  // PI takes meanwhile), and near-equal points would otherwise alternate.
+  if (cur.ok && s.decided && s.wanted_mode == tmode && tmode != 2) {
+    const EcmsPoint held = best_point(tmode, s.engine_set_rad_s, s.engine_set_rad_s, cc, maps, s.fuel_hint);
+    if (held.ok && held.cost_w <= cur.cost_w + ecms_.switch_margin_w) cur = held;
+  }
+  s.decided = true;
+  // Shifts the kinematics force (as the rule-based mode control): mode 2 below 1.2 x idle on the
+  // 1-2 line, lock-up below idle.
+  int target = tmode;
+  if (tmode == 1 && w12 < 1.2 * idle) target = 0;
+  else if (tmode == 2 && !in_range(w23)) target = 1;
+  else if (cur.ok) {
+    double best_cost = cur.cost_w - ecms_.switch_margin_w;
+    auto consider = [&](int mode, bool reachable) {
+      if (!reachable) return;
+      const EcmsPoint p = best_point(mode, idle, top, cc, maps, s.fuel_hint);
+      if (p.ok && p.cost_w < best_cost) {
+        best_cost = p.cost_w;
+        target = mode;
+      }
+    };
+    if (tmode == 0) consider(1, in_range(w12));
+    if (tmode == 1) {
+      consider(0, in_range(w12));
+      consider(2, in_range(w23));
+    }
+    if (tmode == 2) consider(1, true);
+  }
+  s.wanted_mode = target;
+  if (target != tmode && tmode != 2) {
+    // Towards the shift's synchronous speed, at the present mode's best torque there.
+    const double ws = std::clamp(target == 2 ? w23 : w12, idle, top);
+    const EcmsPoint at = best_point(tmode, ws, ws, cc, maps, s.fuel_hint);
+    s.engine_set_rad_s = ws;
+    s.engine_torque_nm = at.ok ? at.engine_nm : (cur.ok ? cur.engine_nm : 0.0);
+    s.battery_power_w = at.ok ? at.battery_power_w : cur.battery_power_w;
+    return;
+  }
+  s.battery_power_w = cur.battery_power_w;
+  if (cur.ok) {
+    s.engine_set_rad_s = cur.engine_rad_s;
+    s.engine_torque_nm = cur.engine_nm;
+  } else {
+    s.engine_set_rad_s = idle;
+    s.engine_torque_nm = 0.0;
+  }
+}
+
+ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const {
+  ControlOutputs out;
+  const double w = in.wheel_rad_s;
+  const double v = w * plant_.wheel_radius_m;
+  const bool standstill = std::abs(v) < 0.1;
+  const int tmode = in.transmission_mode;
+  if (tmode != state.last_transmission_mode) {
+    state.split.engine_speed = {};
+    state.since_decision_s = std::numeric_limits<double>::infinity();
+    state.last_transmission_mode = tmode;
+  }
+
+  // 1. Supervisor: the rule-based strategy's start/stop rules.
+  const SupervisorDecision sup = supervisor_.step(
+      state.supervisor, {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode});
+  if (sup.engine_fired) {
+    state.split.engine_speed = {};
+    state.since_decision_s = std::numeric_limits<double>::infinity();
+  }
+  const EngineState engine_state = sup.engine_state;
+  out.effective_pedal = sup.effective_pedal;
+  out.max_performance = sup.max_performance;
+  out.engine_state = engine_state;
+
+  // 2. Brakes.
+  const BrakeDemand brake = brake_demand(in.brake, in.brake_max_torque_nm, v, cal_.regen_speed_min_m_s);
+  const double regen_line_w =
+      brake.regen_possible ? energy_.regen_line_w(state.energy, in.soc, in.battery_max_charge_w) : 0.0;  // <= 0
+  const auto limits = maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s);
+
+  // 3. Torques.
+  SplitTorques torques;
+  int wanted = tmode;
+  const int e = std::min(tmode, 1);
+  if (engine_state == EngineState::running) {
+    EcmsConditions c;
+    c.wheel_rad_s = w;
+    c.wheel_torque_nm = brake.braking ? (brake.regen_possible ? -brake.wheel_torque_nm : 0.0)
+                                      : wheel_torque_demand_nm(sup.effective_pedal, e, state.split);
+    c.auxiliary_power_w = in.auxiliary_power_w;
+    c.battery_max_discharge_w = in.battery_max_discharge_w;
+    c.battery_max_charge_w = brake.regen_possible ? regen_line_w : in.battery_max_charge_w;
+    c.equivalence = equivalence(in.soc);
+    state.since_decision_s += dt_s;
+    if (state.since_decision_s >= ecms_.decision_period_s) {
+      decide(state, maps, c, tmode);
+      state.equivalence = c.equivalence;
+      state.since_decision_s = 0.0;
+    }
+    wanted = state.wanted_mode;
+    const auto& k = plant_.hybrid[tmode];
+    const double b_e = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
+    const double t_full = plant_.engine_full_load_nm(std::max(in.engine_rad_s, plant_.engine_idle_rad_s),
+                                                     state.energy.full_load_hint);
+    // The decision's engine power at the present speed: while the PI moves the engine to the set
+    // point, the machines see the power the decision was made for.
+    const double w_e = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
+    const double te = std::min(state.engine_torque_nm * state.engine_set_rad_s / w_e, t_full);
+    double tg = 0.0, tm = 0.0;
+    if (k.engine_coordinate) {
+      // The engine-speed PI through the machines (its torque on the engine coordinate), the
+      // wheels' torque the demand; the speed control has priority when a machine saturates.
+      const double u = pi_.step(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s, dt_s);
+      const double a_e = k.per_engine[engine], a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+      const double re = u - a_e * te, rw = c.wheel_torque_nm - b_e * te;
+      const double det = a6 * b8 - a8 * b6;
+      tg = (re * b8 - a8 * rw) / det;
+      tm = (a6 * rw - b6 * re) / det;
+      if (tg < limits.generator_min_nm || tg > limits.generator_max_nm) {
+        tg = std::clamp(tg, limits.generator_min_nm, limits.generator_max_nm);
+        if (std::abs(a8) > 1e-9) tm = (re - a6 * tg) / a8;
+      }
+      if (tm < limits.traction_motor_min_nm || tm > limits.traction_motor_max_nm) {
+        tm = std::clamp(tm, limits.traction_motor_min_nm, limits.traction_motor_max_nm);
+        if (std::abs(a6) > 1e-9) tg = std::clamp((re - a8 * tm) / a6, limits.generator_min_nm, limits.generator_max_nm);
+      }
+      const double achieved = a_e * te + a6 * tg + a8 * tm;
+      if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.split.engine_speed, achieved);
+    } else {
+      const double rest = c.wheel_torque_nm - b_e * te;
+      if (std::abs(b6) >= std::abs(b8)) tg = std::clamp(rest / b6, limits.generator_min_nm, limits.generator_max_nm);
+      else tm = std::clamp(rest / b8, limits.traction_motor_min_nm, limits.traction_motor_max_nm);
+    }
+    torques.engine_nm = te;
+    torques.generator_nm = tg;
+    torques.traction_motor_nm = tm;
+    if (brake.braking) torques.regen_wheel_nm = std::max(0.0, -(b_e * te + b6 * tg + b8 * tm));
+    out.raw_set_point_rad_s = out.set_point_rad_s = state.engine_set_rad_s;
+    out.battery_power_set_w = state.battery_power_w;
+  } else {
+    // Electric drive, cranking and stopping: the rule-based strategy's electric split.
+    const SplitInputs split_in{w, v, in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
+                               limits, brake, in.auxiliary_power_w};
+    const int electric_mode = state.supervisor.electric_mode;
+    const bool engaging = standstill && in.engine_held && tmode != electric_mode;
+    wanted = (engine_state == EngineState::off || engaging) ? electric_mode : e;
+    torques = split_.electric(state.split, maps, split_in, e, engine_state, engaging, regen_line_w,
+                              in.battery_max_discharge_w, dt_s);
+    out.set_point_rad_s = torques.set_point_rad_s;
+    out.battery_power_set_w = torques.battery_power_set_w;
+    state.since_decision_s = std::numeric_limits<double>::infinity();
+    state.wanted_mode = wanted;
+    state.decided = false;
+  }
+
+  // 4. Friction brakes and the hill hold.
+  const double hold_brake_nm =
+      hill_hold_torque_nm(state.hill_hold, plant_, in.grade, standstill, brake.braking, in.engine_held, engine_state,
+                          tmode, torques.engine_nm, torques.generator_nm, torques.traction_motor_nm);
+  out.hill_hold = state.hill_hold.armed;
+  out.engine_torque_nm = torques.engine_nm;
+  out.fuel_on = engine_state == EngineState::running;
+  out.generator_torque_nm = torques.generator_nm;
+  out.traction_motor_torque_nm = torques.traction_motor_nm;
+  out.regen_wheel_torque_nm = torques.regen_wheel_nm;
+  out.friction_brake_torque_nm =
+      std::max(friction_brake_torque_nm(brake, torques.regen_wheel_nm), std::min(hold_brake_nm, in.brake_max_torque_nm));
+  out.wanted_transmission_mode = wanted;
+  if (engine_state != EngineState::running) out.mode = e == 0 ? OperatingMode::electric_1 : OperatingMode::electric_2;
+  else out.mode = tmode == 0 ? OperatingMode::hybrid_1 : tmode == 1 ? OperatingMode::hybrid_2 : OperatingMode::lockup;
+  return out;
+}
+
+}  // namespace hevsim::control

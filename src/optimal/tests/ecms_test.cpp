@@ -1,0 +1,103 @@
+// ECMS on the NEDC beside the DP bound (optimal/ecms_tuning.h): the bisected constant factor
+// balances the battery and stays above the bound; the adaptive factor keeps the battery within
+// a band without tuning; the factor's behaviour (huge: charge, tiny: discharge); runs in two
+// threads on one vehicle agree bit for bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "cycle/drive_cycle.h"
+#include "hybrid/simulation.h"
+#include "optimal/compare.h"
+#include "optimal/dp.h"
+#include "optimal/ecms_tuning.h"
+#include "scenarios/fuel.h"
+#include "scenarios/scenario.h"
+#include "vehicle/vehicle.h"
+
+namespace hevsim::optimal {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kData = HEVSIM_TEST_DATA_DIR;
+
+const vehicle::VehicleSpec& spec() {
+  static const auto s = vehicle::load_vehicle(kData / "vehicles" / "reference-hev" / "vehicle.toml");
+  return s;
+}
+const cycle::DriveCycle& nedc() {
+  static const auto c = cycle::load_cycle(kData / "cycles" / "nedc.csv");
+  return c;
+}
+double warm() { return spec().engine->thermal.thermostat_temp_c; }
+
+sim::RunSummary run(const vehicle::VehicleSpec& v, double soc_start = 0.6) {
+  scenarios::FuelRunner r;
+  r.spec = &v;
+  return r.run(nedc(), soc_start, warm());
+}
+
+TEST(Ecms, AHugeFactorChargesTheBatteryAndATinyOneDrainsIt) {
+  const auto huge = run(with_ecms(spec(), control::Equivalence::constant, 20.0));
+  const auto tiny = run(with_ecms(spec(), control::Equivalence::constant, 0.01));
+  EXPECT_GT(huge.soc_end, huge.soc_start + 0.1);
+  EXPECT_LT(tiny.soc_end, tiny.soc_start - 0.1);
+  EXPECT_GT(huge.fuel_g, 1.5 * tiny.fuel_g);
+  // Both still drive the cycle.
+  EXPECT_LT(huge.trace_error_max_kmh, 4.0);
+  EXPECT_LT(tiny.trace_error_max_kmh, 4.0);
+}
+
+TEST(Ecms, TheBisectedFactorBalancesTheBatteryAndItsFigureLiesAboveTheBound) {
+  const auto t = tune_equivalence(spec(), nedc(), 0.6, warm());
+  ASSERT_TRUE(t.found);
+  EXPECT_LE(std::abs(t.soc_end - t.soc_start), 0.005);
+  EXPECT_LE(t.runs, 30);
+  // The run with the factor found ends where the tuning says.
+  const auto r = run(with_ecms(spec(), control::Equivalence::constant, t.s));
+  EXPECT_DOUBLE_EQ(r.soc_end, t.soc_end);
+  const auto f = corrected_figure(with_ecms(spec(), control::Equivalence::constant, t.s), nedc(), "ECMS tuned");
+  const auto car = scenarios::build_hybrid(spec());
+  SolveOptions o;
+  o.threads = 2;
+  const auto bound = solve(*car, nedc(), 0.6, load_grid(default_grid_file()), o);
+  EXPECT_GE(f.corrected_l_per_100km, bound.fuel_l_per_100km);
+  EXPECT_GT(gap_percent(f.corrected_l_per_100km, bound.fuel_l_per_100km), 0.0);
+}
+
+TEST(Ecms, TheAdaptiveFactorKeepsTheBatteryWithinItsBandFromAnyStart) {
+  const auto v = with_ecms(spec(), control::Equivalence::adaptive);
+  for (const double soc : {0.5, 0.6, 0.7}) {
+    const auto r = run(v, soc);
+    // It pulls towards the target: from 0.6 it ends within 0.08, from either side it moves towards it.
+    if (soc == 0.6) {
+      EXPECT_LT(std::abs(r.soc_end - soc), 0.08) << r.soc_end;
+    } else {
+      EXPECT_LT(std::abs(r.soc_end - 0.6), std::abs(soc - 0.6) + 0.06) << soc << " -> " << r.soc_end;
+      EXPECT_GT((r.soc_end - soc) * (0.6 - soc), 0.0) << soc << " -> " << r.soc_end;
+    }
+  }
+}
+
+TEST(Ecms, TwoThreadsOnOneVehicleGiveTheSameRunBitForBit) {
+  const auto v = with_ecms(spec(), control::Equivalence::adaptive);
+  const auto car = scenarios::build_hybrid(v);
+  sim::RunOptions o;
+  o.soc_start = 0.6;
+  o.engine_temp_c = warm();
+  o.record = false;
+  sim::RunSummary a, b;
+  std::thread t1([&] { a = hybrid::run_cycle(*car, nedc(), o).summary; });
+  std::thread t2([&] { b = hybrid::run_cycle(*car, nedc(), o).summary; });
+  t1.join();
+  t2.join();
+  const auto c = hybrid::run_cycle(*car, nedc(), o).summary;
+  EXPECT_EQ(a.fuel_g, b.fuel_g);
+  EXPECT_EQ(a.soc_end, b.soc_end);
+  EXPECT_EQ(a.fuel_g, c.fuel_g);
+  EXPECT_EQ(a.mode_shifts, c.mode_shifts);
+}
+
+}  // namespace
+}  // namespace hevsim::optimal

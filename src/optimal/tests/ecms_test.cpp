@@ -61,7 +61,13 @@ TEST(Ecms, TheBisectedFactorBalancesTheBatteryAndItsFigureLiesAboveTheBound) {
   const auto car = scenarios::build_hybrid(spec());
   SolveOptions o;
   o.threads = 2;
-  const auto bound = solve(*car, nedc(), 0.6, load_grid(default_grid_file()), o);
+  // A coarser engine and SOC grid than the default (a quarter of the time): its bound lies a
+  // little above the default's, so the check is no weaker.
+  auto grid = load_grid(default_grid_file());
+  grid.engine_speed_points = 60;
+  grid.engine_torque_points = 25;
+  grid.soc_step = 0.001;
+  const auto bound = solve(*car, nedc(), 0.6, grid, o);
   EXPECT_GE(f.corrected_l_per_100km, bound.fuel_l_per_100km);
   EXPECT_GT(gap_percent(f.corrected_l_per_100km, bound.fuel_l_per_100km), 0.0);
 }

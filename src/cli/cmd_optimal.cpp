@@ -20,6 +20,7 @@
 #include "optimal/compare.h"
 #include "optimal/dp.h"
 #include "optimal/ecms_tuning.h"
+#include "optimal/replay.h"
 #include "scenarios/scenario.h"
 #include "vehicle/vehicle.h"
 
@@ -30,13 +31,14 @@ struct OptimalArgs {
   std::string vehicle, cycle, out_dir, grid_file;
   double soc_start = 0.6, soc_step = 0.0, start_cost_g = -1.0, rule_engine_temp_c = -1000.0, mass_kg = 0.0;
   unsigned threads = 0;
-  bool json = false, no_rule_based = false, no_ecms = false;
+  bool json = false, no_rule_based = false, no_ecms = false, replay = false;
 };
 
 // The strategies beside the bound, in the order printed.
 struct Strategies {
   std::optional<optimal::RuleBasedFigure> rule_based, ecms_tuned, ecms_adaptive;
   std::optional<optimal::EcmsTuning> tuning;
+  std::optional<optimal::ReplayResult> replay;
   double adaptive_soc_end = 0;
   std::vector<std::pair<std::string, const optimal::RuleBasedFigure*>> list() const {
     std::vector<std::pair<std::string, const optimal::RuleBasedFigure*>> out;
@@ -78,6 +80,11 @@ void print_text(const optimal::Result& r, const Strategies& st) {
     std::cout << fmt::format("  ECMS factor     s = {:.4f} tuned by bisection ({} runs): SOC {:.4f} -> {:.4f}{}\n", st.tuning->s,
                              st.tuning->runs, st.tuning->soc_start, st.tuning->soc_end,
                              st.tuning->found ? "" : " (not within the tolerance)");
+  if (st.replay)
+    std::cout << fmt::format("  DP replay       {:8.1f} g   {:+.2f} % of the DP's own (the DP's decisions through the forward model; "
+                             "SOC {:.4f} -> {:.4f}, {} starts, trace error max {:.2f} km/h)\n",
+                             st.replay->fuel_g, st.replay->error_percent, st.replay->soc_start, st.replay->soc_end,
+                             st.replay->engine_starts, st.replay->trace_error_max_kmh);
   if (!st.list().empty()) {
     const auto& f = *st.list().front().second;
     std::cout << fmt::format("  strategies      warm start ({:.0f} C), SOC regression to zero battery balance\n", f.engine_temp_c);
@@ -97,7 +104,7 @@ const CommandRegistration reg(36, [](CLI::App& app) {
   auto args = std::make_shared<OptimalArgs>();
   auto* cmd = app.add_subcommand(
       "optimal", "The dynamic-programming minimum fuel over a cycle with the battery ending where it started, beside the "
-                 "rule-based strategy's battery-corrected figure");
+                 "battery-corrected figures of the rule-based strategy and of ECMS (tuned and adaptive)");
   cmd->add_option("vehicle", args->vehicle, "Vehicle: a shipped name (reference-hev) or a path")->required();
   cmd->add_option("cycle", args->cycle, "Cycle: a shipped name (nedc, ece15x4, eudc, ftp75, udds, hwfet, us06, wltc3b) or a CSV with time_s,speed_kmh")
       ->required();
@@ -118,6 +125,7 @@ const CommandRegistration reg(36, [](CLI::App& app) {
                   "Coolant temperature at the start of the rule-based runs, C (default: the thermostat's, a warm start as the DP's)")
       ->check(number_in(-40.0, 130.0, "C"));
   cmd->add_flag("--no-rule-based", args->no_rule_based, "Skip the rule-based comparison");
+  cmd->add_flag("--replay", args->replay, "Replay the DP's decisions through the forward model and compare its fuel");
   cmd->add_flag("--no-ecms", args->no_ecms, "Skip the ECMS comparison (its factor's tuning and the adaptive variant)");
   cmd->add_option("--out", args->out_dir, "Write summary.json and trajectory.csv (the optimal trajectory) to this folder");
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
@@ -151,7 +159,10 @@ const CommandRegistration reg(36, [](CLI::App& app) {
                                                    "ECMS, adaptive factor (SOC feedback), SOC regression to zero battery balance",
                                                    temp, mass);
     }
+    if (args->replay)
+      st.replay = optimal::replay(spec, trace, result, temp.value_or(spec.engine->thermal.thermostat_temp_c), mass);
     auto summary = result.to_json();
+    if (st.replay) summary["replay"] = st.replay->to_json();
     const auto bad = violations(result, st);
     auto add = [&](const char* key, const std::optional<optimal::RuleBasedFigure>& f) {
       if (!f) return;

@@ -55,6 +55,7 @@ const char* to_string(StrategyKind kind) {
   switch (kind) {
     case StrategyKind::rule_based: return "rule-based";
     case StrategyKind::ecms: return "ecms";
+    case StrategyKind::replay: return "replay";
   }
   return "?";
 }

@@ -5,6 +5,7 @@
 // data (calibration generator, variogram.h), never typed in.
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "numerics/table.h"
@@ -55,13 +56,22 @@ struct Socogram {
   numerics::Table1D regen_power_w;  // against SOC, <= 0: the regenerative-braking line
 };
 
-// The control strategies a control.toml can choose (`strategy`).
-enum class StrategyKind { rule_based, ecms };
+// The control strategies a control.toml can choose (`strategy`); replay is set in code only.
+enum class StrategyKind { rule_based, ecms, replay };
 const char* to_string(StrategyKind kind);
 
 // The equivalent consumption minimisation strategy's calibration (control.toml [ecms], ecms.h).
 enum class Equivalence { constant, adaptive };
 const char* to_string(Equivalence e);
+// A schedule to follow (StrategyKind::replay: an optimal control sequence through the forward
+// model, optimal/replay.h): each entry holds from its time on.
+struct ScheduleEntry {
+  double time_s = 0.0;
+  int transmission_mode = 0;  // 0 mode 1, 1 mode 2, 2 lock-up
+  bool engine_on = false;     // fuelled
+  double engine_rad_s = 0.0, engine_nm = 0.0;
+};
+
 struct EcmsCalibration {
   Equivalence equivalence = Equivalence::constant;
   double s = 2.5;              // equivalence factor: W of fuel power per W of battery power (adaptive: s0)
@@ -88,6 +98,7 @@ struct ControlCalibration {
   Socogram socogram;
   double regen_speed_min_m_s = 0.0;  // below this the friction brakes take over
   EcmsCalibration ecms;              // [ecms]: read when present (required with strategy = "ecms")
+  std::shared_ptr<const std::vector<ScheduleEntry>> schedule;  // StrategyKind::replay
 };
 
 ControlCalibration load_control_calibration(const std::filesystem::path& control_toml);

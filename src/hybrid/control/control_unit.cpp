@@ -128,7 +128,8 @@ namespace {
 ControlStrategy make_strategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram) {
   switch (cal.strategy) {
     case StrategyKind::rule_based: return RuleBasedStrategy(plant, cal, variogram);
-    case StrategyKind::ecms: return EcmsStrategy(plant, cal, variogram);
+    case StrategyKind::ecms:
+    case StrategyKind::replay: return EcmsStrategy(plant, cal, variogram);
   }
   return RuleBasedStrategy(plant, cal, variogram);
 }

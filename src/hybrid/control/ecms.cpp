@@ -152,6 +152,56 @@ void EcmsStrategy::decide(EcmsState& s, const MachineMaps& maps, const EcmsCondi
   }
 }
 
+SupervisorDecision EcmsStrategy::follow(EcmsState& s, const ControlInputs& in, int tmode, bool standstill,
+                                       double dt_s) const {
+  const auto& schedule = *cal_.schedule;
+  while (s.entry + 1 < schedule.size() && schedule[s.entry + 1].time_s <= s.time_s + 1e-9) ++s.entry;
+  s.time_s += dt_s;
+  SupervisorDecision d;
+  d.effective_pedal = std::clamp(in.pedal, 0.0, 1.0);
+  if (schedule.empty()) return d;
+  const ScheduleEntry& e = schedule[s.entry];
+  // Lock-up without fuel: the engine turns with the wheels, unfuelled (a negative torque marks it).
+  const bool dragged = !e.engine_on && e.transmission_mode == 2;
+  const bool want = e.engine_on || (dragged && tmode == 2);
+  auto& st = s.supervisor.engine_state;
+  switch (st) {
+    case EngineState::off:
+      if (standstill && !want) s.supervisor.electric_mode = std::min(e.transmission_mode, 1);
+      if (want) st = EngineState::cranking;
+      break;
+    case EngineState::cranking:
+      if (in.engine_rad_s >= plant_.engine_firing_rad_s) {
+        st = EngineState::running;
+        d.engine_fired = true;
+      }
+      break;
+    case EngineState::running:
+      if (in.engine_rad_s < 0.5 * plant_.engine_firing_rad_s) st = EngineState::cranking;
+      else if (!want && tmode != 2) {
+        st = EngineState::stopping;
+        s.supervisor.electric_mode = std::min(tmode, 1);
+      }
+      break;
+    case EngineState::stopping:
+      if (want) st = in.engine_rad_s >= plant_.engine_firing_rad_s ? EngineState::running : EngineState::cranking;
+      else if (in.engine_held) st = EngineState::off;
+      break;
+  }
+  d.engine_state = st;
+  // The decision: the schedule's mode (through mode 2 between mode 1 and lock-up), its engine
+  // speed and torque; towards a shift's synchronous speed first.
+  const double w = in.wheel_rad_s, idle = plant_.engine_idle_rad_s, top = plant_.engine_max_rad_s;
+  int target = e.engine_on || dragged ? e.transmission_mode : tmode;
+  if (std::abs(target - tmode) > 1) target = 1;
+  s.wanted_mode = target;
+  s.engine_torque_nm = dragged ? -1.0 : e.engine_nm;
+  s.engine_set_rad_s = std::clamp(e.engine_rad_s, idle, top);
+  if (target != tmode && tmode != 2)
+    s.engine_set_rad_s = std::clamp(target == 2 ? w / plant_.itot_lockup : w / plant_.itot_shift_1_2, idle, top);
+  return d;
+}
+
 ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const {
   ControlOutputs out;
   const double w = in.wheel_rad_s;
@@ -165,8 +215,10 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
   }
 
   // 1. Supervisor: the rule-based strategy's start/stop rules.
-  const SupervisorDecision sup = supervisor_.step(
-      state.supervisor, {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode});
+  const bool replay = cal_.schedule != nullptr;
+  const SupervisorDecision sup =
+      replay ? follow(state, in, tmode, standstill, dt_s)
+             : supervisor_.step(state.supervisor, {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode});
   if (sup.engine_fired) {
     state.split.engine_speed = {};
     state.since_decision_s = std::numeric_limits<double>::infinity();
@@ -196,7 +248,7 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
     c.battery_max_charge_w = brake.regen_possible ? regen_line_w : in.battery_max_charge_w;
     c.equivalence = equivalence(in.soc);
     state.since_decision_s += dt_s;
-    if (state.since_decision_s >= ecms_.decision_period_s) {
+    if (!replay && state.since_decision_s >= ecms_.decision_period_s) {
       decide(state, maps, c, tmode);
       state.equivalence = c.equivalence;
       state.since_decision_s = 0.0;
@@ -209,7 +261,8 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
     // The decision's engine power at the present speed: while the PI moves the engine to the set
     // point, the machines see the power the decision was made for.
     const double w_e = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
-    const double te = std::min(state.engine_torque_nm * state.engine_set_rad_s / w_e, t_full);
+    const double te = replay ? std::min(state.engine_torque_nm, t_full)
+                             : std::min(state.engine_torque_nm * state.engine_set_rad_s / w_e, t_full);
     double tg = 0.0, tm = 0.0;
     if (k.engine_coordinate) {
       // The engine-speed PI through the machines (its torque on the engine coordinate), the
@@ -253,7 +306,7 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
     out.set_point_rad_s = torques.set_point_rad_s;
     out.battery_power_set_w = torques.battery_power_set_w;
     state.since_decision_s = std::numeric_limits<double>::infinity();
-    state.wanted_mode = wanted;
+    if (!replay) state.wanted_mode = wanted;
     state.decided = false;
   }
 
@@ -263,7 +316,7 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
                           tmode, torques.engine_nm, torques.generator_nm, torques.traction_motor_nm);
   out.hill_hold = state.hill_hold.armed;
   out.engine_torque_nm = torques.engine_nm;
-  out.fuel_on = engine_state == EngineState::running;
+  out.fuel_on = engine_state == EngineState::running && !(replay && state.engine_torque_nm < 0.0);
   out.generator_torque_nm = torques.generator_nm;
   out.traction_motor_torque_nm = torques.traction_motor_nm;
   out.regen_wheel_torque_nm = torques.regen_wheel_nm;

@@ -22,12 +22,19 @@
 // The equivalence factor s: constant (found per cycle so that the battery ends where it started:
 // optimal/ecms_tuning.h), or adaptive, s = s0 + kp (soc_target - soc) within [s_min, s_max].
 //
+// Replay (StrategyKind::replay, a schedule in the calibration): the same strategy with its
+// decisions read from the schedule (an optimal control sequence) instead of made, and the engine
+// started and stopped when the schedule says (cranked by the generator, let down to rest as the
+// supervisor does); electric modes change only at rest; a schedule's shift waits for the
+// synchronous speed as the strategy's own.
+//
 // Shared with the rule-based strategy: the supervisor (pedal interpretation, electric
 // propulsion and the engine's start/stop rules), the brakes (demand, regenerative line,
 // friction brakes, hill hold) and the electric drive with the engine off (torque_split.h).
 // The pedal asks for the wheel torque the electric drive gives at that pedal (matched to the
 // rule-based hybrid traction at the match speed), so that starting and stopping the engine
 // does not change the traction.
+#include <cstddef>
 #include <limits>
 
 #include "hybrid/control/brakes.h"
@@ -59,6 +66,8 @@ struct EcmsState {
   double battery_power_w = 0.0;  // the decision's quasi-static battery power (recorded as the set point)
   double equivalence = 0.0;      // s at the last decision
   numerics::Hint2D fuel_hint;
+  double time_s = 0.0;            // replay: the run's time, and the schedule's entry
+  std::size_t entry = 0;
 };
 
 // One admissible operating point (the decision's candidate).
@@ -95,6 +104,9 @@ class EcmsStrategy {
 
  private:
   void decide(EcmsState& state, const MachineMaps& maps, const EcmsConditions& c, int transmission_mode) const;
+  // Replay: the schedule's engine state and decision for this step.
+  SupervisorDecision follow(EcmsState& state, const ControlInputs& in, int transmission_mode, bool standstill,
+                            double dt_s) const;
   const PlantFigures& plant_;
   const ControlCalibration& cal_;
   const EcmsCalibration& ecms_;

@@ -14,6 +14,10 @@ if(HEVSIM_BUILD_TESTS)
     ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out/summary.json ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out/trajectory.csv)
   set_tests_properties(cli_optimal_out_files PROPERTIES DEPENDS cli_optimal_out
     PASS_REGULAR_EXPRESSION "\"soc_end\".*time_s,dt_s,speed_kmh,.*battery_power_kw,soc_start,soc_end")
+  # The DP's decisions replayed through the forward model.
+  add_test(NAME cli_optimal_replay COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid}
+    --no-rule-based --no-ecms --replay)
+  set_tests_properties(cli_optimal_replay PROPERTIES PASS_REGULAR_EXPRESSION "DP replay +[0-9.]+ g +[-+][0-9.]+ % of the DP's own")
   # A bad grid file: exit code 2 naming the file, the line and the key.
   add_test(NAME cli_optimal_bad_grid
     COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim>

@@ -12,6 +12,7 @@
 #include "optimal/compare.h"
 #include "optimal/dp.h"
 #include "optimal/ecms_tuning.h"
+#include "optimal/replay.h"
 #include "scenarios/fuel.h"
 #include "scenarios/scenario.h"
 #include "vehicle/vehicle.h"
@@ -103,6 +104,27 @@ TEST(Ecms, TwoThreadsOnOneVehicleGiveTheSameRunBitForBit) {
   EXPECT_EQ(a.soc_end, b.soc_end);
   EXPECT_EQ(a.fuel_g, c.fuel_g);
   EXPECT_EQ(a.mode_shifts, c.mode_shifts);
+}
+
+// The DP's decisions through the forward model: the replay starts the engine where the DP does,
+// drives the trace, and burns within 3 % of the DP's fuel. It does not end the battery where the
+// DP does (README "The optimal fuel bound": the forward model draws more electric energy for
+// the same decisions), so the SOC is held only to lie below the DP's end, within 0.1.
+TEST(Replay, TheDpsDecisionsThroughTheForwardModelBurnWithinThreePerCentOfTheDpsFuel) {
+  const auto car = scenarios::build_hybrid(spec());
+  auto grid = load_grid(default_grid_file());
+  grid.engine_speed_points = 60;
+  grid.engine_torque_points = 25;
+  grid.soc_step = 0.001;
+  SolveOptions o;
+  o.threads = 2;
+  const auto dp = solve(*car, nedc(), 0.6, grid, o);
+  const auto r = replay(spec(), nedc(), dp, warm());
+  EXPECT_LT(std::abs(r.error_percent), 3.0) << r.fuel_g << " g against " << r.dp_fuel_g << " g";
+  EXPECT_EQ(r.engine_starts, r.dp_engine_starts);
+  EXPECT_LT(r.trace_error_max_kmh, 2.0);
+  EXPECT_LT(r.soc_end, r.dp_soc_end);
+  EXPECT_GT(r.soc_end, r.dp_soc_end - 0.1);
 }
 
 }  // namespace

@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include <fmt/format.h>
-
 #include "io/error.h"
 #include "scenarios/fuel.h"
 
@@ -55,9 +53,8 @@ EcmsTuning tune_equivalence(const vehicle::VehicleSpec& spec, const cycle::Drive
   if (std::abs(d_lo) <= settings.soc_tolerance) return t.found = true, t;
   const double d_hi = run(hi);
   if (std::abs(d_hi) <= settings.soc_tolerance) return t.found = true, t;
-  if (!(d_lo < 0 && d_hi > 0))
-    throw io::DataError(fmt::format("ECMS tuning on {}: delta SOC {:+.4f} at s = {} and {:+.4f} at s = {} do not bracket 0",
-                                    cycle.name, d_lo, lo, d_hi, hi));
+  // Not bracketed (a cycle the factor cannot balance within the bracket): the closest run, not found.
+  if (!(d_lo < 0 && d_hi > 0)) return t;
   while (t.runs < settings.max_runs) {
     const double mid = 0.5 * (lo + hi);
     const double d = run(mid);

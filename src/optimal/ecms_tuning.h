@@ -34,7 +34,9 @@ struct EcmsTuning {
   nlohmann::json to_json() const;
 };
 
-// Bisection on s for one run of the cycle from soc_start (warm engine at engine_temp_c).
+// Bisection on s for one run of the cycle from soc_start (warm engine at engine_temp_c); when the
+// bracket's ends do not straddle a balanced battery, or max_runs pass, found = false and s is the
+// closest run's.
 EcmsTuning tune_equivalence(const vehicle::VehicleSpec& spec, const cycle::DriveCycle& cycle, double soc_start,
                             double engine_temp_c, std::optional<double> mass_kg = std::nullopt,
                             const TuningSettings& settings = {});

@@ -8,7 +8,7 @@ if(HEVSIM_BUILD_TESTS)
   set_tests_properties(cli_optimal_text PROPERTIES
     PASS_REGULAR_EXPRESSION "DP minimum.*l/100 km.*rule-based.*gap +\\+[0-9.]+ % of the bound.*battery-corrected.*ECMS tuned.*ECMS adaptive.*ECMS factor +s = [0-9.]+ tuned by bisection")
   add_test(NAME cli_optimal_out COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid}
-    --no-rule-based --json --out ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out)
+    --no-rule-based --no-ecms --json --out ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out)
   set_tests_properties(cli_optimal_out PROPERTIES PASS_REGULAR_EXPRESSION "\"fuel_l_per_100km\": [0-9.]+")
   add_test(NAME cli_optimal_out_files COMMAND ${CMAKE_COMMAND} -E cat
     ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out/summary.json ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out/trajectory.csv)

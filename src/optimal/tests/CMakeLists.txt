@@ -1,18 +1,23 @@
-hevsim_add_tests(optimal_tests SOURCES dp_test.cpp LIBS hevsim_optimal)
+hevsim_add_tests(optimal_tests SOURCES dp_test.cpp ecms_test.cpp LIBS hevsim_optimal)
 
 if(HEVSIM_BUILD_TESTS)
-  # The command end to end on the EC city cycle with a coarse grid: the text, --json and --out.
+  # The command end to end on the EC city cycle with a coarse grid: the text (the bound, the
+  # rule-based figure, ECMS tuned and adaptive), --json and --out.
   set(grid ${CMAKE_CURRENT_SOURCE_DIR}/coarse_grid.toml)
   add_test(NAME cli_optimal_text COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid} --threads 2)
   set_tests_properties(cli_optimal_text PROPERTIES
-    PASS_REGULAR_EXPRESSION "DP minimum.*l/100 km.*rule-based.*battery-corrected.*gap +\\+[0-9.]+ % of the bound")
+    PASS_REGULAR_EXPRESSION "DP minimum.*l/100 km.*rule-based.*gap +\\+[0-9.]+ % of the bound.*battery-corrected.*ECMS tuned.*ECMS adaptive.*ECMS factor +s = [0-9.]+ tuned by bisection")
   add_test(NAME cli_optimal_out COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid}
-    --no-rule-based --json --out ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out)
+    --no-rule-based --no-ecms --json --out ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out)
   set_tests_properties(cli_optimal_out PROPERTIES PASS_REGULAR_EXPRESSION "\"fuel_l_per_100km\": [0-9.]+")
   add_test(NAME cli_optimal_out_files COMMAND ${CMAKE_COMMAND} -E cat
     ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out/summary.json ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out/trajectory.csv)
   set_tests_properties(cli_optimal_out_files PROPERTIES DEPENDS cli_optimal_out
     PASS_REGULAR_EXPRESSION "\"soc_end\".*time_s,dt_s,speed_kmh,.*battery_power_kw,soc_start,soc_end")
+  # The DP's decisions replayed through the forward model.
+  add_test(NAME cli_optimal_replay COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid}
+    --no-rule-based --no-ecms --replay)
+  set_tests_properties(cli_optimal_replay PROPERTIES PASS_REGULAR_EXPRESSION "DP replay +[0-9.]+ g +[-+][0-9.]+ % of the DP's own")
   # A bad grid file: exit code 2 naming the file, the line and the key.
   add_test(NAME cli_optimal_bad_grid
     COMMAND ${CMAKE_COMMAND} -DHEVSIM=$<TARGET_FILE:hevsim>

@@ -218,7 +218,8 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
   const bool replay = cal_.schedule != nullptr;
   const SupervisorDecision sup =
       replay ? follow(state, in, tmode, standstill, dt_s)
-             : supervisor_.step(state.supervisor, {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode});
+             : supervisor_.step(state.supervisor,
+                               {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode, dt_s});
   if (sup.engine_fired) {
     state.split.engine_speed = {};
     state.since_decision_s = std::numeric_limits<double>::infinity();

@@ -34,34 +34,17 @@ struct FuelArgs {
               *repeats_opt = nullptr;
 };
 
-// The entry's (or the file's) settings with the command line's overrides.
-sc::FuelSettings settings_for(const FuelArgs& a, sc::FuelSettings s) {
-  if (!a.soc.empty()) {
-    if (a.soc.size() < 2) throw io::DataError("--soc: expected at least 2 start SOCs for a regression");
-    s.soc_list = a.soc;
-    std::sort(s.soc_list.begin(), s.soc_list.end());
-  }
-  if (!a.methods.empty()) {
-    s.methods.clear();
-    for (const auto& m : a.methods) {
-      if (m == "all") s.methods = {sc::FuelMethod::regression, sc::FuelMethod::multicycle, sc::FuelMethod::balanced};
-      else s.methods.push_back(sc::parse_fuel_method(m));
-    }
-  }
-  if (a.soc_tol_opt->count()) s.multicycle.soc_tolerance = a.soc_tolerance;
-  if (a.mc_soc_opt->count()) s.multicycle.soc_start = a.multicycle_soc;
-  if (a.repeats_opt->count()) s.multicycle.max_repeats = a.max_repeats;
-  if (a.bal_tol_opt->count()) s.balanced.delta_soc_tolerance = a.balanced_tolerance;
-  return s;
-}
-
-double temp_for(const FuelArgs& a, double entry_temp_c) { return a.temp_opt->count() ? a.engine_temp_c : entry_temp_c; }
-
-sc::CycleFuelResult run_entry(const sc::FuelRunner& r, const FuelArgs& a, const sc::MatrixEntry& e) {
-  const auto trace = cycle::load_cycle(io::resolve_cycle(e.cycle));
-  auto res = sc::run_fuel(r, trace, e.name, temp_for(a, e.engine_temp_c), settings_for(a, e.settings));
-  res.label = e.label;
-  return res;
+// The options given on the command line (the others: the matrix file's).
+sc::FuelOverrides overrides_of(const FuelArgs& a) {
+  sc::FuelOverrides o;
+  o.soc_list = a.soc;
+  o.methods = sc::parse_fuel_methods(a.methods);
+  if (a.temp_opt->count()) o.engine_temp_c = a.engine_temp_c;
+  if (a.soc_tol_opt->count()) o.soc_tolerance = a.soc_tolerance;
+  if (a.mc_soc_opt->count()) o.multicycle_soc = a.multicycle_soc;
+  if (a.repeats_opt->count()) o.max_repeats = a.max_repeats;
+  if (a.bal_tol_opt->count()) o.balanced_tolerance = a.balanced_tolerance;
+  return o;
 }
 
 std::string pct(double x) { return fmt::format("{:+.3f} %", 100.0 * x); }
@@ -240,70 +223,27 @@ const CommandRegistration reg(35, [](CLI::App& app) {
       report::load_plotly_js();  // fail before the runs, not after them
       io::check_output_file(a->report_file);
     }
-    nlohmann::json out;
+    const auto result = sc::run_fuel_request(runner, matrix, a->matrix ? std::string() : a->cycle, overrides_of(*a));
+    const nlohmann::json& out = result.json;
     std::vector<TableRow> rows;
-    std::vector<sc::CycleFuelResult> report_entries;  // what the report shows
-    std::vector<sc::CombinedFuelResult> report_combined;
     if (a->matrix) {
-      std::vector<sc::CycleFuelResult> results;
-      for (const auto& e : matrix.entries) results.push_back(run_entry(runner, *a, e));
-      nlohmann::json entries = nlohmann::json::array(), combos = nlohmann::json::array();
-      for (const auto& r : results) {
-        entries.push_back(r.to_json());
-        rows.push_back(row_of(r));
-      }
-      for (const auto& c : matrix.combinations) {
-        std::vector<sc::CycleFuelResult> parts;
-        for (const auto& p : c.parts)
-          for (const auto& r : results)
-            if (r.name == p) parts.push_back(r);
-        const auto comb = sc::combine(c, std::move(parts), co2);
-        combos.push_back(comb.to_json());
-        report_combined.push_back(comb);
+      for (const auto& r : result.entries) rows.push_back(row_of(r));
+      for (const auto& comb : result.combined) {
         TableRow t{comb.name, "derived", {}, comb.regression_l_per_100km, {}, comb.multicycle_settled_l_per_100km,
                    comb.multicycle_first_l_per_100km, comb.balanced_l_per_100km, {}, {}, {}, {}};
         if (comb.regression_l_per_100km) t.co2 = sc::co2_g_per_km(*comb.regression_l_per_100km, co2);
         t.r101 = comb.r101_valid ? "valid" : "NOT";
         rows.push_back(t);
       }
-      out["vehicle"] = spec.name;
-      out["matrix_file"] = matrix.file.string();
-      report_entries = results;
-      out["dt_s"] = a->dt_s;
-      out["entries"] = entries;
-      out["combined"] = combos;
-    } else if (const auto* c = matrix.find_combination(a->cycle)) {
-      std::vector<sc::CycleFuelResult> parts;
-      for (const auto& p : c->parts) parts.push_back(run_entry(runner, *a, *matrix.find_entry(p)));
-      const auto comb = sc::combine(*c, std::move(parts), co2);
-      out = comb.to_json();
-      report_entries = comb.parts;
-      report_combined.push_back(comb);
-      out["vehicle"] = spec.name;
-      out["dt_s"] = a->dt_s;
-      if (!a->json) {
-        for (const auto& p : comb.parts) print_result(p);
-        std::cout << fmt::format("{}: regression {} l/100 km (R101 {}), multicycle settled {}, first {}, balanced {}\n",
-                                 comb.label, opt_num(comb.regression_l_per_100km, 0, 3), comb.r101_valid ? "valid" : "NOT valid",
-                                 opt_num(comb.multicycle_settled_l_per_100km, 0, 3),
-                                 opt_num(comb.multicycle_first_l_per_100km, 0, 3), opt_num(comb.balanced_l_per_100km, 0, 3));
-      }
-    } else {
-      sc::CycleFuelResult r;
-      if (const auto* e = matrix.find_entry(a->cycle)) {
-        r = run_entry(runner, *a, *e);
-      } else {
-        // A cycle outside the matrix: the file's defaults, regression unless asked otherwise.
-        auto s = matrix.defaults;
-        s.methods = {sc::FuelMethod::regression};
-        const auto trace = cycle::load_cycle(io::resolve_cycle(a->cycle));
-        r = sc::run_fuel(runner, trace, trace.name, temp_for(*a, 20.0), settings_for(*a, s));
-      }
-      out = r.to_json();
-      report_entries.push_back(r);
-      out["vehicle"] = spec.name;
-      out["dt_s"] = a->dt_s;
-      if (!a->json) print_result(r);
+    } else if (!a->json && !result.combined.empty()) {
+      const auto& comb = result.combined.front();
+      for (const auto& p : comb.parts) print_result(p);
+      std::cout << fmt::format("{}: regression {} l/100 km (R101 {}), multicycle settled {}, first {}, balanced {}\n",
+                               comb.label, opt_num(comb.regression_l_per_100km, 0, 3), comb.r101_valid ? "valid" : "NOT valid",
+                               opt_num(comb.multicycle_settled_l_per_100km, 0, 3),
+                               opt_num(comb.multicycle_first_l_per_100km, 0, 3), opt_num(comb.balanced_l_per_100km, 0, 3));
+    } else if (!a->json) {
+      print_result(result.entries.front());
     }
 
     if (a->matrix && !a->json) {
@@ -324,7 +264,7 @@ const CommandRegistration reg(35, [](CLI::App& app) {
     }
     if (!a->report_file.empty()) {
       report::Report rep{fmt::format("hevsim fuel: {}", spec.name), fmt::format("dt {:.3f} s", a->dt_s), {}, {}};
-      report::add_fuel(rep, report_entries, report_combined);
+      report::add_fuel(rep, result.entries, result.combined);
       report::write_report(a->report_file, rep);
     }
     if (a->json) print_json(out);

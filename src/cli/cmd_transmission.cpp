@@ -35,63 +35,10 @@ void run(const Options& o) {
   in.shift_engine_speed_rpm = o.engine_rpm;
   in.lockup_vehicle_speed_kmh = o.vehicle_kmh;
   const auto figures = derived_figures(t, in);
-
-  // Modes with a fixed engine/wheels ratio (gears, lock-up): overall ratio and km/h per 1000 rpm.
-  nlohmann::json fixed_ratios = nlohmann::json::array();
-  if (t.find_role(Role::engine) != npos && t.wheels() != npos)
-    for (std::size_t m = 0; m < t.mode_count(); ++m) {
-      const double itot = t.member_ratio(m, t.wheels(), t.role_index(Role::engine));
-      if (!std::isfinite(itot) || itot == 0.0) continue;
-      nlohmann::json f = {{"mode", t.description().modes[m].name}, {"engine_over_wheels", 1.0 / itot}};
-      if (std::isfinite(in.wheel_radius_m)) f["kmh_per_1000_rpm"] = units::rpm(1000.0) * itot * in.wheel_radius_m * units::m_s_to_kmh;
-      fixed_ratios.push_back(f);
-    }
-  auto mode_json = [&](std::size_t m) {
-    const auto& md = t.description().modes[m];
-    nlohmann::json engaged = nlohmann::json::array();
-    for (auto c : t.engaged_clutches(m)) engaged.push_back(t.clutches()[c].name);
-    nlohmann::json electric = nullptr;
-    if (t.has_one_way_clutch()) {
-      nlohmann::json free_held = nlohmann::json::array();
-      for (auto i : t.free_coordinates(m, true)) free_held.push_back(t.description().members[i].name);
-      electric = {{"degrees_of_freedom", t.degrees_of_freedom(m, true)}, {"free", free_held}};
-    }
-    return nlohmann::json{{"name", md.name},
-                          {"description", md.description},
-                          {"engaged", engaged},
-                          {"free", md.free},
-                          {"degrees_of_freedom", t.degrees_of_freedom(m)},
-                          {"engine_held", electric}};
-  };
-
+  nlohmann::json j = transmission_json(t, in, o.diagram);
   if (o.json) {
-    nlohmann::json j;
     j["vehicle"] = ref.vehicle_file.string();
     j["transmission_file"] = ref.transmission_file.string();
-    j["name"] = t.description().name;
-    if (std::isfinite(in.wheel_radius_m)) j["wheel_radius_m"] = in.wheel_radius_m;
-    j["shift_engine_speed_rpm"] = in.shift_engine_speed_rpm;
-    j["lockup_vehicle_speed_kmh"] = in.lockup_vehicle_speed_kmh;
-    for (const auto& f : figures) j[f.key] = f.value;
-    if (!fixed_ratios.empty()) j["fixed_ratio_modes"] = fixed_ratios;
-    nlohmann::json members = nlohmann::json::array();
-    for (const auto& m : t.description().members)
-      members.push_back({{"name", m.name}, {"symbol", m.symbol}, {"inertia_kgm2", m.inertia_kgm2}, {"role", role_name(m.role)}});
-    j["members"] = members;
-    j["modes"] = nlohmann::json::array();
-    for (std::size_t m = 0; m < t.mode_count(); ++m) j["modes"].push_back(mode_json(m));
-    if (o.diagram) {
-      nlohmann::json d = nlohmann::json::array();
-      for (const auto& s : speed_ratio_diagram(t)) {
-        nlohmann::json pts = nlohmann::json::array();
-        for (const auto& p : s.points) pts.push_back({{"ivar", p.ivar}, {"itot", p.itot}});
-        d.push_back({{"mode", s.mode},
-                     {"points", pts},
-                     {"electric_ivar", std::isfinite(s.electric_ivar) ? nlohmann::json(s.electric_ivar) : nullptr},
-                     {"asymptote_itot", std::isfinite(s.asymptote_itot) ? nlohmann::json(s.asymptote_itot) : nullptr}});
-      }
-      j["diagram"] = {{"x", "ivar = w_traction_motor / w_generator"}, {"y", "itot = w_wheels / w_engine"}, {"series", d}};
-    }
     print_json(j);
     return;
   }
@@ -112,9 +59,9 @@ void run(const Options& o) {
     const std::string value = percent ? fmt::format("{:+.4f} %", 100.0 * f.value) : fmt::format("{:.5f} {}", f.value, f.unit);
     std::cout << fmt::format("  {:<32} {:>16}  {}\n", f.key, value, f.description);
   }
-  if (!fixed_ratios.empty()) {
+  if (j.contains("fixed_ratio_modes")) {
     std::cout << "\nfixed-ratio modes (w_engine / w_wheels; vehicle speed per 1000 engine rpm):\n";
-    for (const auto& f : fixed_ratios)
+    for (const auto& f : j["fixed_ratio_modes"])
       std::cout << fmt::format("  {:<14} {:>9.4f}  {}\n", f["mode"].get<std::string>(), f["engine_over_wheels"].get<double>(),
                                f.contains("kmh_per_1000_rpm") ? fmt::format("{:.2f} km/h", f["kmh_per_1000_rpm"].get<double>()) : "");
   }

@@ -2,38 +2,15 @@
 // The rows of data_temp_c are used; voc_V, r_discharge_ohm and r_charge_ohm are required.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "components/load.h"
+#include "io/csv.h"
 #include "io/error.h"
-#include "io/number.h"
 
 namespace hevsim::components {
 
 namespace {
-
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-  }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-double parse_number(const std::filesystem::path& file, int line, const std::string& column, const std::string& s) {
-  if (s.empty()) io::fail(file, line, column, "expected a number, found an empty cell");
-  const auto v = io::parse_plain_decimal(s);  // as every CSV cell: no hex, inf or nan
-  if (!v) io::fail(file, line, column, "expected a finite number written as a plain decimal, found \"" + s + "\"");
-  return *v;
-}
 
 struct ModuleTables {
   std::vector<double> soc;
@@ -41,46 +18,36 @@ struct ModuleTables {
 };
 
 ModuleTables read_module_csv(const std::filesystem::path& file, double temp_c) {
-  std::ifstream in(file);
-  if (!in) io::fail(file, 0, "", "cannot open the file (expected an existing, readable CSV file)");
+  const io::CsvText csv = io::read_csv_text(file);
   ModuleTables out;
-  std::string text;
-  int n = 0;
-  bool header = false;
-  int header_line = 1;
-  std::vector<std::string> head;
-  while (std::getline(in, text)) {
-    ++n;
-    const auto first = text.find_first_not_of(" \t\r");
-    if (first == std::string::npos || text[first] == '#') continue;
-    const auto cells = split_cells(text);
-    if (!header) {
-      header = true;
-      header_line = n;
-      head = cells;
-      if (cells.size() < 4 || cells[0] != "quantity" || cells[1] != "temp_C")
-        io::fail(file, n, "", "expected the header \"quantity,temp_C,soc=0,...,soc=1\", found \"" + text + "\"");
-      for (std::size_t j = 2; j < cells.size(); ++j) {
-        if (cells[j].rfind("soc=", 0) != 0)
-          io::fail(file, n, "column " + std::to_string(j + 1), "expected \"soc=<fraction>\", found \"" + cells[j] + "\"");
-        const double s = parse_number(file, n, "column " + std::to_string(j + 1), cells[j].substr(4));
-        if (s < 0 || s > 1 || (!out.soc.empty() && !(s > out.soc.back())))
-          io::fail(file, n, "column " + std::to_string(j + 1),
-                   "expected SOC values in [0, 1], strictly increasing, found " + cells[j]);
-        out.soc.push_back(s);
-      }
-      continue;
-    }
+  const auto& head = csv.rows[0];
+  const int header_line = csv.lines[0];
+  if (head.size() < 4 || head[0] != "quantity" || head[1] != "temp_C") {
+    std::string found;
+    for (const auto& c : head) found += (found.empty() ? "" : ",") + c;
+    io::fail(file, header_line, "", "expected the header \"quantity,temp_C,soc=0,...,soc=1\", found \"" + found + "\"");
+  }
+  for (std::size_t j = 2; j < head.size(); ++j) {
+    const std::string column = "column " + std::to_string(j + 1);
+    if (head[j].rfind("soc=", 0) != 0) io::fail(file, header_line, column, "expected \"soc=<fraction>\", found \"" + head[j] + "\"");
+    const double s = io::csv_number(file, header_line, column, std::string_view(head[j]).substr(4));
+    if (s < 0 || s > 1 || (!out.soc.empty() && !(s > out.soc.back())))
+      io::fail(file, header_line, column, "expected SOC values in [0, 1], strictly increasing, found " + head[j]);
+    out.soc.push_back(s);
+  }
+  for (std::size_t i = 1; i < csv.rows.size(); ++i) {
+    const auto& cells = csv.rows[i];
+    const int n = csv.lines[i];
     if (cells.size() != head.size())
       io::fail(file, n, "", "expected " + std::to_string(head.size()) + " cells as in the header, found " +
                                 std::to_string(cells.size()));
-    const double t = parse_number(file, n, "column 2 (temp_C)", cells[1]);
+    const double t = io::csv_number(file, n, "column 2 (temp_C)", cells[1]);
     if (t != temp_c) continue;
     const std::string& q = cells[0];
     if (out.rows.contains(q)) io::fail(file, n, q, "appears twice for temp_C = " + std::to_string(temp_c));
     std::vector<double> values;
     for (std::size_t j = 2; j < cells.size(); ++j)
-      values.push_back(parse_number(file, n, "column " + std::to_string(j + 1) + " (" + head[j] + ")", cells[j]));
+      values.push_back(io::csv_number(file, n, "column " + std::to_string(j + 1) + " (" + head[j] + ")", cells[j]));
     // Positive, and bounded: a module's voltage up to 1 kV, its resistance up to 100 ohm.
     const double bound = q.starts_with("r_") ? 100.0 : 1000.0;
     for (double v : values)
@@ -88,7 +55,6 @@ ModuleTables read_module_csv(const std::filesystem::path& file, double temp_c) {
         io::fail(file, n, q, "expected values in (0, " + std::to_string(static_cast<int>(bound)) + "], found " + std::to_string(v));
     out.rows[q] = std::move(values);
   }
-  if (!header) io::fail(file, std::max(n, 1), "", "expected a header row and data rows, found an empty file");
   for (const char* q : {"voc_V", "r_discharge_ohm", "r_charge_ohm"})
     if (!out.rows.contains(q))
       io::fail(file, header_line, q, "missing row (expected a row \"" + std::string(q) + "\" at temp_C = " + std::to_string(temp_c) + ")");

@@ -174,19 +174,18 @@ std::vector<std::pair<std::string, double>> ConventionalSimulation::mode_time_s(
 }
 
 sim::DrivabilityReading ConventionalSimulation::drivability_reading() const {
-  sim::DrivabilityReading r;
-  r.speed_m_s = speed_m_s();
-  r.acceleration_m_s2 = run_.acceleration_m_s2;
-  r.traction_force_n = sim::wheel_drive_torque_nm(v_.transmission, run_.step, run_.applied_nm, iw_) / v_.body().wheel_radius_m;
-  r.pedal = run_.command.pedal;
-  r.brake = run_.command.brake;
+  sim::DrivabilityReading r = sim::driveline_drivability(driveline(0.0));
   r.engine_running = true;
   return r;
 }
 
+sim::DrivelineReading ConventionalSimulation::driveline(double target_speed_m_s) const {
+  return {run_.totals, target_speed_m_s, speed_m_s(), run_.acceleration_m_s2, run_.grade, run_.command, v_.transmission, run_.step,
+          run_.applied_nm, iw_, v_.body().wheel_radius_m};
+}
+
 Sample ConventionalSimulation::sample(double target_speed_m_s) const {
-  Sample x{sim::driveline_sample({run_.totals, target_speed_m_s, speed_m_s(), run_.acceleration_m_s2, run_.grade, run_.command, v_.transmission, run_.step,
-                                  run_.applied_nm, iw_, v_.body().wheel_radius_m})};
+  Sample x{sim::driveline_sample(driveline(target_speed_m_s))};
   x.gear = gear();
   x.clutch_phase = static_cast<int>(run_.control_out.phase);
   x.clutch_locked = clutch_engaged() ? 1 : 0;

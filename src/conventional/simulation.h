@@ -91,6 +91,8 @@ class ConventionalSimulation {
   sim::DrivabilityReading drivability_reading() const;
 
  private:
+  // What the time series and the drivability meter read alike of the driveline.
+  sim::DrivelineReading driveline(double target_speed_m_s) const;
   double project(std::size_t mode);  // returns the kinetic-energy loss
 
   const ConventionalVehicle& v_;

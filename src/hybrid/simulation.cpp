@@ -249,12 +249,7 @@ sim::DrivabilityScope Simulation::drivability_scope() const {
 sim::DrivabilityReading Simulation::drivability_reading() const {
   using control::OperatingMode;
   const auto& c = run_.control_out;
-  sim::DrivabilityReading r;
-  r.speed_m_s = speed_m_s();
-  r.acceleration_m_s2 = run_.acceleration_m_s2;
-  r.traction_force_n = sim::wheel_drive_torque_nm(v_.transmission, run_.step, run_.applied_nm, iw_) / v_.body().wheel_radius_m;
-  r.pedal = run_.command.pedal;
-  r.brake = run_.command.brake;
+  sim::DrivabilityReading r = sim::driveline_drivability(driveline(0.0));
   r.engine_running = c.fuel_on;
   r.lockup = transmission_mode() == 3;
   r.speed_loop = c.mode == OperatingMode::hybrid_1 || c.mode == OperatingMode::hybrid_2;
@@ -266,9 +261,13 @@ sim::DrivabilityReading Simulation::drivability_reading() const {
   return r;
 }
 
+sim::DrivelineReading Simulation::driveline(double target_speed_m_s) const {
+  return {run_.totals, target_speed_m_s, speed_m_s(), run_.acceleration_m_s2, run_.grade, run_.command, v_.transmission, run_.step,
+          run_.applied_nm, iw_, v_.body().wheel_radius_m};
+}
+
 Sample Simulation::sample(double target_speed_m_s) const {
-  Sample x{sim::driveline_sample({run_.totals, target_speed_m_s, speed_m_s(), run_.acceleration_m_s2, run_.grade, run_.command, v_.transmission, run_.step,
-                               run_.applied_nm, iw_, v_.body().wheel_radius_m})};
+  Sample x{sim::driveline_sample(driveline(target_speed_m_s))};
   x.effective_pedal = run_.control_out.effective_pedal;
   x.operating_mode = static_cast<int>(run_.control_out.mode);
   x.engine_state = static_cast<int>(run_.control_out.engine_state);

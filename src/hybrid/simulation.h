@@ -101,6 +101,8 @@ class Simulation {
   void restore(const HybridRunState& snapshot) { run_ = snapshot; }
 
  private:
+  // What the time series and the drivability meter read alike of the driveline.
+  sim::DrivelineReading driveline(double target_speed_m_s) const;
   const HybridVehicle& v_;
   HybridRunState run_;
   ComponentMaps maps_;  // the machines with this run's lookup memory

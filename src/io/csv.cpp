@@ -46,14 +46,9 @@ std::string cell_key(std::size_t col, std::string_view name) {
 
 double parse_cell(const std::filesystem::path& file, int line, std::size_t col, std::string_view name,
                   std::string_view raw) {
-  const std::string_view s = trim(raw);
-  if (s.empty()) fail(file, line, cell_key(col, name), "expected a number, found an empty cell");
   // Plain decimals only (io/number.h): no hex floats, inf, nan or a leading '+'.
-  const auto v = parse_plain_decimal(s);
-  if (!v)
-    fail(file, line, cell_key(col, name),
-         "expected a finite number written as a plain decimal (like 12.5, -3 or 1.2e-3), found \"" + std::string(s) + "\"");
-  return *v;
+  if (const auto v = parse_plain_decimal(trim(raw))) return *v;
+  return csv_number(file, line, cell_key(col, name), raw);  // the error, its key built only now
 }
 
 std::string fmt_rows(std::size_t n) {
@@ -98,6 +93,32 @@ Lines split_lines(const std::filesystem::path& file, std::string_view text) {
 }  // namespace
 
 CsvTable read_csv(const std::filesystem::path& file) { return parse_csv(read_text(file), file); }
+
+CsvText read_csv_text(const std::filesystem::path& file) { return parse_csv_text(read_text(file), file); }
+
+CsvText parse_csv_text(std::string_view text, const std::filesystem::path& file) {
+  const Lines lines = split_lines(file, text);
+  CsvText t;
+  t.file = file;
+  std::vector<std::string_view> cells;
+  for (std::size_t i = 0; i < lines.text.size(); ++i) {
+    split(lines.text[i], cells);
+    auto& row = t.rows.emplace_back();
+    for (const auto c : cells) row.emplace_back(trim(c));
+    t.lines.push_back(lines.number[i]);
+  }
+  return t;
+}
+
+double csv_number(const std::filesystem::path& file, int line, const std::string& column, std::string_view cell) {
+  const std::string_view s = trim(cell);
+  if (s.empty()) fail(file, line, column, "expected a number, found an empty cell");
+  const auto v = parse_plain_decimal(s);
+  if (!v)
+    fail(file, line, column,
+         "expected a finite number written as a plain decimal (like 12.5, -3 or 1.2e-3), found \"" + std::string(s) + "\"");
+  return *v;
+}
 
 CsvTable parse_csv(std::string_view text, const std::filesystem::path& file) {
   const Lines lines = split_lines(file, text);

@@ -52,6 +52,19 @@ struct CsvGrid {
 CsvGrid read_grid_csv(const std::filesystem::path& file, const std::string& expected_axes = "");
 CsvGrid parse_grid_csv(std::string_view text, const std::filesystem::path& file, const std::string& expected_axes = "");
 
+// A table whose cells are not all numbers (the battery's module tables: a quantity's name, then
+// numbers): every line that is not blank or a comment, split into trimmed cells, with the same
+// file checks as the readers above. csv_number() reads a cell as they do.
+struct CsvText {
+  std::filesystem::path file;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> lines;  // file line of each row
+};
+CsvText read_csv_text(const std::filesystem::path& file);
+CsvText parse_csv_text(std::string_view text, const std::filesystem::path& file);
+// A plain decimal number, or an error naming the file, the line and `column`.
+double csv_number(const std::filesystem::path& file, int line, const std::string& column, std::string_view cell);
+
 // A 1-D table from two columns of a column table; x must be strictly increasing.
 numerics::Table1D table_from_columns(const CsvTable& csv, const std::string& x, const std::string& y,
                                      numerics::Extrapolation policy = numerics::Extrapolation::clamp);

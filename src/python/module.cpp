@@ -254,35 +254,6 @@ struct FuelArgs {
   std::optional<int> max_repeats;
 };
 
-// The entry's (or the file's) settings with the call's arguments, as the CLI's options.
-sc::FuelSettings settings_for(const FuelArgs& a, sc::FuelSettings s) {
-  if (!a.soc.empty()) {
-    if (a.soc.size() < 2) bad_argument("soc", "expected at least 2 start SOCs for a regression");
-    s.soc_list = a.soc;
-    std::sort(s.soc_list.begin(), s.soc_list.end());
-  }
-  if (!a.methods.empty()) {
-    s.methods.clear();
-    for (const auto& m : a.methods) {
-      if (m == "all") s.methods = {sc::FuelMethod::regression, sc::FuelMethod::multicycle, sc::FuelMethod::balanced};
-      else if (m == "regression" || m == "multicycle" || m == "balanced") s.methods.push_back(sc::parse_fuel_method(m));
-      else bad_argument("method", fmt::format("expected regression, multicycle, balanced or all, found \"{}\"", m));
-    }
-  }
-  if (a.soc_tolerance) s.multicycle.soc_tolerance = *a.soc_tolerance;
-  if (a.multicycle_soc) s.multicycle.soc_start = *a.multicycle_soc;
-  if (a.max_repeats) s.multicycle.max_repeats = *a.max_repeats;
-  if (a.balanced_tolerance) s.balanced.delta_soc_tolerance = *a.balanced_tolerance;
-  return s;
-}
-
-sc::CycleFuelResult run_entry(const sc::FuelRunner& r, const FuelArgs& a, const sc::MatrixEntry& e) {
-  const auto trace = cycle::load_cycle(io::resolve_cycle(e.cycle));
-  auto res = sc::run_fuel(r, trace, e.name, a.engine_temp_c.value_or(e.engine_temp_c), settings_for(a, e.settings));
-  res.label = e.label;
-  return res;
-}
-
 py::object fuel(const Vehicle& v, const std::optional<std::string>& cycle_arg, bool matrix_all, FuelArgs a,
                 double dt_s, std::optional<double> mass_kg, const std::optional<std::string>& matrix_file) {
   if (matrix_all == cycle_arg.has_value()) bad_argument("fuel", "give either a cycle or matrix=True");
@@ -295,54 +266,27 @@ py::object fuel(const Vehicle& v, const std::optional<std::string>& cycle_arg, b
     bad_argument("max_repeats", fmt::format("expected a whole number in 2 .. 100, found {}", *a.max_repeats));
   check_range("dt_s", dt_s, sim::min_step_s, sim::max_step_s, "s");
   check_range("mass_kg", mass_kg, components::min_mass_kg, components::max_mass_kg, "kg");
+  if (a.soc.size() == 1) bad_argument("soc", "expected at least 2 start SOCs for a regression");
+  for (const auto& m : a.methods)
+    if (m != "all" && m != "regression" && m != "multicycle" && m != "balanced")
+      bad_argument("method", fmt::format("expected regression, multicycle, balanced or all, found \"{}\"", m));
+  sc::FuelOverrides o;
+  o.soc_list = a.soc;
+  o.methods = sc::parse_fuel_methods(a.methods);
+  o.engine_temp_c = a.engine_temp_c;
+  o.soc_tolerance = a.soc_tolerance;
+  o.multicycle_soc = a.multicycle_soc;
+  o.max_repeats = a.max_repeats;
+  o.balanced_tolerance = a.balanced_tolerance;
   json out;
   {
     py::gil_scoped_release release;
-    const auto& spec = *v.spec;
     const auto matrix = sc::load_fuel_matrix(matrix_file ? fs::path(*matrix_file) : sc::default_fuel_matrix_file());
     sc::FuelRunner runner;
-    runner.spec = &spec;
+    runner.spec = v.spec.get();
     runner.mass_kg = mass_kg;
     runner.dt_s = dt_s;
-    const double co2 = runner.co2_kg_per_l();
-    if (matrix_all) {
-      std::vector<sc::CycleFuelResult> results;
-      for (const auto& e : matrix.entries) results.push_back(run_entry(runner, a, e));
-      json entries = json::array(), combos = json::array();
-      for (const auto& r : results) entries.push_back(r.to_json());
-      for (const auto& c : matrix.combinations) {
-        std::vector<sc::CycleFuelResult> parts;
-        for (const auto& p : c.parts)
-          for (const auto& r : results)
-            if (r.name == p) parts.push_back(r);
-        combos.push_back(sc::combine(c, std::move(parts), co2).to_json());
-      }
-      out["vehicle"] = spec.name;
-      out["matrix_file"] = matrix.file.string();
-      out["dt_s"] = dt_s;
-      out["entries"] = entries;
-      out["combined"] = combos;
-    } else if (const auto* c = matrix.find_combination(*cycle_arg)) {
-      std::vector<sc::CycleFuelResult> parts;
-      for (const auto& p : c->parts) parts.push_back(run_entry(runner, a, *matrix.find_entry(p)));
-      out = sc::combine(*c, std::move(parts), co2).to_json();
-      out["vehicle"] = spec.name;
-      out["dt_s"] = dt_s;
-    } else {
-      sc::CycleFuelResult r;
-      if (const auto* e = matrix.find_entry(*cycle_arg)) {
-        r = run_entry(runner, a, *e);
-      } else {
-        // A cycle outside the matrix: the file's defaults, regression unless asked otherwise.
-        auto s = matrix.defaults;
-        s.methods = {sc::FuelMethod::regression};
-        const auto trace = cycle::load_cycle(io::resolve_cycle(*cycle_arg));
-        r = sc::run_fuel(runner, trace, trace.name, a.engine_temp_c.value_or(20.0), settings_for(a, s));
-      }
-      out = r.to_json();
-      out["vehicle"] = spec.name;
-      out["dt_s"] = dt_s;
-    }
+    out = sc::run_fuel_request(runner, matrix, matrix_all ? std::string() : *cycle_arg, o).json;
   }
   return to_py(out);
 }
@@ -419,57 +363,9 @@ py::object transmission_figures(const Vehicle& v, bool diagram, std::optional<do
     in.wheel_radius_m = wheel_radius_m.value_or(v.spec->body.wheel_radius_m);
     in.shift_engine_speed_rpm = engine_rpm;
     in.lockup_vehicle_speed_kmh = vehicle_kmh;
-    const auto figures = derived_figures(t, in);
-    json fixed_ratios = json::array();
-    if (t.find_role(Role::engine) != npos && t.wheels() != npos)
-      for (std::size_t m = 0; m < t.mode_count(); ++m) {
-        const double itot = t.member_ratio(m, t.wheels(), t.role_index(Role::engine));
-        if (!std::isfinite(itot) || itot == 0.0) continue;
-        json f = {{"mode", t.description().modes[m].name}, {"engine_over_wheels", 1.0 / itot}};
-        if (std::isfinite(in.wheel_radius_m))
-          f["kmh_per_1000_rpm"] = units::rpm(1000.0) * itot * in.wheel_radius_m * units::m_s_to_kmh;
-        fixed_ratios.push_back(f);
-      }
-    auto mode_json = [&](std::size_t m) {
-      const auto& md = t.description().modes[m];
-      json engaged = json::array();
-      for (auto c : t.engaged_clutches(m)) engaged.push_back(t.clutches()[c].name);
-      json electric = nullptr;
-      if (t.has_one_way_clutch()) {
-        json free_held = json::array();
-        for (auto i : t.free_coordinates(m, true)) free_held.push_back(t.description().members[i].name);
-        electric = {{"degrees_of_freedom", t.degrees_of_freedom(m, true)}, {"free", free_held}};
-      }
-      return json{{"name", md.name},       {"description", md.description},
-                  {"engaged", engaged},    {"free", md.free},
-                  {"degrees_of_freedom", t.degrees_of_freedom(m)}, {"engine_held", electric}};
-    };
+    j = transmission_json(t, in, diagram);
     j["vehicle"] = v.spec->file.string();
     j["transmission_file"] = v.spec->transmission_file.string();
-    j["name"] = t.description().name;
-    if (std::isfinite(in.wheel_radius_m)) j["wheel_radius_m"] = in.wheel_radius_m;
-    j["shift_engine_speed_rpm"] = in.shift_engine_speed_rpm;
-    j["lockup_vehicle_speed_kmh"] = in.lockup_vehicle_speed_kmh;
-    for (const auto& f : figures) j[f.key] = f.value;
-    if (!fixed_ratios.empty()) j["fixed_ratio_modes"] = fixed_ratios;
-    json members = json::array();
-    for (const auto& m : t.description().members)
-      members.push_back({{"name", m.name}, {"symbol", m.symbol}, {"inertia_kgm2", m.inertia_kgm2}, {"role", role_name(m.role)}});
-    j["members"] = members;
-    j["modes"] = json::array();
-    for (std::size_t m = 0; m < t.mode_count(); ++m) j["modes"].push_back(mode_json(m));
-    if (diagram) {
-      json d = json::array();
-      for (const auto& s : speed_ratio_diagram(t)) {
-        json pts = json::array();
-        for (const auto& p : s.points) pts.push_back({{"ivar", p.ivar}, {"itot", p.itot}});
-        d.push_back({{"mode", s.mode},
-                     {"points", pts},
-                     {"electric_ivar", std::isfinite(s.electric_ivar) ? json(s.electric_ivar) : nullptr},
-                     {"asymptote_itot", std::isfinite(s.asymptote_itot) ? json(s.asymptote_itot) : nullptr}});
-      }
-      j["diagram"] = {{"x", "ivar = w_traction_motor / w_generator"}, {"y", "itot = w_wheels / w_engine"}, {"series", d}};
-    }
   }
   return to_py(j);
 }

@@ -597,4 +597,74 @@ CombinedFuelResult combine(const MatrixCombination& c, std::vector<CycleFuelResu
   return out;
 }
 
+FuelSettings FuelOverrides::applied_to(FuelSettings s) const {
+  if (!soc_list.empty()) {
+    if (soc_list.size() < 2) throw io::DataError("soc: expected at least 2 start SOCs for a regression");
+    s.soc_list = soc_list;
+    std::sort(s.soc_list.begin(), s.soc_list.end());
+  }
+  if (!methods.empty()) s.methods = methods;
+  if (soc_tolerance) s.multicycle.soc_tolerance = *soc_tolerance;
+  if (multicycle_soc) s.multicycle.soc_start = *multicycle_soc;
+  if (max_repeats) s.multicycle.max_repeats = *max_repeats;
+  if (balanced_tolerance) s.balanced.delta_soc_tolerance = *balanced_tolerance;
+  return s;
+}
+
+std::vector<FuelMethod> parse_fuel_methods(const std::vector<std::string>& names) {
+  std::vector<FuelMethod> out;
+  for (const auto& n : names) {
+    if (n == "all") out = {FuelMethod::regression, FuelMethod::multicycle, FuelMethod::balanced};
+    else out.push_back(parse_fuel_method(n));
+  }
+  return out;
+}
+
+FuelRequestResult run_fuel_request(const FuelRunner& r, const FuelMatrix& m, const std::string& cycle,
+                                   const FuelOverrides& o) {
+  auto run_entry = [&](const MatrixEntry& e) {
+    const auto trace = cycle::load_cycle(io::resolve_cycle(e.cycle));
+    auto res = run_fuel(r, trace, e.name, o.engine_temp_c.value_or(e.engine_temp_c), o.applied_to(e.settings));
+    res.label = e.label;
+    return res;
+  };
+  const double co2 = r.co2_kg_per_l();
+  FuelRequestResult out;
+  auto& j = out.json;
+  if (cycle.empty()) {
+    for (const auto& e : m.entries) out.entries.push_back(run_entry(e));
+    for (const auto& c : m.combinations) {
+      std::vector<CycleFuelResult> parts;
+      for (const auto& p : c.parts)
+        for (const auto& e : out.entries)
+          if (e.name == p) parts.push_back(e);
+      out.combined.push_back(combine(c, std::move(parts), co2));
+    }
+    nlohmann::json entries = nlohmann::json::array(), combined = nlohmann::json::array();
+    for (const auto& e : out.entries) entries.push_back(e.to_json());
+    for (const auto& c : out.combined) combined.push_back(c.to_json());
+    j["matrix_file"] = m.file.string();
+    j["entries"] = entries;
+    j["combined"] = combined;
+  } else if (const auto* c = m.find_combination(cycle)) {
+    std::vector<CycleFuelResult> parts;
+    for (const auto& p : c->parts) parts.push_back(run_entry(*m.find_entry(p)));
+    out.combined.push_back(combine(*c, std::move(parts), co2));
+    out.entries = out.combined.back().parts;
+    j = out.combined.back().to_json();
+  } else if (const auto* e = m.find_entry(cycle)) {
+    out.entries.push_back(run_entry(*e));
+    j = out.entries.back().to_json();
+  } else {
+    auto s = m.defaults;
+    s.methods = {FuelMethod::regression};
+    const auto trace = cycle::load_cycle(io::resolve_cycle(cycle));
+    out.entries.push_back(run_fuel(r, trace, trace.name, o.engine_temp_c.value_or(20.0), o.applied_to(s)));
+    j = out.entries.back().to_json();
+  }
+  j["vehicle"] = r.spec->name;
+  j["dt_s"] = r.dt_s;
+  return out;
+}
+
 }  // namespace hevsim::scenarios

@@ -234,4 +234,29 @@ struct CombinedFuelResult {
 
 CombinedFuelResult combine(const MatrixCombination& c, std::vector<CycleFuelResult> parts, double co2_kg_per_l);
 
+// ---------------------------------------------------------------- a request
+
+// What a command line or a script changes of the matrix file's settings (unset or empty: the
+// file's, or the entry's).
+struct FuelOverrides {
+  std::vector<double> soc_list;     // the regression's start SOCs, at least 2
+  std::vector<FuelMethod> methods;
+  std::optional<double> engine_temp_c, soc_tolerance, multicycle_soc, balanced_tolerance;
+  std::optional<int> max_repeats;
+  FuelSettings applied_to(FuelSettings s) const;
+};
+
+// "regression", "multicycle", "balanced", or "all" for the three.
+std::vector<FuelMethod> parse_fuel_methods(const std::vector<std::string>& names);
+
+// One request: the whole matrix (`cycle` empty), one of its combinations, one of its entries,
+// or a cycle outside it (the file's defaults, regression unless asked otherwise, 20 C).
+struct FuelRequestResult {
+  std::vector<CycleFuelResult> entries;      // the entries run (a combination's parts)
+  std::vector<CombinedFuelResult> combined;  // the combinations derived from them
+  nlohmann::json json;                       // as `hevsim fuel --json` prints it
+};
+FuelRequestResult run_fuel_request(const FuelRunner& r, const FuelMatrix& m, const std::string& cycle,
+                                   const FuelOverrides& o);
+
 }  // namespace hevsim::scenarios

@@ -34,6 +34,16 @@ DrivelineSample driveline_sample(const DrivelineReading& d) {
   return x;
 }
 
+DrivabilityReading driveline_drivability(const DrivelineReading& d) {
+  DrivabilityReading r;
+  r.speed_m_s = d.speed_m_s;
+  r.acceleration_m_s2 = d.acceleration_m_s2;
+  r.traction_force_n = wheel_drive_torque_nm(d.transmission, d.step, d.applied_nm, d.wheels) / d.wheel_radius_m;
+  r.pedal = d.command.pedal;
+  r.brake = d.command.brake;
+  return r;
+}
+
 cycle::DriveCycle repeated(const cycle::DriveCycle& c, int n) {
   if (n <= 1) return c;
   cycle::DriveCycle r;

@@ -118,6 +118,9 @@ struct DrivelineReading {
   double wheel_radius_m;
 };
 DrivelineSample driveline_sample(const DrivelineReading& d);
+// The drivability meter's reading of the same: speed, acceleration, traction force, pedals (the
+// architecture adds the rest).
+DrivabilityReading driveline_drivability(const DrivelineReading& d);
 // The powertrain's torque on the wheels in the last transmission step (what accelerates the car
 // against its road load, drag and brake): the time series' wheel_torque_nm.
 double wheel_drive_torque_nm(const transmission::Transmission& tx, const transmission::StepResult& step,

@@ -117,4 +117,63 @@ std::vector<DiagramSeries> speed_ratio_diagram(const Transmission& t, int sample
   return out;
 }
 
+nlohmann::json transmission_json(const Transmission& t, const FigureInputs& in, bool diagram) {
+  using nlohmann::json;
+  const auto& d = t.description();
+  json j;
+  j["name"] = d.name;
+  if (std::isfinite(in.wheel_radius_m)) j["wheel_radius_m"] = in.wheel_radius_m;
+  j["shift_engine_speed_rpm"] = in.shift_engine_speed_rpm;
+  j["lockup_vehicle_speed_kmh"] = in.lockup_vehicle_speed_kmh;
+  for (const auto& f : derived_figures(t, in)) j[f.key] = f.value;
+
+  // Modes with a fixed engine/wheels ratio (gears, lock-up).
+  json fixed_ratios = json::array();
+  if (t.find_role(Role::engine) != npos && t.wheels() != npos)
+    for (std::size_t m = 0; m < t.mode_count(); ++m) {
+      const double itot = t.member_ratio(m, t.wheels(), t.role_index(Role::engine));
+      if (!std::isfinite(itot) || itot == 0.0) continue;
+      json f = {{"mode", d.modes[m].name}, {"engine_over_wheels", 1.0 / itot}};
+      if (std::isfinite(in.wheel_radius_m)) f["kmh_per_1000_rpm"] = units::rpm(1000.0) * itot * in.wheel_radius_m * units::m_s_to_kmh;
+      fixed_ratios.push_back(f);
+    }
+  if (!fixed_ratios.empty()) j["fixed_ratio_modes"] = fixed_ratios;
+
+  json members = json::array();
+  for (const auto& m : d.members)
+    members.push_back({{"name", m.name}, {"symbol", m.symbol}, {"inertia_kgm2", m.inertia_kgm2}, {"role", role_name(m.role)}});
+  j["members"] = members;
+  j["modes"] = json::array();
+  for (std::size_t m = 0; m < t.mode_count(); ++m) {
+    json engaged = json::array();
+    for (auto c : t.engaged_clutches(m)) engaged.push_back(t.clutches()[c].name);
+    json held = nullptr;
+    if (t.has_one_way_clutch()) {
+      json free_held = json::array();
+      for (auto i : t.free_coordinates(m, true)) free_held.push_back(d.members[i].name);
+      held = {{"degrees_of_freedom", t.degrees_of_freedom(m, true)}, {"free", free_held}};
+    }
+    j["modes"].push_back({{"name", d.modes[m].name},
+                          {"description", d.modes[m].description},
+                          {"engaged", engaged},
+                          {"free", d.modes[m].free},
+                          {"degrees_of_freedom", t.degrees_of_freedom(m)},
+                          {"engine_held", held}});
+  }
+  if (diagram) {
+    auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    json series = json::array();
+    for (const auto& s : speed_ratio_diagram(t)) {
+      json pts = json::array();
+      for (const auto& p : s.points) pts.push_back({{"ivar", p.ivar}, {"itot", p.itot}});
+      series.push_back({{"mode", s.mode},
+                        {"points", pts},
+                        {"electric_ivar", finite_or_null(s.electric_ivar)},
+                        {"asymptote_itot", finite_or_null(s.asymptote_itot)}});
+    }
+    j["diagram"] = {{"x", "ivar = w_traction_motor / w_generator"}, {"y", "itot = w_wheels / w_engine"}, {"series", series}};
+  }
+  return j;
+}
+
 }  // namespace hevsim::transmission

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "transmission/transmission.h"
 
 namespace hevsim::transmission {
@@ -49,5 +51,12 @@ struct DiagramSeries {
 // Needs members with roles engine, wheels, generator and traction_motor.
 std::vector<DiagramSeries> speed_ratio_diagram(const Transmission& t, int samples = 400, double itot_max = 1.0,
                                                double ivar_limit = 20.0);
+
+// The transmission as `hevsim transmission --json` and the Python module show it: name, the
+// inputs above, the derived figures by key, the fixed-ratio modes (engine over wheels, and km/h
+// per 1000 rpm where the radius is known), members, modes (engaged clutches, free members,
+// degrees of freedom, with the engine held where a one-way clutch can hold it) and, with
+// `diagram`, the speed-ratio diagram.
+nlohmann::json transmission_json(const Transmission& t, const FigureInputs& in, bool diagram);
 
 }  // namespace hevsim::transmission

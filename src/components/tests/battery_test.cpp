@@ -4,6 +4,7 @@
 
 #include "components/battery.h"
 #include "components/load.h"
+#include "io/output.h"
 #include "shipped.h"
 
 using namespace hevsim;
@@ -171,6 +172,19 @@ TEST(BatteryLoad, BadFilesGiveThePreciseMessage) {
   ht::write("module.csv", "quantity,temp_C,soc=0,soc=0\nvoc_V,25,7,8\n");
   EXPECT_EQ(error_of([&] { components::load_battery(h); }),
             bad_head.string() + ":1: column 4: expected SOC values in [0, 1], strictly increasing, found soc=0");
+  // Read as every CSV file: a byte-order mark is refused, a hex number is not a number.
+  ht::write("module.csv", "\xEF\xBB\xBFquantity,temp_C,soc=0,soc=1\nvoc_V,25,7,8\n");
+  EXPECT_NE(error_of([&] { components::load_battery(h); }).find("byte-order mark"), std::string::npos);
+  ht::write("module.csv", "quantity,temp_C,soc=0,soc=1\nvoc_V,25,0x7,8\n");
+  EXPECT_EQ(error_of([&] { components::load_battery(h); }),
+            bad_head.string() + ":2: column 3 (soc=0): expected a finite number written as a plain decimal (like 12.5, -3 or "
+                                "1.2e-3), found \"0x7\"");
+}
+
+TEST(BatteryLoad, TheModuleTableIsAnInputNoOutputMayOverwrite) {
+  (void)reference_params();
+  const auto module = ht::data_path("components/ESS_NIMH6_per_module.csv");
+  EXPECT_NE(error_of([&] { io::check_output_file(module); }).find("is an input file of this run"), std::string::npos);
 }
 
 // The step's limit check: allowed_power_w() is the terminal power evaluate() delivers, for

@@ -92,7 +92,6 @@ class RuleBasedStrategy {
   RuleBasedStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
   RuleBasedState initial_state(bool engine_running, int transmission_mode) const;
   ControlOutputs step(RuleBasedState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
-  const TorqueSplit& torque_split() const { return split_; }
 
  private:
   const PlantFigures& plant_;

@@ -6,10 +6,18 @@
 // own, enums and flags as integers, with a static fields() list naming every column with its
 // unit. A TimeSeries takes the samples of one type and keeps them as named columns, so that
 // the exports (CSV, MAT-file, NumPy) and the plots read any architecture's record alike.
+//
+// The columns share one block of memory (column by column, each with room for `capacity_`
+// rows), reserved once before a run: one allocation instead of one per column. Runs that
+// follow one another in a process (a sweep, the Python module, a benchmark) then reuse the
+// freed block, where per-column allocations were returned to the system at every free and
+// faulted in page by page at every run.
 #include <algorithm>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <span>
+#include <utility>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -51,6 +59,23 @@ std::vector<Field<S>> trace_fields() {
 
 class TimeSeries {
  public:
+  TimeSeries() = default;
+  TimeSeries(const TimeSeries& other);  // the rows recorded, without the spare room
+  TimeSeries& operator=(const TimeSeries& other);
+  TimeSeries(TimeSeries&& other) noexcept { swap(other); }
+  TimeSeries& operator=(TimeSeries&& other) noexcept {
+    TimeSeries gone(std::move(other));
+    swap(gone);
+    return *this;
+  }
+  void swap(TimeSeries& other) noexcept {
+    std::swap(columns_, other.columns_);
+    std::swap(values_, other.values_);
+    std::swap(rows_, other.rows_);
+    std::swap(capacity_, other.capacity_);
+    std::swap(type_, other.type_);
+  }
+
   // The first sample appended fixes the columns (its type's fields()); later samples must be of
   // the same type.
   template <class S>
@@ -58,7 +83,9 @@ class TimeSeries {
     const auto& fields = S::fields();
     if (columns_.empty()) set_columns(fields);
     check_type(static_cast<const void*>(&fields));
-    for (std::size_t j = 0; j < fields.size(); ++j) columns_[j].values.push_back(fields[j].value(s));
+    if (rows_ == capacity_) grow(std::max<std::size_t>(2 * capacity_, 256));
+    double* row = values_.get() + rows_;
+    for (std::size_t j = 0; j < fields.size(); ++j) row[j * capacity_] = fields[j].value(s);
     ++rows_;
   }
   // Room for this many samples of type S (the columns are fixed to S's).
@@ -67,7 +94,7 @@ class TimeSeries {
     const auto& fields = S::fields();
     if (columns_.empty()) set_columns(fields);
     check_type(static_cast<const void*>(&fields));
-    for (auto& c : columns_) c.values.reserve(rows);
+    if (rows > capacity_) grow(rows);
   }
   void clear();  // drops the samples, keeps the columns
 
@@ -94,7 +121,7 @@ class TimeSeries {
     begin = std::min(begin, end);
     std::vector<S> out(end - begin);
     for (std::size_t j = 0; j < fields.size(); ++j)
-      for (std::size_t i = begin; i < end; ++i) fields[j].assign(out[i - begin], columns_[j].values[i]);
+      for (std::size_t i = begin; i < end; ++i) fields[j].assign(out[i - begin], values_[j * capacity_ + i]);
     return out;
   }
 
@@ -105,18 +132,19 @@ class TimeSeries {
   struct Column {
     std::string name;
     bool integer = false;
-    std::vector<double> values;
   };
   template <class S>
   void set_columns(const std::vector<Field<S>>& fields) {
     type_ = static_cast<const void*>(&fields);
-    for (const auto& f : fields) columns_.push_back({f.name, f.integer(), {}});
+    for (const auto& f : fields) columns_.push_back({f.name, f.integer()});
   }
+  void grow(std::size_t capacity);  // keeps the rows recorded
+  std::size_t index_of(std::string_view name) const;
   void check_type(const void* fields) const;
-  const Column& find(std::string_view name) const;
 
   std::vector<Column> columns_;
-  std::size_t rows_ = 0;
+  std::unique_ptr<double[]> values_;  // column j, row i at [j * capacity_ + i]
+  std::size_t rows_ = 0, capacity_ = 0;
   const void* type_ = nullptr;  // the fields() list of the sample type recorded
 };
 

@@ -8,7 +8,7 @@ set -euo pipefail
 set -m  # job control: a background job keeps SIGINT (a non-interactive shell would ignore it there)
 hevsim=$1
 work=$2
-args=(study reference-hev --out "$work/study" --no-traction --no-compare)
+args=(study reference-hev --out "$work/study" --no-traction --no-compare --no-optimal)
 rm -rf "$work"
 mkdir -p "$work"
 "$hevsim" "${args[@]}" >/dev/null

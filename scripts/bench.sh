@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 # HEVSIM_BUILD_DIR: an already configured build folder to use instead of setting up build/.
 b=${HEVSIM_BUILD_DIR:-build}
 if [ -z "${HEVSIM_BUILD_DIR:-}" ]; then scripts/setup.sh build; fi
-cmake --build "$b" --target hevsim hevsim_bench -j"$(nproc)" >/dev/null
+cmake --build "$b" --target hevsim hevsim_bench hevsim_optimal_bench -j"$(nproc)" >/dev/null
 out=bench/results.md
 {
   echo "# Benchmark results"
@@ -63,4 +63,21 @@ out=bench/results.md
   rss() { { /usr/bin/time -v "$b/hevsim" sweep "$1" --threads 2 >/dev/null; } 2>&1 | awk -F: '/Maximum resident/ {print $2}' | sed 's/^ //'; }
   echo "Peak memory (2 threads): 8 runs (data/sweeps/example.toml) $(rss data/sweeps/example.toml) kB," \
        "32 runs (data/sweeps/scaling.toml) $(rss data/sweeps/scaling.toml) kB: summaries only, no growth with the run count"
+  echo
+  echo '## DP fuel bound: `hevsim_optimal_bench` (NEDC, default grid, 1 and 2 threads) and the whole `hevsim optimal` command'
+  echo
+  echo "Issue 19's target: the NEDC solve within 20 s and 2 GB on the two cores, the same result for 1 and 2 threads"
+  echo '(same_as_1_thread = 1: the 2-thread bound and cost-to-go are the 1-thread ones bit for bit).'
+  echo
+  echo '```'
+  $b/bench/hevsim_optimal_bench 2>&1 | grep -vE '^\*\*\*|^$'
+  echo '```'
+  echo
+  tv=$(mktemp)
+  { /usr/bin/time -v "$b/hevsim" optimal reference-hev nedc --threads 2 >/dev/null; } 2>"$tv" || true
+  echo "Whole command \`hevsim optimal reference-hev nedc --threads 2\` (the DP, the rule-based and ECMS figures):" \
+       "elapsed $(awk -F': ' '/Elapsed/ {print $2}' "$tv"), peak memory $(awk -F: '/Maximum resident/ {print $2}' "$tv" | sed 's/^ //') kB"
+  rm -f "$tv"
+  echo
+  echo "Load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
 } | tee "$out"

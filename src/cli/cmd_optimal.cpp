@@ -17,10 +17,8 @@
 #include "io/data_paths.h"
 #include "io/error.h"
 #include "io/output.h"
-#include "optimal/compare.h"
-#include "optimal/dp.h"
-#include "optimal/ecms_tuning.h"
-#include "optimal/replay.h"
+#include "optimal/comparison.h"
+#include "report/figures.h"
 #include "scenarios/scenario.h"
 #include "vehicle/vehicle.h"
 
@@ -28,28 +26,14 @@ namespace hevsim::cli {
 namespace {
 
 struct OptimalArgs {
-  std::string vehicle, cycle, out_dir, grid_file;
+  std::string vehicle, cycle, out_dir, grid_file, report_file;
   double soc_start = 0.6, soc_step = 0.0, start_cost_g = -1.0, rule_engine_temp_c = -1000.0, mass_kg = 0.0;
   unsigned threads = 0;
   bool json = false, no_rule_based = false, no_ecms = false, replay = false;
 };
 
-// The strategies beside the bound, in the order printed.
-struct Strategies {
-  std::optional<optimal::RuleBasedFigure> rule_based, ecms_tuned, ecms_adaptive;
-  std::optional<optimal::EcmsTuning> tuning;
-  std::optional<optimal::ReplayResult> replay;
-  double adaptive_soc_end = 0;
-  std::vector<std::pair<std::string, const optimal::RuleBasedFigure*>> list() const {
-    std::vector<std::pair<std::string, const optimal::RuleBasedFigure*>> out;
-    if (rule_based) out.emplace_back("rule-based", &*rule_based);
-    if (ecms_tuned) out.emplace_back("ECMS tuned", &*ecms_tuned);
-    if (ecms_adaptive) out.emplace_back("ECMS adaptive", &*ecms_adaptive);
-    return out;
-  }
-};
-
-void print_text(const optimal::Result& r, const Strategies& st) {
+void print_text(const optimal::Comparison& c) {
+  const auto& r = c.dp;
   std::cout << fmt::format("{} on {}: {:.2f} km, {} stages; dynamic-programming fuel bound (warm engine, quasi-static)\n",
                            r.vehicle, r.cycle, r.distance_m / 1000.0, r.stages);
   std::cout << fmt::format("  DP minimum      {:8.1f} g   {:6.3f} l/100 km   {:6.1f} g CO2/km\n", r.fuel_g,
@@ -69,35 +53,26 @@ void print_text(const optimal::Result& r, const Strategies& st) {
                            r.mean_controls, r.mean_kept, r.threads, r.solve_s);
   std::cout << fmt::format("  physical floor  {:8.1f} g   (road load at the engine's best efficiency, lossless regeneration)\n",
                            r.floor_g);
-  for (const auto& [label, f] : st.list()) {
+  for (const auto& [label, f] : c.strategies()) {
     std::cout << fmt::format("  {:<15} {:8.1f} g   {:6.3f} l/100 km   {:6.1f} g CO2/km   gap {:+6.1f} % of the bound "
                              "(battery-corrected, {} runs{})\n",
                              label, f->corrected_fuel_g, f->corrected_l_per_100km, f->corrected_co2_g_per_km,
                              optimal::gap_percent(f->corrected_l_per_100km, r.fuel_l_per_100km), f->runs,
                              f->extrapolated ? ", extrapolated" : "");
   }
-  if (st.tuning)
-    std::cout << fmt::format("  ECMS factor     s = {:.4f} tuned by bisection ({} runs): SOC {:.4f} -> {:.4f}{}\n", st.tuning->s,
-                             st.tuning->runs, st.tuning->soc_start, st.tuning->soc_end,
-                             st.tuning->found ? "" : " (not within the tolerance)");
-  if (st.replay)
+  if (c.tuning)
+    std::cout << fmt::format("  ECMS factor     s = {:.4f} tuned by bisection ({} runs): SOC {:.4f} -> {:.4f}{}\n", c.tuning->s,
+                             c.tuning->runs, c.tuning->soc_start, c.tuning->soc_end,
+                             c.tuning->found ? "" : " (not within the tolerance)");
+  if (c.replay)
     std::cout << fmt::format("  DP replay       {:8.1f} g   {:+.2f} % of the DP's own (the DP's decisions through the forward model; "
                              "SOC {:.4f} -> {:.4f}, {} starts, trace error max {:.2f} km/h)\n",
-                             st.replay->fuel_g, st.replay->error_percent, st.replay->soc_start, st.replay->soc_end,
-                             st.replay->engine_starts, st.replay->trace_error_max_kmh);
-  if (!st.list().empty()) {
-    const auto& f = *st.list().front().second;
+                             c.replay->fuel_g, c.replay->error_percent, c.replay->soc_start, c.replay->soc_end,
+                             c.replay->engine_starts, c.replay->trace_error_max_kmh);
+  if (!c.strategies().empty()) {
+    const auto& f = *c.strategies().front().second;
     std::cout << fmt::format("  strategies      warm start ({:.0f} C), SOC regression to zero battery balance\n", f.engine_temp_c);
   }
-}
-
-// The bound must lie below every strategy's corrected figure (a strategy is a feasible control
-// of the same car): the strategies it does not lie below.
-std::vector<std::string> violations(const optimal::Result& r, const Strategies& st) {
-  std::vector<std::string> out;
-  for (const auto& [label, f] : st.list())
-    if (!(r.fuel_l_per_100km <= f->corrected_l_per_100km)) out.push_back(label);
-  return out;
 }
 
 const CommandRegistration reg(36, [](CLI::App& app) {
@@ -128,6 +103,9 @@ const CommandRegistration reg(36, [](CLI::App& app) {
   cmd->add_flag("--replay", args->replay, "Replay the DP's decisions through the forward model and compare its fuel");
   cmd->add_flag("--no-ecms", args->no_ecms, "Skip the ECMS comparison (its factor's tuning and the adaptive variant)");
   cmd->add_option("--out", args->out_dir, "Write summary.json and trajectory.csv (the optimal trajectory) to this folder");
+  cmd->add_option("--report", args->report_file,
+                  "Also write an HTML report: the figures and the grid, the SOC trajectories, the engine operating points on "
+                  "the fuel map, the mode use and the fuel of every strategy beside the bound");
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] {
     const auto spec = vehicle::load_vehicle(io::resolve_vehicle(args->vehicle));
@@ -140,48 +118,39 @@ const CommandRegistration reg(36, [](CLI::App& app) {
     const auto trace = cycle::load_cycle(io::resolve_cycle(args->cycle));
     if (!args->out_dir.empty())
       for (const char* f : {"trajectory.csv", "summary.json"}) io::check_output_file(std::filesystem::path(args->out_dir) / f);
-    const auto car = scenarios::build_hybrid(spec, args->mass_kg > 0 ? std::optional<double>(args->mass_kg) : std::nullopt);
-    optimal::SolveOptions opt;
-    opt.threads = args->threads;
-    const auto result = optimal::solve(*car, trace, args->soc_start, grid, opt);
-    const auto temp = args->rule_engine_temp_c > -100 ? std::optional<double>(args->rule_engine_temp_c) : std::nullopt;
-    const auto mass = args->mass_kg > 0 ? std::optional<double>(args->mass_kg) : std::nullopt;
-    Strategies st;
-    if (!args->no_rule_based) st.rule_based = optimal::rule_based(spec, trace, temp, mass);
-    if (!args->no_ecms) {
-      const double t0 = temp.value_or(spec.engine->thermal.thermostat_temp_c);
-      st.tuning = optimal::tune_equivalence(spec, trace, args->soc_start, t0, mass);
-      st.ecms_tuned = optimal::corrected_figure(optimal::with_ecms(spec, control::Equivalence::constant, st.tuning->s), trace,
-                                                fmt::format("ECMS, constant factor s = {} tuned to the cycle, SOC regression "
-                                                            "to zero battery balance", st.tuning->s),
-                                                temp, mass);
-      st.ecms_adaptive = optimal::corrected_figure(optimal::with_ecms(spec, control::Equivalence::adaptive), trace,
-                                                   "ECMS, adaptive factor (SOC feedback), SOC regression to zero battery balance",
-                                                   temp, mass);
+    if (!args->report_file.empty()) {
+      io::check_output_file(args->report_file);
+      report::load_plotly_js();  // a missing Plotly.js is an error before the work, not after
     }
-    if (args->replay)
-      st.replay = optimal::replay(spec, trace, result, temp.value_or(spec.engine->thermal.thermostat_temp_c), mass);
-    auto summary = result.to_json();
-    if (st.replay) summary["replay"] = st.replay->to_json();
-    const auto bad = violations(result, st);
-    auto add = [&](const char* key, const std::optional<optimal::RuleBasedFigure>& f) {
-      if (!f) return;
-      summary[key] = f->to_json();
-      summary[key]["gap_percent"] = optimal::gap_percent(f->corrected_l_per_100km, result.fuel_l_per_100km);
-    };
-    add("rule_based", st.rule_based);
-    if (st.rule_based) summary["gap_percent"] = summary["rule_based"]["gap_percent"];
-    add("ecms_tuned", st.ecms_tuned);
-    add("ecms_adaptive", st.ecms_adaptive);
-    if (st.tuning) summary["ecms_tuning"] = st.tuning->to_json();
-    summary["checks"] = {{"bound_below_strategies", bad.empty()}, {"above_bound", bad}};
+    optimal::ComparisonOptions opt;
+    opt.solve.threads = args->threads;
+    opt.engine_temp_c = args->rule_engine_temp_c > -100 ? std::optional<double>(args->rule_engine_temp_c) : std::nullopt;
+    opt.mass_kg = args->mass_kg > 0 ? std::optional<double>(args->mass_kg) : std::nullopt;
+    opt.rule_based = !args->no_rule_based;
+    opt.ecms = !args->no_ecms;
+    opt.replay = args->replay;
+    opt.record = !args->report_file.empty();
+    const auto c = optimal::compare_strategies(spec, trace, args->soc_start, grid, opt);
+    const auto& result = c.dp;
+    const auto summary = c.to_json();
+    const auto bad = c.above_bound();
     if (!args->out_dir.empty()) {
       const std::filesystem::path dir = args->out_dir;
       io::write_file_atomic(dir / "trajectory.csv", result.trajectory_csv());
       io::write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
     }
+    if (!args->report_file.empty()) {
+      const auto engine = components::Engine(*spec.engine);
+      report::Report rep{fmt::format("hevsim optimal: {} on {}", spec.name, trace.name),
+                         fmt::format("the DP fuel bound (warm engine, quasi-static) beside the strategies, SOC {:.2f}",
+                                     args->soc_start),
+                         {},
+                         {}};
+      report::add_optimal(rep, c, engine);
+      report::write_report(args->report_file, rep);
+    }
     if (args->json) print_json(summary);
-    else print_text(result, st);
+    else print_text(c);
     // After the output (which shows the figures), a failed check is an error (exit code 3).
     if (!bad.empty())
       throw std::runtime_error(fmt::format("optimal: check failed: the DP bound {:.3f} l/100 km lies above the {} figure (a "

@@ -14,6 +14,7 @@
 #include "io/data_paths.h"
 #include "io/error.h"
 #include "io/output.h"
+#include "optimal/comparison.h"
 #include "report/figures.h"
 #include "report/mat.h"
 #include "report/progress.h"
@@ -30,9 +31,10 @@ namespace {
 namespace sc = scenarios;
 
 struct StudyArgs {
-  std::string vehicle, out_dir, cycle = "nedc", dimensioning;
+  std::string vehicle, out_dir, cycle = "nedc", dimensioning, optimal_grid;
   std::vector<std::string> compare{"conventional-120kw", "conventional-96kw"};
-  bool no_traction = false, no_compare = false;
+  std::vector<std::string> optimal_cycles{"nedc", "ftp75"};
+  bool no_traction = false, no_compare = false, no_optimal = false;
 };
 
 void print_table(const report::Table& t) {
@@ -76,8 +78,16 @@ void run_study(const StudyArgs& a) {
   if (!a.no_compare)
     for (const auto& v : a.compare) others.push_back(vehicle::load_vehicle(io::resolve_vehicle(v)));
 
+  // The optimal sections' grid and cycles, read before the work: a bad file is an error first.
+  std::optional<optimal::GridSettings> grid;
+  std::vector<cycle::DriveCycle> optimal_traces;
+  if (!a.no_optimal) {
+    grid = optimal::load_grid(a.optimal_grid.empty() ? optimal::default_grid_file() : std::filesystem::path(a.optimal_grid));
+    for (const auto& c : a.optimal_cycles) optimal_traces.push_back(cycle::load_cycle(io::resolve_cycle(c)));
+  }
+
   report::Progress progress("study", static_cast<int>(matrix.entries.size()) + (a.no_traction ? 4 : 5) +
-                                         (others.empty() ? 0 : 1));
+                                         (others.empty() ? 0 : 1) + static_cast<int>(optimal_traces.size()));
 
   // 1. The cycle run with its time series.
   progress.step(trace.name);
@@ -154,13 +164,30 @@ void run_study(const StudyArgs& a) {
     io::write_file_atomic(dir / "compare.json", sc::comparison_json(comparison).dump(2) + "\n");
   }
 
-  // 6. The report and the summary exports.
+  // 6. The DP fuel bound beside the strategies (warm engine, SOC 0.6), with each strategy's run
+  // recorded for the report.
+  std::vector<optimal::Comparison> bounds;
+  nlohmann::json optimal_json = nlohmann::json::object();
+  for (const auto& t : optimal_traces) {
+    progress.step("optimal " + t.name);
+    optimal::ComparisonOptions o;
+    o.solve.threads = 0;  // all cores; the result does not depend on it
+    o.record = true;
+    bounds.push_back(optimal::compare_strategies(spec, t, 0.6, *grid, o));
+    const auto summary = bounds.back().to_json();
+    io::write_file_atomic(dir / "optimal" / t.name / "summary.json", summary.dump(2) + "\n");
+    io::write_file_atomic(dir / "optimal" / t.name / "trajectory.csv", bounds.back().dp.trajectory_csv());
+    optimal_json[t.name] = summary;
+  }
+
+  // 7. The report and the summary exports.
   progress.step("report");
   const auto key = report::run_key_figures(run.summary);
   io::write_file_atomic(dir / "key_figures.csv", report::table_csv(key));
   nlohmann::json study{{"vehicle", spec.name},   {"cycle_run", run.summary.to_json()}, {"fuel", fuel},
                        {"performance", perf}, {"dimensioning", dims.to_json()}};
   if (traction) study["traction"] = traction->to_json();
+  if (!bounds.empty()) study["optimal"] = optimal_json;
   io::write_file_atomic(dir / "study.json", study.dump(2) + "\n");
   {
     report::MatFile mat;
@@ -179,6 +206,8 @@ void run_study(const StudyArgs& a) {
                      {}};
   if (traction) rep.files.insert(rep.files.end(), {"traction.json", "traction_curves.csv", "road_load.csv"});
   if (!comparison.empty()) rep.files.push_back("compare.json");
+  for (const auto& t : optimal_traces)
+    rep.files.insert(rep.files.end(), {"optimal/" + t.name + "/summary.json", "optimal/" + t.name + "/trajectory.csv"});
   rep.sections.push_back(report::Section{"Key figures", "", {fuel_table, perf_table, key}, {}});
   report::add_run(rep, run.summary, run.series, view, "cycle");
   rep.sections.back().tables.erase(rep.sections.back().tables.begin());  // the key figures are at the top already
@@ -188,6 +217,7 @@ void run_study(const StudyArgs& a) {
   rep.sections.back().tables.clear();
   report::add_comparison(rep, comparison);
   report::add_dimensioning(rep, dims, real_limits);
+  for (const auto& c : bounds) report::add_optimal(rep, c, hybrid->engine, "optimal-" + c.dp.cycle);
   report::write_report(dir / "report.html", rep);
   out.commit();
   progress.done();
@@ -197,6 +227,20 @@ void run_study(const StudyArgs& a) {
   print_table(dim_table);
   print_table(key);
   if (!comparison.empty()) std::cout << scenarios::format_comparison(comparison) << "\n";
+  if (!bounds.empty()) {
+    report::Table t{"Optimal fuel bound (DP, warm engine, quasi-static) and the strategies, l/100 km (gap to the bound)",
+                    {"cycle", "DP", "rule-based", "ECMS tuned", "ECMS adaptive", "bound below all"},
+                    {}};
+    for (const auto& c : bounds) {
+      std::vector<std::string> row{c.dp.cycle, fmt::format("{:.3f}", c.dp.fuel_l_per_100km)};
+      for (const auto& [label, f] : c.strategies())
+        row.push_back(fmt::format("{:.3f} ({:+.1f} %)", f->corrected_l_per_100km,
+                                  optimal::gap_percent(f->corrected_l_per_100km, c.dp.fuel_l_per_100km)));
+      row.push_back(c.above_bound().empty() ? "yes" : "NO");
+      t.rows.push_back(std::move(row));
+    }
+    print_table(t);
+  }
   std::cout << fmt::format("report: {}\nexports beside it: {}\n", (std::filesystem::path(a.out_dir) / "report.html").string(), fmt::join(rep.files, ", "));
 }
 
@@ -210,6 +254,10 @@ const CommandRegistration reg(60, [](CLI::App& app) {
   cmd->add_option("--compare", a->compare,
                   "Vehicles to compare the study's vehicle with (default: conventional-120kw conventional-96kw)");
   cmd->add_flag("--no-compare", a->no_compare, "Leave out the comparison with other cars");
+  cmd->add_option("--optimal-cycles", a->optimal_cycles, "Cycles of the optimal-bound sections (default: nedc ftp75)");
+  cmd->add_option("--optimal-grid", a->optimal_grid, "The DP grid of the optimal-bound sections (default data/optimal/default.toml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-optimal", a->no_optimal, "Leave out the optimal-bound sections (the DP and the strategies beside it)");
   cmd->add_option("--dimensioning", a->dimensioning,
                   "The dimensioning runs' definition (default data/tests/dimensioning.toml: the limits lifted, the runs)")
       ->check(CLI::ExistingFile);

@@ -11,6 +11,7 @@
 
 #include "cycle/drive_cycle.h"
 #include "scenarios/fuel.h"
+#include "sim/run.h"
 #include "vehicle/vehicle.h"
 
 namespace hevsim::optimal {
@@ -22,20 +23,28 @@ struct RuleBasedFigure {
   double corrected_fuel_g = 0;  // the corrected figure over the cycle's distance
   bool r101_valid = false, extrapolated = false;
   std::size_t runs = 0;
+  // The run from the start SOC asked for (record_soc below) with its time series: what the
+  // report draws for the strategy (SOC against time, engine operating points, modes). Not in
+  // to_json().
+  std::optional<sim::RunResult> run;
   nlohmann::json to_json() const;
 };
 
 // engine_temp_c: the coolant temperature at the start (nullopt: the engine's thermostat
 // temperature, a warm start).
+// record_soc: also keep the run from this start SOC with its time series (`run`): the
+// regression's own run when the SOC is one of its start SOCs, else one run more beside them.
 RuleBasedFigure rule_based(const vehicle::VehicleSpec& spec, const cycle::DriveCycle& cycle,
                            std::optional<double> engine_temp_c = std::nullopt,
-                           std::optional<double> mass_kg = std::nullopt, const scenarios::FuelSettings& settings = {});
+                           std::optional<double> mass_kg = std::nullopt, const scenarios::FuelSettings& settings = {},
+                           std::optional<double> record_soc = std::nullopt);
 
 // The same figure for the strategy the vehicle's control.toml (or a variant of it) chooses.
 RuleBasedFigure corrected_figure(const vehicle::VehicleSpec& spec, const cycle::DriveCycle& cycle, std::string method,
                                  std::optional<double> engine_temp_c = std::nullopt,
                                  std::optional<double> mass_kg = std::nullopt,
-                                 const scenarios::FuelSettings& settings = {});
+                                 const scenarios::FuelSettings& settings = {},
+                                 std::optional<double> record_soc = std::nullopt);
 
 // How far the rule-based figure lies above the bound, in per cent of the bound.
 inline double gap_percent(double rule_based_l_per_100km, double bound_l_per_100km) {

@@ -13,11 +13,11 @@ find_package(ZLIB REQUIRED)  # the inlined Plotly.js is gzipped
 # scripts/setup.sh installs Plotly.js from npm here; HEVSIM_PLOTLY_JS at run time overrides it.
 set(HEVSIM_PLOTLY_JS "${PROJECT_SOURCE_DIR}/build/npm/node_modules/plotly.js-dist-min/plotly.min.js"
   CACHE FILEPATH "Plotly.js (plotly.min.js) inlined into the HTML reports")
-add_library(hevsim_report html.cpp mat.cpp decimate.cpp figures.cpp compare_figures.cpp performance_figures.cpp dimensioning_figures.cpp progress.cpp)
+add_library(hevsim_report html.cpp mat.cpp decimate.cpp figures.cpp compare_figures.cpp performance_figures.cpp dimensioning_figures.cpp optimal_figures.cpp progress.cpp)
 target_compile_definitions(hevsim_report PRIVATE HEVSIM_PLOTLY_JS="${HEVSIM_PLOTLY_JS}"
   HEVSIM_MATIO_LIBRARY="${HEVSIM_MATIO_LIBRARY}")
 target_include_directories(hevsim_report SYSTEM PRIVATE ${MATIO_INCLUDE_DIRS})
 target_include_directories(hevsim_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(hevsim_report PUBLIC hevsim_sim hevsim_scenarios hevsim_io nlohmann_json::nlohmann_json
+target_link_libraries(hevsim_report PUBLIC hevsim_sim hevsim_scenarios hevsim_optimal hevsim_io nlohmann_json::nlohmann_json
   PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS} fmt::fmt-header-only hevsim_warnings)
 add_subdirectory(tests)

@@ -93,20 +93,7 @@ Table duty_table(const std::string& title, const std::vector<std::pair<std::stri
   return t;
 }
 
-}  // namespace plot
-
-namespace {
-
-using namespace plot;
-
-// The thesis' figure of the same plot for the EC city and EC highway entries of the matrix.
-std::string thesis_figure(const std::string& entry, const char* city, const char* highway) {
-  if (entry == "ec-city") return fmt::format(" (thesis fig. {})", city);
-  if (entry == "ec-highway") return fmt::format(" (thesis fig. {})", highway);
-  return "";
-}
-
-Figure engine_map(const std::string& id, const components::Engine& e, const sim::TimeSeries& ts) {
+json engine_map_traces(const components::Engine& e) {
   const auto& p = e.params();
   constexpr int n = 60;
   std::vector<double> speed_rpm, torque;
@@ -132,16 +119,39 @@ Figure engine_map(const std::string& id, const components::Engine& e, const sim:
   }
   std::vector<double> fl;
   for (double n_rpm : speed_rpm) fl.push_back(e.max_torque_nm(n_rpm / rpm_per_rad_s));
-  std::vector<double> on_speed, on_torque;
-  for (const auto& s : ts.rows<hybrid::Sample>())
-    if (s.engine_state == 2 && s.engine_torque_nm > 0) on_speed.push_back(s.engine_speed_rpm), on_torque.push_back(s.engine_torque_nm);
-  json data = json::array(
+  return json::array(
       {{{"type", "contour"}, {"name", "BSFC, g/kWh"}, {"x", speed_rpm}, {"y", torque}, {"z", z}, {"colorscale", "Viridis"},
         {"reversescale", true}, {"contours", {{"start", std::floor(bmin / 5) * 5}, {"end", std::floor(bmin / 5) * 5 + 250}, {"size", 10},
                                               {"showlabels", true}, {"coloring", "lines"}}},
         {"colorbar", {{"title", {{"text", "g/kWh"}}}}}},
-       line(speed_rpm, fl, "full load", {{"line", {{"color", "black"}, {"width", 3}}}}),
-       points(on_speed, on_torque, "operating points (hot map, running)", {{"marker", {{"size", 4}, {"color", "red"}, {"opacity", 0.4}}}})});
+       line(speed_rpm, fl, "full load", {{"line", {{"color", "black"}, {"width", 3}}}})});
+}
+
+std::pair<std::vector<double>, std::vector<double>> engine_running_points(const sim::TimeSeries& ts) {
+  std::vector<double> on_speed, on_torque;
+  for (const auto& s : ts.rows<hybrid::Sample>())
+    if (s.engine_state == 2 && s.engine_torque_nm > 0) on_speed.push_back(s.engine_speed_rpm), on_torque.push_back(s.engine_torque_nm);
+  return {std::move(on_speed), std::move(on_torque)};
+}
+
+}  // namespace plot
+
+namespace {
+
+using namespace plot;
+
+// The thesis' figure of the same plot for the EC city and EC highway entries of the matrix.
+std::string thesis_figure(const std::string& entry, const char* city, const char* highway) {
+  if (entry == "ec-city") return fmt::format(" (thesis fig. {})", city);
+  if (entry == "ec-highway") return fmt::format(" (thesis fig. {})", highway);
+  return "";
+}
+
+Figure engine_map(const std::string& id, const components::Engine& e, const sim::TimeSeries& ts) {
+  json data = engine_map_traces(e);
+  const auto [on_speed, on_torque] = engine_running_points(ts);
+  data.push_back(points(on_speed, on_torque, "operating points (hot map, running)",
+                        {{"marker", {{"size", 4}, {"color", "red"}, {"opacity", 0.4}}}}));
   auto f = figure(id, "Engine operating points on the fuel map (BSFC contours, full-load line)", data, "engine speed, rpm",
                   "engine torque, N m");
   f.layout["legend"] = {{"orientation", "h"}, {"y", -0.2}};  // clear of the colour bar

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "optimal/comparison.h"
 #include "report/html.h"
 #include "scenarios/compare.h"
 #include "scenarios/dimensioning.h"
@@ -105,6 +106,18 @@ Table audit_table(const std::string& title, const std::vector<std::pair<std::str
 // compare-acceleration, compare-top-speed, compare-gradient: one bar per car and category),
 // and per cycle the cars' energy flows side by side.
 void add_comparison(Report& r, const std::vector<scenarios::VehicleComparison>& vehicles);
+
+// The strategies against the DP bound on one cycle (hevsim optimal --report, the study's
+// optimal sections): the fuel figures with their gaps, the grid, the quasi-static plant's
+// simplifications and the mode shares as tables, and four figures with one series per
+// strategy, the DP's first (its trajectory), then each strategy's run from the bound's start
+// SOC (ComparisonOptions::record): PREFIX-soc (SOC against time), PREFIX-engine-map (engine
+// operating points over the BSFC contours and the full-load line), PREFIX-mode-use (time share
+// per operating mode, grouped bars), PREFIX-fuel (l/100 km, one bar per strategy, labelled with
+// its gap; the physical floor dashed). A strategy without a recorded run has its bar in
+// PREFIX-fuel only.
+void add_optimal(Report& r, const optimal::Comparison& c, const components::Engine& engine,
+                 const std::string& prefix = "optimal");
 
 // Key figures as a table (the study's terminal output uses the same rows).
 Table run_key_figures(const sim::RunSummary& s);

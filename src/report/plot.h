@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "components/engine.h"
 #include "components/machine.h"
 #include "report/decimate.h"
 #include "report/html.h"
@@ -91,6 +92,12 @@ inline std::vector<double> sample_dt(const sim::TimeSeries& ts) {
   for (std::size_t i = 0; i + 1 < ts.size(); ++i) dt[i] = t[i + 1] - t[i];
   return dt;
 }
+
+// The engine's fuel map as the run plots draw it: BSFC contours (g/kWh, hot map, inside the
+// full-load line) and the full-load line, over speed in rpm and torque in N m.
+json engine_map_traces(const components::Engine& e);
+// A hybrid run's engine operating points while running and delivering torque: (rpm, N m).
+std::pair<std::vector<double>, std::vector<double>> engine_running_points(const sim::TimeSeries& ts);
 
 // Operating points of one run on a machine's envelope.
 struct PointSet {

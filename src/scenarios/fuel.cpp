@@ -485,6 +485,16 @@ sim::RunSummary FuelRunner::run(const cycle::DriveCycle& c, double soc_start, do
   return run_cycle(*car, c, o).summary;
 }
 
+sim::RunResult FuelRunner::run_recorded(const cycle::DriveCycle& c, double soc_start, double engine_temp_c) const {
+  auto car = build_hybrid(*spec, mass_kg);
+  sim::RunOptions o;
+  o.dt_s = dt_s;
+  o.soc_start = soc_start;
+  o.engine_temp_c = engine_temp_c;
+  o.record = true;
+  return run_cycle(*car, c, o);
+}
+
 FuelPoint FuelRunner::point(const cycle::DriveCycle& c, double soc_start, double engine_temp_c) const {
   return fuel_point(run(c, soc_start, engine_temp_c), co2_kg_per_l());
 }

@@ -195,6 +195,8 @@ struct FuelRunner {
 
   // One run on a fresh vehicle (runs are independent and deterministic).
   sim::RunSummary run(const cycle::DriveCycle& c, double soc_start, double engine_temp_c, int repeat = 1) const;
+  // The same run with its time series (sim::RunOptions' record interval): the same summary.
+  sim::RunResult run_recorded(const cycle::DriveCycle& c, double soc_start, double engine_temp_c) const;
   FuelPoint point(const cycle::DriveCycle& c, double soc_start, double engine_temp_c) const;
   double co2_kg_per_l() const;
   double fuel_density_g_per_l() const;

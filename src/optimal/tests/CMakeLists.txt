@@ -2,11 +2,21 @@ hevsim_add_tests(optimal_tests SOURCES dp_test.cpp ecms_test.cpp LIBS hevsim_opt
 
 if(HEVSIM_BUILD_TESTS)
   # The command end to end on the EC city cycle with a coarse grid: the text (the bound, the
-  # rule-based figure, ECMS tuned and adaptive), --json and --out.
+  # rule-based figure, ECMS tuned and adaptive) and --report, --json and --out.
   set(grid ${CMAKE_CURRENT_SOURCE_DIR}/coarse_grid.toml)
-  add_test(NAME cli_optimal_text COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid} --threads 2)
-  set_tests_properties(cli_optimal_text PROPERTIES
+  set(report ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_report.html)
+  add_test(NAME cli_optimal_text COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid} --threads 2
+    --report ${report})
+  set_tests_properties(cli_optimal_text PROPERTIES FIXTURES_SETUP optimal_report
     PASS_REGULAR_EXPRESSION "DP minimum.*l/100 km.*rule-based.*gap +\\+[0-9.]+ % of the bound.*battery-corrected.*ECMS tuned.*ECMS adaptive.*ECMS factor +s = [0-9.]+ tuned by bisection")
+  # The report's four figures, each with one series per strategy (the browser draws them:
+  # report_browser_optimal).
+  add_test(NAME cli_optimal_report_series
+    COMMAND ${CMAKE_COMMAND} -DREPORT=${report}
+            -DFIGURES=optimal-soc,optimal-engine-map,optimal-mode-use,optimal-fuel
+            "-DSERIES=DP,rule-based,ECMS tuned,ECMS adaptive"
+            -P ${PROJECT_SOURCE_DIR}/src/report/tests/expect_report_series.cmake)
+  set_tests_properties(cli_optimal_report_series PROPERTIES FIXTURES_REQUIRED optimal_report)
   add_test(NAME cli_optimal_out COMMAND $<TARGET_FILE:hevsim> optimal reference-hev ece15x4 --grid ${grid}
     --no-rule-based --no-ecms --json --out ${CMAKE_CURRENT_BINARY_DIR}/cli_optimal_out)
   set_tests_properties(cli_optimal_out PROPERTIES PASS_REGULAR_EXPRESSION "\"fuel_l_per_100km\": [0-9.]+")

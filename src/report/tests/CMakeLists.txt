@@ -1,6 +1,7 @@
 hevsim_add_tests(report_mat_test SOURCES mat_test.cpp LIBS hevsim_report PkgConfig::MATIO)
 hevsim_add_tests(report_html_test SOURCES html_test.cpp LIBS hevsim_report ZLIB::ZLIB)
 hevsim_add_tests(report_decimate_test SOURCES decimate_test.cpp LIBS hevsim_report)
+hevsim_add_tests(report_optimal_test SOURCES optimal_report_test.cpp LIBS hevsim_report)
 
 if(HEVSIM_BUILD_TESTS)
   # The browser test: `hevsim cycle --report` writes a report, Debian's chromium (driven by
@@ -60,6 +61,10 @@ if(HEVSIM_BUILD_TESTS)
   set(cases "cycle|${cycle_plots}" "fuel|fuel-regression-ec-highway" "traction|traction-pedal,traction-soc"
       "accel|${accel_plots}" "top_speed|${top_speed_plots}" "grade|${grade_plots}" "takeoff|${takeoff_plots}"
       "compare|${compare_plots}|${compare_bars}")
+  # hevsim optimal --report (written by cli_optimal_text, src/optimal/tests): its four plots, the
+  # fuel bars one per strategy (DP, rule-based, ECMS tuned, ECMS adaptive).
+  set(optimal_plots optimal-soc,optimal-engine-map,optimal-mode-use,optimal-fuel)
+  list(APPEND cases "optimal|${optimal_plots}|optimal-fuel=4")
 
   # The whole study report (hevsim study reference-hev: the NEDC run, the fuel matrix, the
   # performance summary, traction, the dimensioning runs), every plot it lists. It takes
@@ -76,13 +81,22 @@ if(HEVSIM_BUILD_TESTS)
     # The comparison with the two shipped conventional cars: 3 cars, 6 fuel figures, 5 performance figures.
     list(APPEND study_plots compare-fuel compare-difference compare-acceleration compare-top-speed compare-gradient)
     set(study_bars compare-fuel=18,compare-difference=22,compare-acceleration=6,compare-top-speed=3,compare-gradient=6)
+    # The optimal-bound sections on the NEDC and the FTP-75 (on the coarse grid of the optimal
+    # tests, which keeps the study within its time here; the bars: one per strategy).
+    set(optimal_grid ${PROJECT_SOURCE_DIR}/src/optimal/tests/coarse_grid.toml)
+    foreach(c nedc ftp75)
+      hevsim_plot_ids(optimal_study_plots optimal-${c} soc engine-map mode-use fuel)
+      list(APPEND study_plots ${optimal_study_plots})
+      string(APPEND study_bars ",optimal-${c}-fuel=4")
+    endforeach()
     foreach(run ${dim_runs})
       hevsim_plot_ids(dim_plots dim-${run} speed generator-envelope traction-motor-envelope battery-power
                       generator-histogram traction-motor-histogram battery-histogram)
       list(APPEND study_plots ${dim_plots})
     endforeach()
     string(REPLACE ";" "," study_plots "${study_plots}")
-    add_test(NAME report_browser_generate_study COMMAND hevsim study reference-hev --out ${browser_dir}/study)
+    add_test(NAME report_browser_generate_study
+      COMMAND hevsim study reference-hev --out ${browser_dir}/study --optimal-grid ${optimal_grid})
     set_tests_properties(report_browser_generate_study PROPERTIES FIXTURES_SETUP report_browser_study TIMEOUT 600
       LABELS study)
     list(APPEND cases "study|${study_plots}|${study_bars}")
@@ -91,6 +105,14 @@ if(HEVSIM_BUILD_TESTS)
       COMMAND ${CMAKE_COMMAND} -DFILE=${browser_dir}/study/report.html -DMAX_BYTES=5000000
               -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_file_smaller.cmake)
     set_tests_properties(report_study_size PROPERTIES FIXTURES_REQUIRED report_browser_study)
+    # Its optimal sections for the NEDC and the FTP-75, each figure with one series per strategy.
+    foreach(c nedc ftp75)
+      add_test(NAME report_study_optimal_${c}
+        COMMAND ${CMAKE_COMMAND} -DREPORT=${browser_dir}/study/report.html
+                -DFIGURES=optimal-${c}-soc,optimal-${c}-engine-map,optimal-${c}-mode-use,optimal-${c}-fuel
+                "-DSERIES=DP,rule-based,ECMS tuned,ECMS adaptive" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_report_series.cmake)
+      set_tests_properties(report_study_optimal_${c} PROPERTIES FIXTURES_REQUIRED report_browser_study)
+    endforeach()
   endif()
 
   foreach(case ${cases})
@@ -110,6 +132,9 @@ if(HEVSIM_BUILD_TESTS)
       set(html ${browser_dir}/study/report.html)
       set(fixture report_browser_study)
       set(timeout 300)
+    elseif(name STREQUAL "optimal")
+      set(html ${PROJECT_BINARY_DIR}/src/optimal/tests/cli_optimal_report.html)
+      set(fixture optimal_report)
     endif()
     if(HEVSIM_NODE)
       add_test(NAME ${test}

@@ -27,6 +27,9 @@ const char* colour_of(const std::string& label) {
 constexpr std::array<const char*, control::operating_mode_count> mode_labels{
     "electric 1 (mode 1, engine held)", "electric 2 (mode 2, engine held)", "hybrid 1 (mode 1)", "hybrid 2 (mode 2)",
     "lock-up (mode 3)"};
+// The same, short enough for the bar chart's axis.
+constexpr std::array<const char*, control::operating_mode_count> mode_axis{"electric 1", "electric 2", "hybrid 1", "hybrid 2",
+                                                                            "lock-up"};
 
 // A strategy's plotted run (the one from the bound's start SOC).
 struct Plotted {
@@ -178,13 +181,14 @@ Figure engine_figure(const std::string& id, const optimal::Comparison& c, const 
 
 Figure mode_figure(const std::string& id, const optimal::Comparison& c, const std::vector<Plotted>& runs) {
   json x = json::array();
-  for (const char* m : mode_labels) x.push_back(m);
+  for (const char* m : mode_axis) x.push_back(m);
   auto bars = [&](const std::string& name, const std::array<double, control::operating_mode_count>& share, const char* colour) {
     return json{{"type", "bar"}, {"name", name}, {"x", x}, {"y", share}, {"marker", {{"color", colour}}}};
   };
   json data = json::array({bars("DP", dp_mode_share(c.dp), dp_colour)});
   for (const auto& p : runs) data.push_back(bars(p.label, run_mode_share(p.run->summary), colour_of(p.label)));
-  auto f = figure(id, "Mode use: time share of each operating mode", data, "", "time, % of the cycle");
+  auto f = figure(id, "Mode use: time share of each operating mode (electric: the engine held; modes 1, 2 and lock-up)", data, "",
+                  "time, % of the cycle");
   f.layout["barmode"] = "group";
   return f;
 }

@@ -1,7 +1,8 @@
 // hevsim optimal VEHICLE CYCLE: the dynamic-programming bound on fuel over a cycle for a
 // battery that ends where it started (src/optimal/dp.h), beside the battery-corrected figures
 // of the rule-based strategy and of ECMS (its factor tuned to the cycle, and adaptive) on the
-// same cycle, each strategy's gap to the bound, and the check that the bound lies below them.
+// same cycle, each strategy's gap to the bound, and the check that the bound lies below them;
+// --report writes them as an HTML report (report::add_optimal) with each strategy's run drawn.
 #include <fmt/format.h>
 
 #include <iostream>

@@ -85,6 +85,10 @@ void print_text(const optimal::Result& r, const Strategies& st) {
                              "SOC {:.4f} -> {:.4f}, {} starts, trace error max {:.2f} km/h)\n",
                              st.replay->fuel_g, st.replay->error_percent, st.replay->soc_start, st.replay->soc_end,
                              st.replay->engine_starts, st.replay->trace_error_max_kmh);
+  if (st.replay)
+    std::cout << fmt::format("  replay at DP SOC {:8.1f} g   {:+.2f} % of the DP's own (corrected to the DP's end SOC at the DP's "
+                             "value of charge, {:.1f} g per 0.01 SOC)\n",
+                             st.replay->corrected_fuel_g, st.replay->corrected_error_percent, st.replay->soc_value_g / 100.0);
   if (!st.list().empty()) {
     const auto& f = *st.list().front().second;
     std::cout << fmt::format("  strategies      warm start ({:.0f} C), SOC regression to zero battery balance\n", f.engine_temp_c);
@@ -127,7 +131,8 @@ const CommandRegistration reg(36, [](CLI::App& app) {
   cmd->add_flag("--no-rule-based", args->no_rule_based, "Skip the rule-based comparison");
   cmd->add_flag("--replay", args->replay, "Replay the DP's decisions through the forward model and compare its fuel");
   cmd->add_flag("--no-ecms", args->no_ecms, "Skip the ECMS comparison (its factor's tuning and the adaptive variant)");
-  cmd->add_option("--out", args->out_dir, "Write summary.json and trajectory.csv (the optimal trajectory) to this folder");
+  cmd->add_option("--out", args->out_dir, "Write summary.json and trajectory.csv (the optimal trajectory) to this folder, with --replay also "
+                  "replay_timeseries.csv (the forward run of the replay, every step)");
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] {
     const auto spec = vehicle::load_vehicle(io::resolve_vehicle(args->vehicle));
@@ -139,7 +144,8 @@ const CommandRegistration reg(36, [](CLI::App& app) {
     if (args->start_cost_g >= 0) grid.engine_start_g = args->start_cost_g;
     const auto trace = cycle::load_cycle(io::resolve_cycle(args->cycle));
     if (!args->out_dir.empty())
-      for (const char* f : {"trajectory.csv", "summary.json"}) io::check_output_file(std::filesystem::path(args->out_dir) / f);
+      for (const char* f : {"trajectory.csv", "summary.json", "replay_timeseries.csv"})
+        io::check_output_file(std::filesystem::path(args->out_dir) / f);
     const auto car = scenarios::build_hybrid(spec, args->mass_kg > 0 ? std::optional<double>(args->mass_kg) : std::nullopt);
     optimal::SolveOptions opt;
     opt.threads = args->threads;
@@ -160,7 +166,8 @@ const CommandRegistration reg(36, [](CLI::App& app) {
                                                    temp, mass);
     }
     if (args->replay)
-      st.replay = optimal::replay(spec, trace, result, temp.value_or(spec.engine->thermal.thermostat_temp_c), mass);
+      st.replay = optimal::replay(spec, trace, result, temp.value_or(spec.engine->thermal.thermostat_temp_c), mass,
+                                  !args->out_dir.empty());
     auto summary = result.to_json();
     if (st.replay) summary["replay"] = st.replay->to_json();
     const auto bad = violations(result, st);
@@ -179,6 +186,7 @@ const CommandRegistration reg(36, [](CLI::App& app) {
       const std::filesystem::path dir = args->out_dir;
       io::write_file_atomic(dir / "trajectory.csv", result.trajectory_csv());
       io::write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
+      if (st.replay) st.replay->series.write_csv(dir / "replay_timeseries.csv");
     }
     if (args->json) print_json(summary);
     else print_text(result, st);

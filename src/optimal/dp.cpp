@@ -379,7 +379,7 @@ namespace {
 struct Boundary {
   bool on = false;
   double soc = 0;
-  double cost[2] = {inf, inf};  // per engine state (engine off / fuelled in the stage before)
+  double cost[4] = {inf, inf, inf, inf};  // per layer of the state (Solver::layer)
   std::size_t first_node = 0;  // the first node at or above it
 };
 
@@ -400,7 +400,7 @@ class Solver {
     n_ = std::max<std::size_t>(n_, 2);
     h_ = (g.soc_max - g.soc_min) / d(n_ - 1);
     inv_h_ = 1.0 / h_;
-    if (d(n_) * d(stages_.size() + 1) * (g.engine_start_g > 0 ? 2.0 : 1.0) > max_grid_values)
+    if (d(n_) * d(stages_.size() + 1) * (g.engine_start_g > 0 ? 4.0 : 2.0) > max_grid_values)
       throw io::DataError(fmt::format("optimal: {} stages x {} SOC nodes exceed the {:g} grid values a solve may keep: "
                                       "a coarser soc.step or a shorter cycle",
                                       stages_.size(), n_, max_grid_values));
@@ -420,7 +420,12 @@ class Solver {
       max_discharge_ = std::max(max_discharge_, b.discharge.power_w);
     }
     if (!std::isfinite(charge_threshold_)) charge_threshold_ = 0.0;
-    layers_ = g.engine_start_g > 0 ? 2 : 1;
+    wheel_radius_m_ = v.body().wheel_radius_m;
+    sync_itot_ = v.transmission.synchronous_itot(v.mode_index[0], v.mode_index[1]);
+    const auto& ep = v.engine.params();
+    engine_speed_step_ = (ep.max_speed_rad_s - ep.idle_speed_rad_s) / (g.engine_speed_points - 1);
+    engine_layers_ = g.engine_start_g > 0 ? 2 : 1;
+    layers_ = 2 * engine_layers_;
     threads_ = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
     threads_ = static_cast<unsigned>(std::min<std::size_t>(threads_, n_));
   }
@@ -448,21 +453,50 @@ class Solver {
   std::vector<components::BatteryState> nodes_;
   double charge_threshold_ = 0, max_charge_ = 0, max_discharge_ = 0;
   unsigned threads_ = 1;
-  int layers_ = 1;  // engine states in the DP's state: 2 with a start cost
+  double wheel_radius_m_ = 0, sync_itot_ = 0, engine_speed_step_ = 0;  // the 1-2 shift's synchronous point
+  int engine_layers_ = 1;  // engine states in the DP's state: 2 with a start cost
+  int layers_ = 2;         // engine states x the two mode clutches (Solver::layer)
   std::vector<std::vector<Control>> kept_;  // per stage, sorted by battery power
   double generated_ = 0;
   std::vector<double> J_;                   // (stages + 1) x nodes
   std::vector<Boundary> bound_;
 
   double node_soc(std::size_t i) const { return nodes_[i].soc; }
-  // The cost-to-go of stage k, engine state e (0: the engine was off in the stage before, 1: fuelled;
-  // one layer only when starts are free).
+  // The layers of the state beside the SOC: layer = 2 x engine + clutch. engine: 0 the engine
+  // was off in the stage before, 1 fuelled (always 0 when starts are free); clutch: the mode
+  // clutch the stage before left engaged, 0 mode 1's (electric 1, hybrid 1), 1 mode 2's
+  // (electric 2, hybrid 2, lock-up: mode 2's clutch with the lay shaft grounded). The 1-2 shift
+  // needs its synchronous point, the engine at the wheels' speed over the transmission's
+  // synchronous ratio: a moving car in an electric mode (engine at rest) keeps the clutch it
+  // had; a power-split stage changes it only with the engine there (within a step of the
+  // engine-speed grid); lock-up is reached from mode 2 only. At rest the clutches are free.
+  static int clutch_of(control::OperatingMode m) {
+    using control::OperatingMode;
+    return m == OperatingMode::electric_1 || m == OperatingMode::hybrid_1 ? 0 : 1;
+  }
+  // Which clutch a control needs engaged before it: -1 either, else that clutch.
+  int needs_clutch(const Stage& st, const Control& c) const {
+    using control::OperatingMode;
+    if (st.at_rest) return -1;
+    if (c.mode == OperatingMode::hybrid_1 || c.mode == OperatingMode::hybrid_2) {
+      const double w_sync = st.speed_m_s / wheel_radius_m_ / sync_itot_;
+      return std::abs(c.engine_speed_rad_s - w_sync) <= engine_speed_step_ ? -1 : clutch_of(c.mode);
+    }
+    return clutch_of(c.mode);  // electric: its own; lock-up: mode 2's
+  }
+  bool allowed(const Stage& st, int e, const Control& c) const {
+    const int need = needs_clutch(st, c);
+    return need < 0 || need == e % 2;
+  }
+  // The cost-to-go of stage k, layer e.
   double* row(std::size_t k, int e = 0) { return J_.data() + (k * layers_ + static_cast<std::size_t>(e)) * n_; }
   const double* row(std::size_t k, int e = 0) const {
     return J_.data() + (k * layers_ + static_cast<std::size_t>(e)) * n_;
   }
-  int next_layer(const Control& c) const { return layers_ == 2 && c.fuel_on ? 1 : 0; }
-  double start_cost(int e, const Control& c) const { return layers_ == 2 && e == 0 && c.fuel_on ? grid_.engine_start_g : 0.0; }
+  int next_layer(const Control& c) const { return 2 * (engine_layers_ == 2 && c.fuel_on ? 1 : 0) + clutch_of(c.mode); }
+  double start_cost(int e, const Control& c) const {
+    return engine_layers_ == 2 && e / 2 == 0 && c.fuel_on ? grid_.engine_start_g : 0.0;
+  }
 
   // The SOC after a stage at terminal power p (Battery::solve, then Battery::advance's step).
   double next_soc(const components::BatteryState& b, double p, double dt) const {
@@ -513,7 +547,7 @@ class Solver {
     std::ptrdiff_t best_i = -1;
     for (std::size_t u = 0; u < list.size(); ++u) {
       const Control& c = list[u];
-      if (!feasible(b, c.battery_power_w)) continue;
+      if (!feasible(b, c.battery_power_w) || !allowed(stages_[k], e, c)) continue;
       const double cost =
           c.fuel_g_s * dt + start_cost(e, c) + interp(k + 1, next_layer(c), next_soc(b, c.battery_power_w, dt));
       if (cost < best_cost) {
@@ -525,8 +559,9 @@ class Solver {
   }
 
   // Per stage, the controls kept: dominated ones dropped (fuel and battery power both no
-  // lower than a control feasible wherever the dropped one is), sorted by battery power.
-  std::vector<Control> prune(std::vector<Control> all) const {
+  // lower than a control feasible wherever the dropped one is: at every node, from every layer
+  // the dropped one is allowed from, into the same next layer), sorted by battery power.
+  std::vector<Control> prune(const Stage& st, std::vector<Control> all) const {
     std::vector<Control> in;
     in.reserve(all.size());
     for (const auto& c : all)
@@ -538,19 +573,20 @@ class Solver {
       return in[a].fuel_g_s < in[b].fuel_g_s;
     });
     std::vector<Control> out;
-    // With a start cost the engine's state is part of the next state: controls are compared
-    // only with those of the same engine state.
-    double lowest_fuel[2] = {inf, inf};
+    // A control is compared with those of the same next layer that are allowed wherever it is:
+    // those allowed from either clutch, and those needing the same clutch as it.
+    double lowest_any[4] = {inf, inf, inf, inf}, lowest_needing[4][2] = {{inf, inf}, {inf, inf}, {inf, inf}, {inf, inf}};
     for (const auto i : order) {
       const Control& c = in[i];
       if (!opt_.prune) {
         out.push_back(c);
         continue;
       }
-      double& lowest = lowest_fuel[next_layer(c)];
+      const int next = next_layer(c), need = needs_clutch(st, c);
+      double& lowest = need < 0 ? lowest_any[next] : lowest_needing[next][need];
       if (-c.battery_power_w > charge_threshold_) {  // not feasible at every node: kept
         out.push_back(c);
-      } else if (c.fuel_g_s < lowest) {
+      } else if (c.fuel_g_s < std::min(lowest, lowest_any[next])) {
         lowest = c.fuel_g_s;
         out.push_back(c);
       }
@@ -587,7 +623,7 @@ class Solver {
     parallel(stages_.size(), [&](std::size_t k, unsigned t) {
       set_.controls(stages_[k], scratch[t]);
       counts[k] = d(scratch[t].size());
-      kept_[k] = prune(scratch[t]);
+      kept_[k] = prune(stages_[k], scratch[t]);
     });
     generated_ = std::accumulate(counts.begin(), counts.end(), 0.0);
   }
@@ -650,12 +686,12 @@ class Solver {
     const std::size_t N = stages_.size();
     J_.assign((N + 1) * layers_ * n_, inf);
     bound_.assign(N + 1, {});
-    // Terminal set: SOC_N >= SOC_0 (either engine state).
+    // Terminal set: SOC_N >= SOC_0 (any layer).
     for (int e = 0; e < layers_; ++e)
       for (std::size_t i = 0; i < n_; ++i) row(N, e)[i] = node_soc(i) >= soc0_ ? 0.0 : inf;
     bound_[N].on = soc0_ > nodes_[0].soc;
     bound_[N].soc = soc0_;
-    bound_[N].cost[0] = bound_[N].cost[1] = 0.0;
+    for (int e = 0; e < layers_; ++e) bound_[N].cost[e] = 0.0;
     while (bound_[N].first_node < n_ && node_soc(bound_[N].first_node) < soc0_) ++bound_[N].first_node;
 
     const unsigned T = threads_;
@@ -715,7 +751,7 @@ class Solver {
     res.soc_step = h_;
     res.soc_start = soc0_;
     res.threads = threads_;
-    res.cost_to_go_g = interp(0, 0, soc0_);  // the engine off at the start
+    res.cost_to_go_g = interp(0, 0, soc0_);  // the engine off and mode 1's clutch engaged at the start
     res.cost_to_go_start.assign(row(0), row(0) + n_);
     if (!std::isfinite(res.cost_to_go_g))
       throw io::DataError(fmt::format("optimal: no control sequence from SOC {} ends at SOC {} within the grid [{}, {}]",
@@ -831,15 +867,16 @@ std::string Result::trajectory_csv() const {
   std::string out =
       "time_s,dt_s,speed_kmh,accel_m_s2,mode,mode_name,fuel_on,engine_speed_rpm,engine_torque_nm,generator_speed_rpm,"
       "generator_torque_nm,traction_motor_speed_rpm,traction_motor_torque_nm,brake_torque_nm,fuel_rate_g_s,"
-      "battery_power_kw,soc_start,soc_end\n";
+      "generator_electric_kw,traction_motor_electric_kw,battery_power_kw,soc_start,soc_end\n";
   for (const auto& p : trajectory) {
     const auto& c = p.control;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.stage.time_s, p.stage.dt_s,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.stage.time_s, p.stage.dt_s,
                        p.stage.speed_m_s * 3.6, p.stage.accel_m_s2, static_cast<int>(c.mode), control::name(c.mode),
                        c.fuel_on ? 1 : 0, c.engine_speed_rad_s * units::rad_s_to_rpm, c.engine_torque_nm,
                        c.generator_speed_rad_s * units::rad_s_to_rpm, c.generator_torque_nm,
                        c.traction_motor_speed_rad_s * units::rad_s_to_rpm, c.traction_motor_torque_nm, c.brake_nm,
-                       c.fuel_g_s, c.battery_power_w / 1000.0, p.soc_start, p.soc_end);
+                       c.fuel_g_s, c.generator_electric_w / 1000.0, c.traction_motor_electric_w / 1000.0,
+                       c.battery_power_w / 1000.0, p.soc_start, p.soc_end);
   }
   return out;
 }

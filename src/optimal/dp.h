@@ -3,9 +3,10 @@
 // least fuel that ends with the battery where it started (issue 19, first part).
 //
 // Problem. Stages are the cycle's own sample intervals [t_k, t_k+1] (1 s for the shipped
-// cycles). The state is the battery's SOC on a uniform grid (and, with a fuel cost per engine
-// start, GridSettings::engine_start_g > 0, whether the engine was fuelled in the stage before:
-// two layers of the grid, the car starting with the engine off); the controls are the operating
+// cycles). The state is the battery's SOC on a uniform grid, the mode clutch engaged (mode 1's
+// or mode 2's: two layers of the grid) and, with a fuel cost per engine start,
+// GridSettings::engine_start_g > 0, whether the engine was fuelled in the stage before (two
+// layers more; the car starts with the engine off, in mode 1); the controls are the operating
 // mode (electric 1 and 2: modes 1 and 2 with the one-way clutch holding the engine; hybrid 1
 // and 2: the power-split modes, engine speed free; lock-up), the engine's speed and torque
 // (fuelled, or dragged without fuel in lock-up) and, while the car decelerates, the share of
@@ -36,7 +37,13 @@
 //     charge), an explicit Euler step of Battery::advance.
 //   * at rest (both ends of the stage at 0) the brake holds the wheels: only the engine's
 //     equation remains (the engine may charge the battery through the generator in mode 1).
-//   * mode shifts are free: no synchronous-point or clutch constraint, no shift losses.
+//   * the 1-2 shift needs its synchronous point (the engine at the wheels' speed over the
+//     transmission's synchronous ratio, w6 = 0): a moving car in an electric mode (engine at
+//     rest) keeps the mode clutch the stage before left engaged, as the forward model's electric
+//     modes change only at rest; a power-split stage changes it only with the engine within a
+//     step of the engine-speed grid of that point; lock-up only from mode 2's clutch; at rest
+//     the clutches are free. The way to the synchronous speed is free (as any engine-speed
+//     change), and there are no shift losses.
 // Cost: fuel (g) over the cycle; terminal set SOC_N >= SOC_0 (the optimum ends at SOC_0: any
 // surplus could have replaced fuel); SOC at least the grid's soc_min at every stage, and within
 // the battery's window (its charge and discharge bounds).

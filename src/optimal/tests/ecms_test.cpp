@@ -110,7 +110,14 @@ TEST(Ecms, TwoThreadsOnOneVehicleGiveTheSameRunBitForBit) {
 // drives the trace, and burns within 3 % of the DP's fuel. It does not end the battery where the
 // DP does (README "The optimal fuel bound": the forward model draws more electric energy for
 // the same decisions), so the SOC is held only to lie below the DP's end, within 0.1.
-TEST(Replay, TheDpsDecisionsThroughTheForwardModelBurnWithinThreePerCentOfTheDpsFuel) {
+// The DP's decisions through the forward model. The DP keeps the mode clutch in its state: a
+// moving car in an electric mode (engine at rest) cannot shift between modes 1 and 2, whose
+// synchronous point then lies at zero wheel speed, and the forward model's electric modes change
+// only at rest; before, the DP went from mode 2 to electric 1 at the start of a deceleration and
+// the replay regenerated in electric 2 instead. The replay's fuel is within 3 % of the DP's and
+// reported corrected to the DP's end SOC at the DP's value of charge (not yet within 3 %: the
+// forward model's engine stops and speed changes cost battery energy the DP does not see).
+TEST(Replay, TheDpKeepsItsModeClutchAndItsDecisionsBurnWithinThreePerCentOfItsFuelInTheForwardModel) {
   const auto car = scenarios::build_hybrid(spec());
   auto grid = load_grid(default_grid_file());
   grid.engine_speed_points = 60;
@@ -119,8 +126,20 @@ TEST(Replay, TheDpsDecisionsThroughTheForwardModelBurnWithinThreePerCentOfTheDps
   SolveOptions o;
   o.threads = 2;
   const auto dp = solve(*car, nedc(), 0.6, grid, o);
+  using control::OperatingMode;
+  auto clutch = [](OperatingMode m) { return m == OperatingMode::electric_1 || m == OperatingMode::hybrid_1 ? 1 : 2; };
+  int electric_shifts_at_speed = 0;
+  for (std::size_t k = 1; k < dp.trajectory.size(); ++k) {
+    const auto& p = dp.trajectory[k];
+    const bool electric = p.control.mode == OperatingMode::electric_1 || p.control.mode == OperatingMode::electric_2;
+    if (electric && !p.stage.at_rest && clutch(p.control.mode) != clutch(dp.trajectory[k - 1].control.mode))
+      ++electric_shifts_at_speed;
+  }
+  EXPECT_EQ(electric_shifts_at_speed, 0);
   const auto r = replay(spec(), nedc(), dp, warm());
   EXPECT_LT(std::abs(r.error_percent), 3.0) << r.fuel_g << " g against " << r.dp_fuel_g << " g";
+  EXPECT_GT(r.soc_value_g, 0.0);
+  EXPECT_GT(r.corrected_fuel_g, r.fuel_g);  // the replay ends below the DP's SOC
   EXPECT_EQ(r.engine_starts, r.dp_engine_starts);
   EXPECT_LT(r.trace_error_max_kmh, 2.0);
   EXPECT_LT(r.soc_end, r.dp_soc_end);

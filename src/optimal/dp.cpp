@@ -558,6 +558,56 @@ class Solver {
     return {best_cost, best_i};
   }
 
+  // One stage's controls laid out for the node loop. A control's plant cost and its next SOC do
+  // not depend on the layer it is taken from; the layer only decides whether it is allowed (the
+  // clutch it needs) and whether it pays a start (the engine state before).
+  struct StageTable {
+    std::vector<double> power;     // battery power, W
+    std::vector<double> cost_off;  // fuel x dt + the start cost, from a layer with the engine off
+    std::vector<double> cost_on;   // fuel x dt, from a layer with the engine fuelled
+    std::vector<int> next;         // the next layer
+    std::vector<int> need;         // the clutch needed before it + 1 (0: either)
+  };
+  void tabulate(std::size_t k, const std::vector<Control>& list, StageTable& t) const {
+    const double dt = stages_[k].dt_s;
+    t.power.clear();
+    t.cost_off.clear();
+    t.cost_on.clear();
+    t.next.clear();
+    t.need.clear();
+    for (const auto& c : list) {
+      t.power.push_back(c.battery_power_w);
+      // As best() sums them: fuel x dt + start cost, then the cost-to-go.
+      t.cost_off.push_back(c.fuel_g_s * dt + start_cost(0, c));
+      t.cost_on.push_back(c.fuel_g_s * dt + start_cost(layers_ - 1, c));
+      t.next.push_back(next_layer(c));
+      t.need.push_back(needs_clutch(stages_[k], c) + 1);
+    }
+  }
+  // best(k, e, b, list).first for every layer e at once (out[e]): each control evaluated once,
+  // the minimum taken per layer over the controls the layer allows.
+  void best_all(std::size_t k, const components::BatteryState& b, const StageTable& t, double* out) const {
+    const double dt = stages_[k].dt_s;
+    double lowest[2][3] = {{inf, inf, inf}, {inf, inf, inf}};  // [engine state before][needed clutch + 1]
+    const bool two_engine_states = engine_layers_ == 2;
+    for (std::size_t u = 0; u < t.power.size(); ++u) {
+      const double p = t.power[u];
+      if (!feasible(b, p)) continue;
+      const double ahead = interp(k + 1, t.next[u], next_soc(b, p, dt));
+      const int need = t.need[u];
+      const double off = t.cost_off[u] + ahead;
+      if (off < lowest[0][need]) lowest[0][need] = off;
+      if (two_engine_states) {
+        const double on = t.cost_on[u] + ahead;
+        if (on < lowest[1][need]) lowest[1][need] = on;
+      }
+    }
+    for (int e = 0; e < layers_; ++e) {
+      const int engine = e / 2, clutch = e % 2;
+      out[e] = std::min(lowest[engine][0], lowest[engine][1 + clutch]);
+    }
+  }
+
   // Per stage, the controls kept: dominated ones dropped (fuel and battery power both no
   // lower than a control feasible wherever the dropped one is: at every node, from every layer
   // the dropped one is allowed from, into the same next layer), sorted by battery power.
@@ -701,6 +751,8 @@ class Solver {
     auto work = [&](unsigned t) {
       const std::size_t lo = n_ * t / T, hi = n_ * (t + 1) / T;
       std::vector<Control> full_list;
+      StageTable kept_table, full_table;
+      double costs[4];
       for (std::size_t k = N; k-- > 0;) {
         if (t == 0) {
           try {
@@ -713,20 +765,20 @@ class Solver {
         sync.arrive_and_wait();
         if (failed) return;
         bool have_full = false;
-        for (int e = 0; e < layers_; ++e) {
-          double* J = row(k, e);
-          for (std::size_t i = lo; i < hi; ++i) {
-            if (bound_[k].on && node_soc(i) < bound_[k].soc) {
-              J[i] = inf;
-              continue;
-            }
-            const auto& b = nodes_[i];
-            if (!prunable_at(b) && !have_full) {
-              full_list = full(k);
-              have_full = true;
-            }
-            J[i] = best(k, e, b, prunable_at(b) ? kept_[k] : full_list).first;
+        tabulate(k, kept_[k], kept_table);
+        for (std::size_t i = lo; i < hi; ++i) {
+          if (bound_[k].on && node_soc(i) < bound_[k].soc) {
+            for (int e = 0; e < layers_; ++e) row(k, e)[i] = inf;
+            continue;
           }
+          const auto& b = nodes_[i];
+          if (!prunable_at(b) && !have_full) {
+            full_list = full(k);
+            tabulate(k, full_list, full_table);
+            have_full = true;
+          }
+          best_all(k, b, prunable_at(b) ? kept_table : full_table, costs);
+          for (int e = 0; e < layers_; ++e) row(k, e)[i] = costs[e];
         }
         sync.arrive_and_wait();
       }

@@ -460,6 +460,8 @@ class Solver {
   double generated_ = 0;
   std::vector<double> J_;                   // (stages + 1) x nodes
   std::vector<Boundary> bound_;
+  std::vector<double> floor_;               // layers x nodes: the stage ahead's (tabulate_floor)
+  double floor_margin_[4] = {0, 0, 0, 0};
 
   double node_soc(std::size_t i) const { return nodes_[i].soc; }
   // The layers of the state beside the SOC: layer = 2 x engine + clutch. engine: 0 the engine
@@ -563,6 +565,7 @@ class Solver {
   // clutch it needs) and whether it pays a start (the engine state before).
   struct StageTable {
     std::vector<double> power;     // battery power, W
+    std::vector<double> charge_w;  // the power the SOC sees at the open-circuit voltage: x the coulombic efficiency when charging
     std::vector<double> cost_off;  // fuel x dt + the start cost, from a layer with the engine off
     std::vector<double> cost_on;   // fuel x dt, from a layer with the engine fuelled
     std::vector<int> next;         // the next layer
@@ -571,12 +574,14 @@ class Solver {
   void tabulate(std::size_t k, const std::vector<Control>& list, StageTable& t) const {
     const double dt = stages_[k].dt_s;
     t.power.clear();
+    t.charge_w.clear();
     t.cost_off.clear();
     t.cost_on.clear();
     t.next.clear();
     t.need.clear();
     for (const auto& c : list) {
       t.power.push_back(c.battery_power_w);
+      t.charge_w.push_back(c.battery_power_w >= 0 ? c.battery_power_w : eta_ * c.battery_power_w);
       // As best() sums them: fuel x dt + start cost, then the cost-to-go.
       t.cost_off.push_back(c.fuel_g_s * dt + start_cost(0, c));
       t.cost_on.push_back(c.fuel_g_s * dt + start_cost(layers_ - 1, c));
@@ -584,28 +589,91 @@ class Solver {
       t.need.push_back(needs_clutch(stages_[k], c) + 1);
     }
   }
+  // A lower bound on interp(k, e, s) for every s up to node j's SOC: floor_[e x n + j], the
+  // least of the boundary's cost and the nodes' costs up to j, less a margin above the
+  // interpolation's rounding (floor_margin_[e]). Only to skip controls that cannot be the least.
+  void tabulate_floor(std::size_t k) {
+    const Boundary& bd = bound_[k];
+    for (int e = 0; e < layers_; ++e) {
+      const double* J = row(k, e);
+      double largest = bd.on && std::isfinite(bd.cost[e]) ? std::abs(bd.cost[e]) : 0.0;
+      for (std::size_t i = 0; i < n_; ++i)
+        if (std::isfinite(J[i])) largest = std::max(largest, std::abs(J[i]));
+      const double margin = 1e-9 * (1.0 + largest);
+      double* F = floor_.data() + static_cast<std::size_t>(e) * n_;
+      double least = bd.on ? bd.cost[e] : inf;
+      for (std::size_t i = 0; i < n_; ++i) {
+        least = std::min(least, J[i]);
+        F[i] = least - margin;
+      }
+      floor_margin_[e] = margin;
+    }
+  }
   // best(k, e, b, list).first for every layer e at once (out[e]): each control evaluated once,
-  // the minimum taken per layer over the controls the layer allows.
-  void best_all(std::size_t k, const components::BatteryState& b, const StageTable& t, double* out) const {
+  // the minimum taken per layer over the controls the layer allows. A control is skipped when
+  // its fuel plus the floor of the cost-to-go below the highest SOC it can reach (the current
+  // at the open-circuit voltage bounds the pack's from below when discharging, from above when
+  // charging) is no lower than the least found: the minimum is the same, bit for bit. The
+  // controls least at the node before (hint) are tried first.
+  void best_all(std::size_t k, const components::BatteryState& b, const StageTable& t, double* out,
+                std::ptrdiff_t (&hint)[2][3]) const {
     const double dt = stages_[k].dt_s;
     double lowest[2][3] = {{inf, inf, inf}, {inf, inf, inf}};  // [engine state before][needed clutch + 1]
+    std::ptrdiff_t arg[2][3] = {{-1, -1, -1}, {-1, -1, -1}};
     const bool two_engine_states = engine_layers_ == 2;
-    for (std::size_t u = 0; u < t.power.size(); ++u) {
+    const double soc_per_w = dt * inv_q_ / b.voc_v, x0 = (b.soc - nodes_[0].soc) * inv_h_;
+    const double x_per_w = soc_per_w * inv_h_, top = d(n_ - 1);
+    const std::size_t first_ahead = bound_[k + 1].on ? bound_[k + 1].first_node : 0;
+    auto visit = [&](std::size_t u) {
       const double p = t.power[u];
-      if (!feasible(b, p)) continue;
-      const double ahead = interp(k + 1, t.next[u], next_soc(b, p, dt));
+      if (!feasible(b, p)) return;
       const int need = t.need[u];
+      // Below the highest SOC the control reaches (x, in nodes), the cost-to-go is no lower than
+      // the floor at the node below it and the line from that node to x (the grid's
+      // interpolation), or, within the boundary's segment, the floor at its first node.
+      const double x = std::max(x0 - t.charge_w[u] * x_per_w + 1e-6, 0.0);
+      const std::size_t next = static_cast<std::size_t>(t.next[u]);
+      const double* F = floor_.data() + next * n_;
+      double ahead_floor;
+      if (x >= top) {
+        ahead_floor = F[n_ - 1];
+      } else {
+        const std::size_t j = static_cast<std::size_t>(x);
+        if (j < first_ahead) {
+          ahead_floor = F[std::min(j + 1, n_ - 1)];
+        } else {
+          const double* J = row(k + 1, static_cast<int>(next));
+          const double line = J[j] + (x - d(j)) * (J[j + 1] - J[j]) - floor_margin_[next];
+          ahead_floor = line < F[j] ? line : F[j];  // F[j] when the line is NaN (a node at inf)
+        }
+      }
+      if (t.cost_off[u] + ahead_floor >= lowest[0][need] &&
+          (!two_engine_states || t.cost_on[u] + ahead_floor >= lowest[1][need]))
+        return;
+      const double ahead = interp(k + 1, t.next[u], next_soc(b, p, dt));
       const double off = t.cost_off[u] + ahead;
-      if (off < lowest[0][need]) lowest[0][need] = off;
+      if (off < lowest[0][need]) {
+        lowest[0][need] = off;
+        arg[0][need] = static_cast<std::ptrdiff_t>(u);
+      }
       if (two_engine_states) {
         const double on = t.cost_on[u] + ahead;
-        if (on < lowest[1][need]) lowest[1][need] = on;
+        if (on < lowest[1][need]) {
+          lowest[1][need] = on;
+          arg[1][need] = static_cast<std::ptrdiff_t>(u);
+        }
       }
-    }
+    };
+    for (const auto& h : hint)
+      for (const auto u : h)
+        if (u >= 0 && static_cast<std::size_t>(u) < t.power.size()) visit(static_cast<std::size_t>(u));
+    for (std::size_t u = 0; u < t.power.size(); ++u) visit(u);
     for (int e = 0; e < layers_; ++e) {
       const int engine = e / 2, clutch = e % 2;
       out[e] = std::min(lowest[engine][0], lowest[engine][1 + clutch]);
     }
+    for (int e = 0; e < 2; ++e)
+      for (int c = 0; c < 3; ++c) hint[e][c] = arg[e][c];
   }
 
   // Per stage, the controls kept: dominated ones dropped (fuel and battery power both no
@@ -735,6 +803,7 @@ class Solver {
   void backward() {
     const std::size_t N = stages_.size();
     J_.assign((N + 1) * layers_ * n_, inf);
+    floor_.assign(static_cast<std::size_t>(layers_) * n_, inf);
     bound_.assign(N + 1, {});
     // Terminal set: SOC_N >= SOC_0 (any layer).
     for (int e = 0; e < layers_; ++e)
@@ -756,6 +825,7 @@ class Solver {
       for (std::size_t k = N; k-- > 0;) {
         if (t == 0) {
           try {
+            tabulate_floor(k + 1);
             boundary(k);
           } catch (...) {
             error = std::current_exception();
@@ -766,6 +836,7 @@ class Solver {
         if (failed) return;
         bool have_full = false;
         tabulate(k, kept_[k], kept_table);
+        std::ptrdiff_t hint[2][3] = {{-1, -1, -1}, {-1, -1, -1}};
         for (std::size_t i = lo; i < hi; ++i) {
           if (bound_[k].on && node_soc(i) < bound_[k].soc) {
             for (int e = 0; e < layers_; ++e) row(k, e)[i] = inf;
@@ -777,7 +848,7 @@ class Solver {
             tabulate(k, full_list, full_table);
             have_full = true;
           }
-          best_all(k, b, prunable_at(b) ? kept_table : full_table, costs);
+          best_all(k, b, prunable_at(b) ? kept_table : full_table, costs, hint);
           for (int e = 0; e < layers_; ++e) row(k, e)[i] = costs[e];
         }
         sync.arrive_and_wait();

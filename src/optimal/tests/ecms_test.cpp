@@ -31,6 +31,10 @@ const cycle::DriveCycle& nedc() {
   static const auto c = cycle::load_cycle(kData / "cycles" / "nedc.csv");
   return c;
 }
+const cycle::DriveCycle& eudc() {
+  static const auto c = cycle::load_cycle(kData / "cycles" / "eudc.csv");
+  return c;
+}
 double warm() { return spec().engine->thermal.thermostat_temp_c; }
 
 sim::RunSummary run(const vehicle::VehicleSpec& v, double soc_start = 0.6) {
@@ -106,17 +110,16 @@ TEST(Ecms, TwoThreadsOnOneVehicleGiveTheSameRunBitForBit) {
   EXPECT_EQ(a.mode_shifts, c.mode_shifts);
 }
 
-// The DP's decisions through the forward model: the replay starts the engine where the DP does,
-// drives the trace, and burns within 3 % of the DP's fuel. It does not end the battery where the
-// DP does (README "The optimal fuel bound": the forward model draws more electric energy for
-// the same decisions), so the SOC is held only to lie below the DP's end, within 0.1.
 // The DP's decisions through the forward model. The DP keeps the mode clutch in its state: a
 // moving car in an electric mode (engine at rest) cannot shift between modes 1 and 2, whose
 // synchronous point then lies at zero wheel speed, and the forward model's electric modes change
 // only at rest; before, the DP went from mode 2 to electric 1 at the start of a deceleration and
 // the replay regenerated in electric 2 instead. The replay's fuel is within 3 % of the DP's and
 // reported corrected to the DP's end SOC at the DP's value of charge (not yet within 3 %: the
-// forward model's engine stops and speed changes cost battery energy the DP does not see).
+// forward model's engine stops and speed changes cost battery energy the DP does not see), and
+// the replay ends below the DP's SOC, within 0.1. On the EUDC (the NEDC's highway part, a third
+// of its length: the DP before made such shifts there too), so that it stays quick under the
+// sanitizers.
 TEST(Replay, TheDpKeepsItsModeClutchAndItsDecisionsBurnWithinThreePerCentOfItsFuelInTheForwardModel) {
   const auto car = scenarios::build_hybrid(spec());
   auto grid = load_grid(default_grid_file());
@@ -125,7 +128,7 @@ TEST(Replay, TheDpKeepsItsModeClutchAndItsDecisionsBurnWithinThreePerCentOfItsFu
   grid.soc_step = 0.001;
   SolveOptions o;
   o.threads = 2;
-  const auto dp = solve(*car, nedc(), 0.6, grid, o);
+  const auto dp = solve(*car, eudc(), 0.6, grid, o);
   using control::OperatingMode;
   auto clutch = [](OperatingMode m) { return m == OperatingMode::electric_1 || m == OperatingMode::hybrid_1 ? 1 : 2; };
   int electric_shifts_at_speed = 0;
@@ -136,7 +139,7 @@ TEST(Replay, TheDpKeepsItsModeClutchAndItsDecisionsBurnWithinThreePerCentOfItsFu
       ++electric_shifts_at_speed;
   }
   EXPECT_EQ(electric_shifts_at_speed, 0);
-  const auto r = replay(spec(), nedc(), dp, warm());
+  const auto r = replay(spec(), eudc(), dp, warm());
   EXPECT_LT(std::abs(r.error_percent), 3.0) << r.fuel_g << " g against " << r.dp_fuel_g << " g";
   EXPECT_GT(r.soc_value_g, 0.0);
   EXPECT_GT(r.corrected_fuel_g, r.fuel_g);  // the replay ends below the DP's SOC

@@ -70,6 +70,10 @@ void print_text(const optimal::Comparison& c) {
                              "SOC {:.4f} -> {:.4f}, {} starts, trace error max {:.2f} km/h)\n",
                              c.replay->fuel_g, c.replay->error_percent, c.replay->soc_start, c.replay->soc_end,
                              c.replay->engine_starts, c.replay->trace_error_max_kmh);
+  if (c.replay)
+    std::cout << fmt::format("  replay at DP SOC {:8.1f} g   {:+.2f} % of the DP's own (corrected to the DP's end SOC at the DP's "
+                             "value of charge, {:.1f} g per 0.01 SOC)\n",
+                             c.replay->corrected_fuel_g, c.replay->corrected_error_percent, c.replay->soc_value_g / 100.0);
   if (!c.strategies().empty()) {
     const auto& f = *c.strategies().front().second;
     std::cout << fmt::format("  strategies      warm start ({:.0f} C), SOC regression to zero battery balance\n", f.engine_temp_c);
@@ -103,7 +107,8 @@ const CommandRegistration reg(36, [](CLI::App& app) {
   cmd->add_flag("--no-rule-based", args->no_rule_based, "Skip the rule-based comparison");
   cmd->add_flag("--replay", args->replay, "Replay the DP's decisions through the forward model and compare its fuel");
   cmd->add_flag("--no-ecms", args->no_ecms, "Skip the ECMS comparison (its factor's tuning and the adaptive variant)");
-  cmd->add_option("--out", args->out_dir, "Write summary.json and trajectory.csv (the optimal trajectory) to this folder");
+  cmd->add_option("--out", args->out_dir, "Write summary.json and trajectory.csv (the optimal trajectory) to this folder, with --replay also "
+                  "replay_timeseries.csv (the forward run of the replay, every step)");
   cmd->add_option("--report", args->report_file,
                   "Also write an HTML report: the figures and the grid, the SOC trajectories, the engine operating points on "
                   "the fuel map, the mode use and the fuel of every strategy beside the bound");
@@ -118,7 +123,8 @@ const CommandRegistration reg(36, [](CLI::App& app) {
     if (args->start_cost_g >= 0) grid.engine_start_g = args->start_cost_g;
     const auto trace = cycle::load_cycle(io::resolve_cycle(args->cycle));
     if (!args->out_dir.empty())
-      for (const char* f : {"trajectory.csv", "summary.json"}) io::check_output_file(std::filesystem::path(args->out_dir) / f);
+      for (const char* f : {"trajectory.csv", "summary.json", "replay_timeseries.csv"})
+        io::check_output_file(std::filesystem::path(args->out_dir) / f);
     if (!args->report_file.empty()) {
       io::check_output_file(args->report_file);
       report::load_plotly_js();  // a missing Plotly.js is an error before the work, not after
@@ -130,6 +136,7 @@ const CommandRegistration reg(36, [](CLI::App& app) {
     opt.rule_based = !args->no_rule_based;
     opt.ecms = !args->no_ecms;
     opt.replay = args->replay;
+    opt.replay_series = args->replay && !args->out_dir.empty();
     opt.record = !args->report_file.empty();
     const auto c = optimal::compare_strategies(spec, trace, args->soc_start, grid, opt);
     const auto& result = c.dp;
@@ -139,6 +146,7 @@ const CommandRegistration reg(36, [](CLI::App& app) {
       const std::filesystem::path dir = args->out_dir;
       io::write_file_atomic(dir / "trajectory.csv", result.trajectory_csv());
       io::write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
+      if (c.replay) c.replay->series.write_csv(dir / "replay_timeseries.csv");
     }
     if (!args->report_file.empty()) {
       const auto engine = components::Engine(*spec.engine);

@@ -62,7 +62,7 @@ Comparison compare_strategies(const vehicle::VehicleSpec& spec, const cycle::Dri
                                        "ECMS, adaptive factor (SOC feedback), SOC regression to zero battery balance",
                                        o.engine_temp_c, o.mass_kg, o.fuel, record);
   }
-  if (o.replay) c.replay = optimal::replay(spec, cycle, c.dp, t0, o.mass_kg);
+  if (o.replay) c.replay = optimal::replay(spec, cycle, c.dp, t0, o.mass_kg, o.replay_series);
   return c;
 }
 

@@ -25,6 +25,7 @@ struct ComparisonOptions {
   std::optional<double> engine_temp_c;  // the strategies' start (nullopt: the thermostat's, warm as the DP)
   std::optional<double> mass_kg;
   bool rule_based = true, ecms = true, replay = false;
+  bool replay_series = false;          // keep the replay's forward run, every step
   bool record = false;                 // keep each strategy's run from the start SOC (the report's)
   scenarios::FuelSettings fuel;        // the SOC regression's start SOCs
   TuningSettings tuning;               // ECMS's bisection

@@ -4,7 +4,6 @@
 
 #include "cli/command.h"
 #include "io/error.h"
-#include "io/memory.h"
 #include "io/output.h"
 
 namespace hevsim::cli {
@@ -35,8 +34,6 @@ void add_dimensioning_options(CLI::App& cmd, bool& lift_limits, std::string& dim
 }  // namespace hevsim::cli
 
 int main(int argc, char** argv) {
-  // Loading a vehicle writes about 1 MB of fresh heap (bench/README.md, start-up).
-  hevsim::io::keep_heap(1 << 20);
   // Before any thread: an interrupted run removes its staging folders and temporary files.
   hevsim::io::install_interrupt_cleanup();
   CLI::App app{"hevsim: forward-facing simulator of hybrid-electric vehicle powertrains"};

@@ -1,4 +1,4 @@
-add_library(hevsim_io error.cpp memory.cpp toml_reader.cpp csv.cpp data_paths.cpp number.cpp text_check.cpp output.cpp)
+add_library(hevsim_io error.cpp toml_reader.cpp csv.cpp data_paths.cpp number.cpp text_check.cpp output.cpp)
 target_compile_definitions(hevsim_io PRIVATE HEVSIM_DATA_DIR="${HEVSIM_DATA_DIR}")
 target_include_directories(hevsim_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hevsim_io PUBLIC hevsim_numerics PRIVATE tomlplusplus::tomlplusplus hevsim_warnings)

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "io/csv.h"
-#include "io/memory.h"
 
 namespace hevsim::sim {
 
@@ -27,7 +26,6 @@ void TimeSeries::clear() { rows_ = 0; }
 void TimeSeries::grow(std::size_t capacity) {
   // Not value-initialised: every cell is written before it is read.
   std::unique_ptr<double[]> v(new double[columns_.size() * capacity]);
-  io::populate_pages(v.get(), columns_.size() * capacity * sizeof(double));  // a run writes all of it
   for (std::size_t j = 0; j < columns_.size(); ++j)
     std::copy_n(values_.get() + j * capacity_, rows_, v.get() + j * capacity);
   values_ = std::move(v);

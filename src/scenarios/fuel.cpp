@@ -474,25 +474,26 @@ const MatrixCombination* FuelMatrix::find_combination(std::string_view n) const 
 
 // ---------------------------------------------------------------- running
 
-sim::RunSummary FuelRunner::run(const cycle::DriveCycle& c, double soc_start, double engine_temp_c, int repeat) const {
-  auto car = build_hybrid(*spec, mass_kg);
+namespace {
+sim::RunResult run_on_fresh_car(const FuelRunner& r, const cycle::DriveCycle& c, double soc_start, double engine_temp_c,
+                                int repeat, bool record) {
+  auto car = build_hybrid(*r.spec, r.mass_kg);
   sim::RunOptions o;
-  o.dt_s = dt_s;
+  o.dt_s = r.dt_s;
   o.soc_start = soc_start;
   o.engine_temp_c = engine_temp_c;
   o.repeat = repeat;
-  o.record = false;  // the corrections need the totals only
-  return run_cycle(*car, c, o).summary;
+  o.record = record;
+  return run_cycle(*car, c, o);
+}
+}  // namespace
+
+sim::RunSummary FuelRunner::run(const cycle::DriveCycle& c, double soc_start, double engine_temp_c, int repeat) const {
+  return run_on_fresh_car(*this, c, soc_start, engine_temp_c, repeat, false).summary;  // the corrections need the totals only
 }
 
 sim::RunResult FuelRunner::run_recorded(const cycle::DriveCycle& c, double soc_start, double engine_temp_c) const {
-  auto car = build_hybrid(*spec, mass_kg);
-  sim::RunOptions o;
-  o.dt_s = dt_s;
-  o.soc_start = soc_start;
-  o.engine_temp_c = engine_temp_c;
-  o.record = true;
-  return run_cycle(*car, c, o);
+  return run_on_fresh_car(*this, c, soc_start, engine_temp_c, 1, true);
 }
 
 FuelPoint FuelRunner::point(const cycle::DriveCycle& c, double soc_start, double engine_temp_c) const {

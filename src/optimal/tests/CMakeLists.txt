@@ -1,4 +1,7 @@
 hevsim_add_tests(optimal_tests SOURCES dp_test.cpp ecms_test.cpp LIBS hevsim_optimal)
+if(TARGET optimal_tests)
+  target_compile_definitions(optimal_tests PRIVATE HEVSIM_COARSE_GRID="${PROJECT_SOURCE_DIR}/src/optimal/tests/coarse_grid.toml")
+endif()
 
 if(HEVSIM_BUILD_TESTS)
   # The command end to end on the EC city cycle with a coarse grid: the text (the bound, the

@@ -32,16 +32,9 @@ const hybrid::HybridVehicle& car() {
   return *c;
 }
 
-// A coarse grid: enough for the checks, quick under the sanitizers.
+// A coarse grid: enough for the checks, quick under the sanitizers (the command-line tests' too).
 GridSettings coarse() {
-  GridSettings g;
-  g.soc_min = 0.45;
-  g.soc_max = 0.75;
-  g.soc_step = 0.002;
-  g.engine_speed_points = 16;
-  g.engine_torque_points = 10;
-  g.split_points = 9;
-  g.brake_fraction_points = 3;
+  static const GridSettings g = load_grid(HEVSIM_COARSE_GRID);
   return g;
 }
 

@@ -2,6 +2,9 @@ hevsim_add_tests(report_mat_test SOURCES mat_test.cpp LIBS hevsim_report PkgConf
 hevsim_add_tests(report_html_test SOURCES html_test.cpp LIBS hevsim_report ZLIB::ZLIB)
 hevsim_add_tests(report_decimate_test SOURCES decimate_test.cpp LIBS hevsim_report)
 hevsim_add_tests(report_optimal_test SOURCES optimal_report_test.cpp LIBS hevsim_report)
+if(TARGET report_optimal_test)
+  target_compile_definitions(report_optimal_test PRIVATE HEVSIM_COARSE_GRID="${PROJECT_SOURCE_DIR}/src/optimal/tests/coarse_grid.toml")
+endif()
 
 if(HEVSIM_BUILD_TESTS)
   # The browser test: `hevsim cycle --report` writes a report, Debian's chromium (driven by

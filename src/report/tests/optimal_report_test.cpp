@@ -52,15 +52,9 @@ const cycle::DriveCycle& ece15() {
   return first;
 }
 
+// The optimal tests' coarse grid (src/optimal/tests/coarse_grid.toml).
 optimal::GridSettings coarse() {
-  optimal::GridSettings g;
-  g.soc_min = 0.45;
-  g.soc_max = 0.75;
-  g.soc_step = 0.002;
-  g.engine_speed_points = 16;
-  g.engine_torque_points = 10;
-  g.split_points = 9;
-  g.brake_fraction_points = 3;
+  static const optimal::GridSettings g = optimal::load_grid(HEVSIM_COARSE_GRID);
   return g;
 }
 

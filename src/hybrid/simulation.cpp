@@ -83,15 +83,23 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   in.grade = grade;
   run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
 
-  // 4. Mode shift on synchronous clutches.
+  // 4. Mode shift on synchronous clutches; a shift whose clutches are not yet synchronous is
+  // made at the step's end if their slips pass through zero within the step (step 6b).
   const std::size_t wanted = v_.mode_index[static_cast<std::size_t>(run_.control_out.wanted_transmission_mode)];
-  if (wanted != run_.transmission.mode && tx.synchronous_slip(run_.transmission, wanted).ok) {
-    const auto done = tx.shift(run_.transmission, wanted);
+  auto record_shift = [&](const transmission::ShiftResult& done) {
     ++run_.totals.mode_shifts;
     run_.totals.max_shift_slip_relative = std::max(run_.totals.max_shift_slip_relative, done.worst_relative_slip);
     for (const auto& c : done.slips())
       run_.totals.max_shift_slip_rad_s = std::max(run_.totals.max_shift_slip_rad_s, std::abs(c.slip_rad_s));
     a.engagement_loss_j += done.kinetic_energy_loss_j;
+  };
+  transmission::ShiftResult approaching;  // the wanted shift's slips at the step's start
+  if (wanted != run_.transmission.mode) {
+    approaching = tx.synchronous_slip(run_.transmission, wanted);
+    if (approaching.ok) {
+      record_shift(tx.shift(run_.transmission, wanted));
+      approaching = {};
+    }
   }
 
   // 5. Component limits; the battery bounds the bus.
@@ -182,6 +190,17 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
         }
         if (within()) break;
       }
+    }
+    // 6b. The wanted shift's clutches met within the step (a slip changed sign): they engage at
+    // the step's end. Waiting for a step that lands within the tolerance lets a fast crossing
+    // pass by (at 0.01 s steps the generator's speed crosses zero between two steps on the 1-2
+    // shift, and the shift came a second late, the engine overshooting its set point).
+    if (approaching.count > 0) {
+      const auto now = tx.synchronous_slip(run_.transmission, wanted);
+      bool crossed = now.count == approaching.count;
+      for (std::size_t k = 0; crossed && k < now.count; ++k)
+        crossed = approaching.engaged[k].slip_rad_s * now.engaged[k].slip_rad_s <= 0.0;
+      if (crossed) record_shift(tx.shift(run_.transmission, wanted, true));
     }
     run_.rest.at_rest = was_still && run_.transmission.mode == run_.rest.mode && run_.transmission.engine_held == run_.rest.engine_held &&
                (run_.transmission.speed_rad_s.array() == 0.0).all();

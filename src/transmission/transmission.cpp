@@ -848,9 +848,10 @@ ShiftResult Transmission::synchronous_slip(const TransmissionState& s, std::size
   return slip_report(s, new_mode);
 }
 
-ShiftResult Transmission::shift(TransmissionState& s, std::size_t new_mode) const {
+ShiftResult Transmission::shift(TransmissionState& s, std::size_t new_mode, bool crossed_synchronous) const {
   ShiftResult r = slip_report(s, new_mode);
-  if (!r.ok) return r;
+  if (!r.ok && !crossed_synchronous) return r;
+  r.ok = true;
   const double before = 0.5 * s.speed_rad_s.cwiseProduct(s.speed_rad_s).dot(inertia_);
   const MemberVector w = variant(new_mode, s.engine_held, false).P * s.speed_rad_s;
   s.speed_rad_s = w;

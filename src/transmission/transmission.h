@@ -227,10 +227,12 @@ class Transmission final {
 
   // Mode shifts. synchronous_slip reports how far from synchronous each clutch newly
   // engaged by the shift is (state unchanged); shift performs it when all are within the
-  // tolerance: the speeds are projected onto the new mode's kinematics with the inertia
-  // metric (the engagement impulse), which leaves them unchanged when synchronous.
+  // tolerance, or when the caller saw their slips pass through zero within the last step
+  // (`crossed_synchronous`: the clutches met between two steps): the speeds are projected onto
+  // the new mode's kinematics with the inertia metric (the engagement impulse), which leaves
+  // them unchanged when synchronous.
   ShiftResult synchronous_slip(const TransmissionState& state, std::size_t new_mode) const;
-  ShiftResult shift(TransmissionState& state, std::size_t new_mode) const;
+  ShiftResult shift(TransmissionState& state, std::size_t new_mode, bool crossed_synchronous = false) const;
 
  private:
   struct Variant {

@@ -105,6 +105,14 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
   {
     auto t = root.table("pedal_map");
     c.pedal_peak_torque_fraction = curve(t, "pedal", "peak_torque_fraction", io::between(0.0, 1.1), io::fraction);
+    // The mode control reads a pedal back from a torque (the lock-up's pedal less the grade's share).
+    const auto& f = c.pedal_peak_torque_fraction.y();
+    for (std::size_t k = 1; k < f.size(); ++k)
+      if (!(f[k] > f[k - 1]))
+        t.fail("peak_torque_fraction", "expected the torque fraction to rise strictly with the pedal, found " +
+                                           std::to_string(f[k - 1]) + " then " + std::to_string(f[k]));
+    c.pedal_of_peak_torque_fraction = numerics::Table1D(f, c.pedal_peak_torque_fraction.x(),
+                                                        numerics::Extrapolation::clamp, t.key_path("peak_torque_fraction"));
     t.finish();
   }
   {
@@ -135,6 +143,12 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     c.mode.lockup_steady_time_s = t.number("lockup_steady_time_s", io::between(0, 600));
     c.mode.lockup_steady_accel_m_s2 = t.number("lockup_steady_accel_m_s2", io::Range{0, 10, true, false});
     c.mode.downshift_delay_s = t.number("downshift_delay_s", io::between(0, 600));
+    // Gradients of any road (within +-30 %), in per cent.
+    c.mode.lockup_release_uphill = curve(t, "lockup_release_speed_kmh", "lockup_release_uphill_pct", io::between(0, 400),
+                                         io::Range{0, 30, true, true}, kmh_to_m_s, 0.01);
+    c.mode.lockup_release_downhill = curve(t, "lockup_release_speed_kmh", "lockup_release_downhill_pct",
+                                           io::between(0, 400), io::Range{0, 30, true, true}, kmh_to_m_s, 0.01);
+    c.mode.lockup_engage_fraction = t.number("lockup_engage_fraction", io::Range{0, 1, true, true});
     t.finish();
   }
   {

@@ -27,6 +27,11 @@ struct ModeControlRules {
   double lockup_steady_time_s = 0.0;       // steady speed this long on the lock-up line engages mode 3
   double lockup_steady_accel_m_s2 = 0.0;   // |acceleration| below this counts as steady
   double downshift_delay_s = 0.0;          // raw set point beyond the 1-2 zone this long forces a downshift
+  // Thesis table 4.1: the road gradients (rise over run, positive numbers) at which lock-up is
+  // left uphill and downhill, against speed (m/s); it engages only on gradients within
+  // lockup_engage_fraction of them.
+  numerics::Table1D lockup_release_uphill, lockup_release_downhill;
+  double lockup_engage_fraction = 0.0;
 };
 
 struct ElectricPropulsionRules {
@@ -92,6 +97,7 @@ struct ControlCalibration {
   // Engine torque request in hybrid modes = min(f(pedal) * peak torque, full load at the speed):
   // a torque-demand pedal map, so that a steady pedal levels the car in lock-up.
   numerics::Table1D pedal_peak_torque_fraction;
+  numerics::Table1D pedal_of_peak_torque_fraction;  // its inverse (the map rises strictly)
   VariogramRules variogram;
   ModeControlRules mode;
   ElectricPropulsionRules electric;

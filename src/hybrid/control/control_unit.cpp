@@ -76,7 +76,7 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
   int wanted = tmode;
   if (engine_state == EngineState::running) {
     const ModeDecision mode = mode_control_.step(state.mode_control, sup.effective_pedal, w, tmode, in.acceleration_m_s2,
-                                                 brake.braking, dt_s);
+                                                 brake.braking, in.grade, dt_s);
     wanted = mode.wanted_transmission_mode;
     out.raw_set_point_rad_s = mode.raw_set_point_rad_s;
     out.set_point_rad_s = mode.set_point_rad_s;

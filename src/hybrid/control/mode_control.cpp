@@ -5,8 +5,16 @@
 
 namespace hevsim::control {
 
+double ModeControl::level_pedal(double pedal, double w, double grade) const {
+  const double v = w * plant_.wheel_radius_m;
+  const double grade_force_n = plant_.road_load_force_n(v, grade) - plant_.road_load_force_n(v);
+  const double grade_engine_nm = grade_force_n * plant_.wheel_radius_m / plant_.hybrid[2].per_wheel[engine];
+  const double fraction = cal_.pedal_peak_torque_fraction(std::min(pedal, 1.0)) - grade_engine_nm / plant_.engine_peak_torque_nm;
+  return cal_.pedal_of_peak_torque_fraction(fraction);
+}
+
 ModeDecision ModeControl::step(ModeControlState& s, double pedal, double w, int tmode, double acceleration_m_s2,
-                               bool braking, double dt_s) const {
+                               bool braking, double grade, double dt_s) const {
   ModeDecision d;
   int wanted = tmode;
   const double raw = variogram_.engine_speed_rad_s(pedal, w, s.variogram_hint);
@@ -16,6 +24,16 @@ ModeDecision ModeControl::step(ModeControlState& s, double pedal, double w, int 
   double sp = raw;
   int hold = 0;
   const bool steady = std::abs(acceleration_m_s2) < cal_.mode.lockup_steady_accel_m_s2;
+  // The lock-up's zone read on the level pedal, and table 4.1's gradients at this speed.
+  const bool near_lockup = tmode == 2 || (tmode == 1 && itot_raw >= i12);
+  const double itot_lock =
+      grade == 0.0 || !near_lockup ? itot_raw : w / variogram_.engine_speed_rad_s(level_pedal(pedal, w, grade), w, s.variogram_hint);
+  double uphill = 0.0, downhill = 0.0;
+  if (near_lockup) {
+    const double v = w * plant_.wheel_radius_m;
+    uphill = cal_.mode.lockup_release_uphill(v);
+    downhill = cal_.mode.lockup_release_downhill(v);
+  }
   if (tmode == 0) {
     // The pedal's line lies in mode 2: follow the 1-2 line and shift as soon as the
     // clutch is synchronous on it. The way back needs the far edge of the zone (below).
@@ -38,11 +56,13 @@ ModeDecision ModeControl::step(ModeControlState& s, double pedal, double w, int 
       if (itot_raw < i12 * (1.0 - z12) || s.downshift_time_s > cal_.mode.downshift_delay_s) wanted = 0;
     } else {
       s.downshift_time_s = 0.0;
-      if (itot_raw > i23 * (1.0 - z23)) {
+      if (itot_lock > i23 * (1.0 - z23)) {
         sp = w / i23;
         hold = 2;
-        s.steady_time_s = (steady && !braking) ? s.steady_time_s + dt_s : 0.0;
-        if (s.steady_time_s >= cal_.mode.lockup_steady_time_s && itot_raw <= i23 * (1.0 + z23) &&
+        const double f = cal_.mode.lockup_engage_fraction;
+        const bool gentle = grade <= f * uphill && grade >= -f * downhill;
+        s.steady_time_s = (steady && !braking && gentle) ? s.steady_time_s + dt_s : 0.0;
+        if (s.steady_time_s >= cal_.mode.lockup_steady_time_s && itot_lock <= i23 * (1.0 + z23) &&
             w / i23 >= plant_.engine_idle_rad_s)
           wanted = 2;
       } else {
@@ -53,7 +73,8 @@ ModeDecision ModeControl::step(ModeControlState& s, double pedal, double w, int 
   } else {
     sp = w / i23;
     hold = 2;
-    if (braking || itot_raw < i23 * (1.0 - z23) || itot_raw > i23 * (1.0 + z23) || w / i23 < plant_.engine_idle_rad_s)
+    if (braking || itot_lock < i23 * (1.0 - z23) || itot_lock > i23 * (1.0 + z23) || w / i23 < plant_.engine_idle_rad_s ||
+        grade > uphill || grade < -downhill)
       wanted = 1;
   }
   d.raw_set_point_rad_s = raw;

@@ -3,7 +3,10 @@
 // engine-speed set point for the pedal and the wheel speed; the set point follows a shift line
 // while the pedal's own line is in the shift zone, and shifts are asked for only on the line
 // (where the clutches are synchronous). Lock-up engages after a steady time on the lock-up line
-// and releases when the pedal's line leaves the zone or on braking.
+// and releases when the pedal's line leaves the zone, on braking, or on a road steeper than the
+// thesis' table 4.1 allows; on a grade the zone is read on the pedal less the grade's share of it
+// (the pedal that would hold the speed on the level), and lock-up engages again only when the
+// grade is within a fraction of the release gradient (a hysteresis that cannot hunt).
 #include "hybrid/control/calibration.h"
 #include "hybrid/control/plant.h"
 #include "hybrid/control/variogram.h"
@@ -27,11 +30,15 @@ class ModeControl {
  public:
   ModeControl(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram)
       : plant_(plant), cal_(cal), variogram_(variogram) {}
-  // With the engine running, in transmission mode `transmission_mode`.
+  // With the engine running, in transmission mode `transmission_mode`, on road grade `grade`
+  // (rise over run).
   ModeDecision step(ModeControlState& state, double pedal, double wheel_rad_s, int transmission_mode,
-                    double acceleration_m_s2, bool braking, double dt_s) const;
+                    double acceleration_m_s2, bool braking, double grade, double dt_s) const;
 
  private:
+  // The pedal that gives the lock-up's engine torque less what the grade takes of it.
+  double level_pedal(double pedal, double wheel_rad_s, double grade) const;
+
   const PlantFigures& plant_;
   const ControlCalibration& cal_;
   const Variogram& variogram_;

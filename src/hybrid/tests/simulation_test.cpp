@@ -201,6 +201,64 @@ TEST(Simulation, LockupEngagesWhenLevelledAt90AndReleasesOnATwoPercentGradient) 
   EXPECT_LT(r.summary.trace_error_max_kmh, 3.0);
 }
 
+namespace {
+// Issue 18 item 5: accelerate to `kmh`, level out on the flat, then the grade in steps of
+// 0.1 percentage point every 15 s, uphill (sign +1) or downhill (-1), to 0.8 point beyond
+// `to_pct`.
+cycle::DriveCycle grade_steps(double kmh, double sign, double to_pct) {
+  cycle::DriveCycle c;
+  c.name = "grade-steps";
+  const double t_level = kmh / 3.6 / 1.0 + 40.0;  // 1 m/s2, then 40 s on the level
+  const int steps = static_cast<int>(std::round(to_pct / 0.1)) + 8;
+  const double t_end = t_level + 15.0 * steps;
+  for (double t = 0; t <= t_end + 1e-9; t += 1.0) {
+    c.time_s.push_back(t);
+    c.speed_m_s.push_back(std::min(t * 1.0, kmh / 3.6));
+    const double k = t < t_level ? 0.0 : std::floor((t - t_level) / 15.0) + 1.0;
+    c.grade.push_back(sign * 0.001 * std::min(k, static_cast<double>(steps)));
+  }
+  return c;
+}
+}  // namespace
+
+// Lock-up is left at the gradients of the thesis' table 4.1 (within 0.2 percentage point: two
+// of the test's steps), uphill and downhill at 70, 90 and 110 km/h, and neither hunts: one
+// engagement on the level and one release on the grade. Before, the lock-up zone read on the
+// driver's pedal released it uphill at 1.11/1.16/1.27 % and downhill at -0.74/-0.76/-0.87 %, and
+// engaged and released 13-18 times on a gentle downhill.
+TEST(Lockup, ReleasesAtTheThesisGradientsUpAndDownhillWithoutHunting) {
+  const auto& rules = spec().hybrid_control->mode;
+  for (const double kmh : {70.0, 90.0, 110.0}) {
+    for (const double sign : {1.0, -1.0}) {
+      const auto& table = sign > 0 ? rules.lockup_release_uphill : rules.lockup_release_downhill;
+      const double release_pct = 100.0 * table(kmh / 3.6);
+      SCOPED_TRACE(std::to_string(kmh) + " km/h, " + (sign > 0 ? "uphill " : "downhill ") + std::to_string(release_pct) + " %");
+      auto car = hybrid::HybridVehicle::build(spec());
+      sim::RunOptions o;
+      o.record = true;
+      o.record_interval_s = 0.1;
+      const auto cycle = grade_steps(kmh, sign, release_pct);
+      const auto r = run_cycle(*car, cycle, o);
+      int engagements = 0, releases = 0;
+      double released_at_pct = 0.0;
+      int last = 0;
+      for (const auto& x : r.series.rows<hybrid::Sample>()) {
+        const int mode = static_cast<int>(x.transmission_mode);
+        if (mode == 3 && last != 3 && last != 0) ++engagements;
+        if (mode != 3 && last == 3) {
+          ++releases;
+          if (releases == 1) released_at_pct = 100.0 * std::abs(cycle.grade_at(x.time_s));
+        }
+        last = mode;
+      }
+      EXPECT_EQ(engagements, 1);
+      EXPECT_EQ(releases, 1);
+      EXPECT_NEAR(released_at_pct, release_pct, 0.2 + 1e-9);
+      EXPECT_LT(r.summary.trace_error_max_kmh, 3.0);
+    }
+  }
+}
+
 TEST(Simulation, TimeSeriesRecordsEveryModulesState) {
   const auto r = run("nedc", 0.6, 1, true);
   const auto csv = r.series.to_csv();

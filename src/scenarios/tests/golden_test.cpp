@@ -75,13 +75,25 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   768.74, 55.30}; WLTC 3b 899.1083361754106 -> 895.5922259916621 g (-0.39 %), SOC
 //   0.5896292076569699 -> 0.5839999547905078, modes {0, 808.74, 22.87, 856.69, 111.70} -> {0,
 //   811.16, 21.59, 855.62, 111.63}; US06 unchanged.
+// - A mode shift whose clutch slips pass through zero within a step engages at the step's end
+//   (before, it waited for a step that landed within the synchronous tolerance, and a fast
+//   crossing of the 1-2 point passed by: the shift came up to a second late, the engine
+//   overshooting): NEDC unchanged (no 1-2 shift); FTP-75 631.6467222005125 -> 631.6542405979644 g
+//   (+1.2e-5), SOC 0.5148280429626203 -> 0.5148285346545217, modes {31.98, 891.26, 126.72,
+//   768.74, 55.30} -> {32.01, 891.26, 126.90, 768.53, 55.30}; US06 624.1644669782276 ->
+//   624.1491007567673 g (-2.5e-5), SOC 0.6360054312527106 -> 0.6359687957457377, modes {2.62,
+//   98.23, 24.89, 460.15, 14.11} -> {2.62, 98.23, 23.83, 461.21, 14.11}; WLTC 3b
+//   895.5922259916621 -> 895.6035772626327 g (+1.3e-5), SOC 0.5839999547905078 ->
+//   0.5840030689993013, modes {0, 811.16, 21.59, 855.62, 111.63} -> {0, 811.16, 21.89, 855.32,
+//   111.63}. (Lock-up by table 4.1's gradients, the same change, acts on grades only: the four
+//   cycles are level.)
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
         Golden{"nedc", 383.0781787307906, 0.570937951756519, {0.00, 693.82, 0.00, 361.21, 124.97}, 5, 0.00},
-        Golden{"ftp75", 631.6467222005125, 0.5148280429626203, {31.98, 891.26, 126.72, 768.74, 55.30}, 22, 0.00},
-        Golden{"us06", 624.1644669782276, 0.6360054312527106, {2.62, 98.23, 24.89, 460.15, 14.11}, 10, 11.66},
-        Golden{"wltc3b", 895.5922259916621, 0.5839999547905078, {0.00, 811.16, 21.59, 855.62, 111.63}, 18, 0.00}),
+        Golden{"ftp75", 631.6542405979644, 0.5148285346545217, {32.01, 891.26, 126.90, 768.53, 55.30}, 22, 0.00},
+        Golden{"us06", 624.1491007567673, 0.6359687957457377, {2.62, 98.23, 23.83, 461.21, 14.11}, 10, 11.66},
+        Golden{"wltc3b", 895.6035772626327, 0.5840030689993013, {0.00, 811.16, 21.89, 855.32, 111.63}, 18, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });
 
 }  // namespace

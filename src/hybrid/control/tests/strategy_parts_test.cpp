@@ -70,15 +70,57 @@ TEST(ModeControl, LockUpEngagesAfterTheSteadyTimeOnItsLineAndReleasesOnBraking) 
   const double dt = 0.01;
   const int steps = static_cast<int>(std::ceil(v.calibration.mode.lockup_steady_time_s / dt)) + 1;
   ModeDecision d;
-  for (int k = 0; k < steps - 2; ++k) d = mc.step(s, p.pedal, p.wheel_rad_s, 1, 0.0, false, dt);
+  for (int k = 0; k < steps - 2; ++k) d = mc.step(s, p.pedal, p.wheel_rad_s, 1, 0.0, false, 0.0, dt);
   EXPECT_EQ(d.holding_line, 2);
   EXPECT_EQ(d.wanted_transmission_mode, 1);  // not steady long enough yet
-  for (int k = 0; k < 3; ++k) d = mc.step(s, p.pedal, p.wheel_rad_s, 1, 0.0, false, dt);
+  for (int k = 0; k < 3; ++k) d = mc.step(s, p.pedal, p.wheel_rad_s, 1, 0.0, false, 0.0, dt);
   EXPECT_EQ(d.wanted_transmission_mode, 2);
   EXPECT_NEAR(d.set_point_rad_s, p.wheel_rad_s / v.plant.itot_lockup, 1e-9);
   // In lock-up, braking asks for mode 2.
-  EXPECT_EQ(mc.step(s, p.pedal, p.wheel_rad_s, 2, 0.0, false, dt).wanted_transmission_mode, 2);
-  EXPECT_EQ(mc.step(s, p.pedal, p.wheel_rad_s, 2, 0.0, true, dt).wanted_transmission_mode, 1);
+  EXPECT_EQ(mc.step(s, p.pedal, p.wheel_rad_s, 2, 0.0, false, 0.0, dt).wanted_transmission_mode, 2);
+  EXPECT_EQ(mc.step(s, p.pedal, p.wheel_rad_s, 2, 0.0, true, 0.0, dt).wanted_transmission_mode, 1);
+}
+
+// Issue 18 item 5: on a grade the lock-up zone is read on the pedal less the grade's share, so
+// that lock-up holds up to the thesis' table 4.1 gradient and is left beyond it; it engages
+// again only on a grade within lockup_engage_fraction of that gradient.
+TEST(ModeControl, LockUpHoldsUpToTheTableGradientAndEngagesOnlyWellBelowIt) {
+  const auto& v = car();
+  const auto& cal = v.calibration;
+  const ModeControl mc(v.plant, cal, v.variogram);
+  const auto& p = v.variogram.level_out()[v.variogram.level_out().size() / 2];  // a middle level-out point
+  const double speed = p.wheel_rad_s * v.plant.wheel_radius_m;
+  const double uphill = cal.mode.lockup_release_uphill(speed);
+  ASSERT_GT(uphill, 0.0);
+  // The pedal that holds the speed on grade g in lock-up: the level pedal's torque plus the
+  // grade force's torque at the engine.
+  auto holding_pedal = [&](double g) {
+    const double grade_nm = (v.plant.road_load_force_n(speed, g) - v.plant.road_load_force_n(speed)) *
+                            v.plant.wheel_radius_m / v.plant.hybrid[2].per_wheel[engine];
+    return cal.pedal_of_peak_torque_fraction(cal.pedal_peak_torque_fraction(p.pedal) + grade_nm / v.plant.engine_peak_torque_nm);
+  };
+  const double dt = 0.01;
+  ModeControlState s;
+  // Just below the release gradient, with the driver's pedal for it: lock-up holds; the pedal
+  // alone (read as on the level) would have left the zone.
+  const double below = 0.95 * uphill;
+  EXPECT_EQ(mc.step(s, holding_pedal(below), p.wheel_rad_s, 2, 0.0, false, below, dt).wanted_transmission_mode, 2);
+  EXPECT_EQ(mc.step(s, holding_pedal(below), p.wheel_rad_s, 2, 0.0, false, 0.0, dt).wanted_transmission_mode, 1);
+  // Just beyond it: released.
+  const double beyond = 1.05 * uphill;
+  EXPECT_EQ(mc.step(s, holding_pedal(beyond), p.wheel_rad_s, 2, 0.0, false, beyond, dt).wanted_transmission_mode, 1);
+  // In mode 2, steady on the lock-up line: on a grade above the engage fraction it never engages,
+  // below it it does after the steady time.
+  const int steps = static_cast<int>(std::ceil(cal.mode.lockup_steady_time_s / dt)) + 2;
+  const double f = cal.mode.lockup_engage_fraction;
+  s = {};
+  ModeDecision d;
+  for (int k = 0; k < 3 * steps; ++k) d = mc.step(s, holding_pedal((f + 0.1) * uphill), p.wheel_rad_s, 1, 0.0, false, (f + 0.1) * uphill, dt);
+  EXPECT_EQ(d.wanted_transmission_mode, 1);
+  EXPECT_EQ(d.holding_line, 2);  // on the line, waiting
+  s = {};
+  for (int k = 0; k < steps; ++k) d = mc.step(s, holding_pedal((f - 0.1) * uphill), p.wheel_rad_s, 1, 0.0, false, (f - 0.1) * uphill, dt);
+  EXPECT_EQ(d.wanted_transmission_mode, 2);
 }
 
 TEST(EnergyManagement, TheSetPointStaysWithinTheBatteryLimitsAndBrakingAsksForNoEngineTorque) {

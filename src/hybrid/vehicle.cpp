@@ -48,6 +48,7 @@ control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, dou
   const std::array<std::size_t, 3> members{t.role_index(Role::engine), t.role_index(Role::generator),
                                            t.role_index(Role::traction_motor)};
   const std::size_t wheels = t.role_index(Role::wheels);
+  const auto& inertia = t.inertia_kgm2();
   for (int m = 0; m < 3; ++m) {
     if (t.degrees_of_freedom(mode[m], false) == 2) {
       const auto w1 = t.speeds_at(mode[m], 1.0, 0.0);
@@ -58,6 +59,12 @@ control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, dou
         k.per_engine[i] = e1(static_cast<Eigen::Index>(members[i]));
       }
       k.engine_coordinate = true;
+      if (m < 2) {
+        auto& M = p.free_engine_inertia[static_cast<std::size_t>(m)];
+        M.wheels_kgm2 = (w1.array() * inertia.array() * w1.array()).sum();
+        M.coupling_kgm2 = (w1.array() * inertia.array() * e1.array()).sum();
+        M.engine_kgm2 = (e1.array() * inertia.array() * e1.array()).sum();
+      }
     } else {
       p.hybrid[m] = one_dof_kinematics(t, mode[m], false, members, wheels);
     }
@@ -70,6 +77,7 @@ control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, dou
 
   const auto& ep = engine.params();
   p.engine_full_load_nm = ep.max_torque_nm;
+  p.engine_motoring_nm = ep.motoring_torque_nm;
   p.engine_idle_rad_s = ep.idle_speed_rad_s;
   p.engine_max_rad_s = ep.max_speed_rad_s;
   p.engine_firing_rad_s = ep.firing_speed_rad_s;

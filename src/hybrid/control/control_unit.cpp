@@ -58,7 +58,11 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
   // 1. Supervisor.
   const SupervisorDecision sup = supervisor_.step(
       state.supervisor, {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode, dt_s});
-  if (sup.engine_fired) state.split.engine_speed = {};
+  if (sup.engine_fired) {
+    state.split.engine_speed = {};
+    state.split.running_up = true;
+  }
+  if (sup.engine_state != EngineState::running) state.split.running_up = false;
   const EngineState engine_state = sup.engine_state;
   out.effective_pedal = sup.effective_pedal;
   out.max_performance = sup.max_performance;
@@ -69,7 +73,8 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
   const double regen_line_w =
       brake.regen_possible ? energy_.regen_line_w(state.energy, in.soc, in.battery_max_charge_w) : 0.0;  // <= 0
   const SplitInputs split_in{w,  v,     in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
-                             maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s), brake, in.auxiliary_power_w};
+                             maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s), brake, in.auxiliary_power_w,
+                             in.acceleration_m_s2};
 
   // 3. Torques.
   SplitTorques torques;

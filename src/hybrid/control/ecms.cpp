@@ -298,7 +298,7 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
   } else {
     // Electric drive, cranking and stopping: the rule-based strategy's electric split.
     const SplitInputs split_in{w, v, in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
-                               limits, brake, in.auxiliary_power_w};
+                               limits, brake, in.auxiliary_power_w, in.acceleration_m_s2};
     const int electric_mode = state.supervisor.electric_mode;
     const bool engaging = standstill && in.engine_held && tmode != electric_mode;
     wanted = (engine_state == EngineState::off || engaging) ? electric_mode : e;

@@ -27,6 +27,17 @@ struct ModeKinematics {
   }
 };
 
+// The driveline's inertia in a mode with the engine free, reduced onto its two coordinates
+// (wheels, engine): M = S' J S, S the member speeds per unit wheel and engine speed, J the
+// members' inertias (the vehicle's mass at the wheels). The equations of motion read
+//   wheels * a_wheels + coupling * a_engine = Q_wheels + load,
+//   coupling * a_wheels + engine * a_engine = Q_engine + load,
+// so accelerating the engine moves the wheels unless Q_wheels carries coupling * a_engine.
+// With the engine held, `wheels` alone is the electric mode's inertia.
+struct ReducedInertia {
+  double wheels_kgm2 = 0.0, coupling_kgm2 = 0.0, engine_kgm2 = 0.0;
+};
+
 struct PlantFigures {
   // Transmission, engine free: mode 1, mode 2, mode 3 (lock-up); engine held: electric 1, 2.
   std::array<ModeKinematics, 3> hybrid{};
@@ -34,9 +45,11 @@ struct PlantFigures {
   double itot_shift_1_2 = 0.0;  // w_wheels / w_engine at the synchronous 1->2 shift
   double itot_lockup = 0.0;     // w_wheels / w_engine in mode 3
   double engine_inertia_at_engine_kgm2 = 0.0;  // reflected on the engine coordinate, mode 1
+  std::array<ReducedInertia, 2> free_engine_inertia{};  // hybrid modes 1 and 2 (zero: not known)
 
   // Engine
   numerics::Table1D engine_full_load_nm;  // against speed in rad/s
+  numerics::Table1D engine_motoring_nm;   // closed-throttle torque (< 0) against speed in rad/s
   double engine_idle_rad_s = 0.0, engine_max_rad_s = 0.0, engine_firing_rad_s = 0.0;
   double engine_max_power_rad_s = 0.0, engine_max_torque_rad_s = 0.0, engine_peak_torque_nm = 0.0;
   // The hot fuel map over (speed rad/s, torque N m), g/s, and the fuel's heating value (ECMS).

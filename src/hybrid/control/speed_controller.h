@@ -23,6 +23,8 @@ class EngineSpeedController {
 
   // The wanted generalized torque on the engine coordinate, N m.
   double step(SpeedControllerState& state, double set_point_rad_s, double engine_rad_s, double dt_s) const;
+  // The same with the integral held at zero (proportional action only).
+  double step_proportional(SpeedControllerState& state, double set_point_rad_s, double engine_rad_s) const;
   // After saturation: the generalized torque the machines could deliver this step.
   void saturated(SpeedControllerState& state, double achieved_nm) const;
 

@@ -46,7 +46,13 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   const double aux = in.auxiliary_power_w;
   const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
   const auto& k = plant_.hybrid[tmode];
-  const double u = pi_.step(state.engine_speed, sp, in.engine_rad_s, dt_s);
+  // After firing, until the engine first reaches its set point: the integral would wind up
+  // over the run-up's large error and carry the engine far past its set point; the split
+  // feeds the engine torque forward, so the proportional action alone brings it there.
+  if (state.running_up && (braking || in.engine_rad_s >= sp)) state.running_up = false;
+  const bool running_up = state.running_up;
+  const double u = running_up ? pi_.step_proportional(state.engine_speed, sp, in.engine_rad_s)
+                              : pi_.step(state.engine_speed, sp, in.engine_rad_s, dt_s);
   const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
   const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
   // Generator and motor torques that give the engine coordinate u and put p_mech into
@@ -55,9 +61,23 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   double t_g = 0.0, t_m = 0.0;
   const int e_mode = std::min(tmode, 1);
   const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
-  const double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
-                                          ev_torque_[e_mode](std::min(in.pedal, 1.0), state.ev_torque_hints[e_mode])
-                                    : 0.0;
+  double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
+                                    ev_torque_[e_mode](std::min(in.pedal, 1.0), state.ev_torque_hints[e_mode])
+                              : 0.0;
+  if (running_up && tmode < 2) {
+    // The engine's run-up would take its kinetic energy from the wheels (the battery's set
+    // point holds the machines' power): the traction stays at least the electric drive's for
+    // this pedal, with the reaction of the engine's acceleration through the coupled inertia
+    // (as while cranking), the battery giving the difference.
+    const auto& inertia = plant_.free_engine_inertia[tmode];
+    double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] *
+                      ev_torque_[e_mode](std::clamp(in.pedal, 0.0, 1.0), state.ev_torque_hints[e_mode]);
+    if (inertia.engine_kgm2 > 0.0 && plant_.wheel_radius_m > 0.0) {
+      const double a_wheels = in.acceleration_m_s2 / plant_.wheel_radius_m;
+      q_run_up += inertia.coupling_kgm2 * (u - inertia.coupling_kgm2 * a_wheels) / inertia.engine_kgm2;
+    }
+    q_floor = std::max(q_floor, q_run_up);
+  }
   // The split's invariants, out of its passes.
   const double a_engine = k.per_engine[engine];
   const double b_engine = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
@@ -67,6 +87,9 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   const double inv_det = regular ? 1.0 / det : 0.0;
   const bool floor_applies = !braking && std::abs(b8) > 1e-9;
   const double inv_a6 = 1.0 / a6, inv_a8 = 1.0 / a8, inv_b8 = 1.0 / b8;  // used only where finite
+  const double pair_det = a6 * b8 - a8 * b6;  // the pair's determinant on (engine, wheels)
+  const bool regular_pair = std::abs(pair_det) > 1e-9;
+  const double inv_pair_det = regular_pair ? 1.0 / pair_det : 0.0;
   auto split = [&](double t_eng, double p_mech) {
     const double rhs = u - a_engine * t_eng;
     if (regular) {
@@ -90,7 +113,14 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     // for this pedal, fading out by the match speed, and never a braking torque.
     const double q_wheels = b_engine * t_eng + b6 * t_g + b8 * t_m;
     if (floor_applies && q_wheels < q_floor) {
-      t_m = std::clamp(t_m + (q_floor - q_wheels) * inv_b8, tm_min, tm_max);
+      if (std::abs(a8) > 1e-9 && regular_pair) {
+        // Both machines act on both coordinates (mode 2): the pair that gives the engine
+        // coordinate rhs and the wheels the floor together.
+        const double q_machines = q_floor - b_engine * t_eng;
+        t_m = std::clamp((a6 * q_machines - b6 * rhs) * inv_pair_det, tm_min, tm_max);
+      } else {
+        t_m = std::clamp(t_m + (q_floor - q_wheels) * inv_b8, tm_min, tm_max);
+      }
       if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
     }
     return maps.generator_loss_w(w6, t_g) + maps.traction_motor_loss_w(w8, t_m);
@@ -178,30 +208,79 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
   double t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0), state.ev_torque_hints[e]);
   if (engaging) {
     t_tm = 0.0;
-  } else if (engine_state == EngineState::cranking ||
-             (engine_state == EngineState::stopping && in.engine_rad_s >= cal_.start.stop_below_rad_s)) {
-    // The generator spins the engine up (or down) while the pair keeps the electric
-    // traction: Q_engine = u from the PI, Q_wheels = the electric drive torque. When the
-    // machines saturate, the engine start keeps priority and the traction dips (thesis 5.1.1).
-    const double target = engine_state == EngineState::cranking ? cal_.start.crank_target_rad_s : 0.0;
-    out.set_point_rad_s = target;
+  } else if (engine_state == EngineState::cranking || engine_state == EngineState::stopping) {
+    // The generator spins the engine up (or lets it down) while the pair keeps the traction
+    // of electric drive: Q_engine = u from the PI (below the stop speed none: the engine comes
+    // to rest on its own friction and the one-way clutch catches it), and Q_wheels the
+    // electric drive torque plus the reaction of the engine's acceleration through the
+    // coupled inertia, so that the wheels accelerate as in electric drive alone (the
+    // traction the driver feels does not surge). While the driver brakes during the stop,
+    // the pair also brakes the wheels regeneratively, within the regenerative line. When
+    // the machines saturate, the engine start (or stop) keeps priority and the traction
+    // dips (thesis 5.1.1).
+    const bool stopping = engine_state == EngineState::stopping;
+    const bool speed_loop = !stopping || in.engine_rad_s >= cal_.start.stop_below_rad_s;
     const auto& k = plant_.hybrid[e];
-    const double u = pi_.step(state.engine_speed, target, in.engine_rad_s, dt_s);
+    const auto& inertia = plant_.free_engine_inertia[e];
+    double u = 0.0;
+    if (speed_loop) {
+      const double target = stopping ? 0.0 : cal_.start.crank_target_rad_s;
+      out.set_point_rad_s = target;
+      u = pi_.step(state.engine_speed, target, in.engine_rad_s, dt_s);
+    }
+    // The engine's acceleration these torques give (with the wheels accelerating as they
+    // do), from the engine coordinate's equation of motion: the machines' u and the unfuelled
+    // engine's closed-throttle torque; held at rest by the one-way clutch, none backwards.
+    const bool coupled = inertia.engine_kgm2 > 0.0 && plant_.wheel_radius_m > 0.0;
+    const double a_wheels = coupled ? in.acceleration_m_s2 / plant_.wheel_radius_m : 0.0;
+    const double t_motoring =
+        coupled ? k.per_engine[engine] * std::min(0.0, plant_.engine_motoring_nm(std::max(0.0, in.engine_rad_s))) : 0.0;
+    auto coupling_nm = [&](double q_engine) {
+      if (!coupled) return 0.0;
+      double a_engine = (q_engine + t_motoring - inertia.coupling_kgm2 * a_wheels) / inertia.engine_kgm2;
+      if (in.engine_rad_s <= 0.0) a_engine = std::max(a_engine, 0.0);
+      return inertia.coupling_kgm2 * a_engine;
+    };
     const double q_drive = plant_.electric[e].per_wheel[traction_motor] * t_tm;
+    const double q_base = q_drive + coupling_nm(u);
     const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
     const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
     const double det = a6 * b8 - a8 * b6;
-    double t6 = (u * b8 - a8 * q_drive) / det, t8 = (a6 * q_drive - b6 * u) / det;
+    double t6 = (u * b8 - a8 * q_base) / det, t8 = (a6 * q_base - b6 * u) / det;
+    double q_wheels = q_base;
+    if (stopping && in.brake.regen_possible && in.wheel_rad_s > 0.0) {
+      // Regenerative braking: at most what the driver's brake asks, and no more electric
+      // power than the regenerative line allows (by virtual power the machines' shaft power is
+      // Q_wheels w_wheels + Q_engine w_engine: the engine's let-down charges too).
+      const double p_floor = regen_line_w - in.auxiliary_power_w;
+      const double q_line = (p_floor - u * in.engine_rad_s) / in.wheel_rad_s - q_base;
+      double q_regen = std::max(-in.brake.wheel_torque_nm, std::min(0.0, q_line));
+      // Within the machines' limits, taken from the braking share (the let-down keeps them).
+      const double d6 = -a8 * q_regen / det, d8 = a6 * q_regen / det;
+      double scale = 1.0;
+      auto bound = [&scale](double base, double d, double lo, double hi) {
+        if (d > 0.0 && base + scale * d > hi) scale = std::max(0.0, (hi - base) / d);
+        if (d < 0.0 && base + scale * d < lo) scale = std::max(0.0, (lo - base) / d);
+      };
+      bound(t6, d6, gen_min, gen_max);
+      bound(t8, d8, tm_min, tm_max);
+      q_regen *= scale;
+      t6 += scale * d6;
+      t8 += scale * d8;
+      q_wheels += q_regen;
+      out.regen_wheel_nm = -q_regen;
+      out.battery_power_set_w = regen_line_w;
+    }
     if (t6 < gen_min || t6 > gen_max) {
       t6 = std::clamp(t6, gen_min, gen_max);
       if (std::abs(a8) > 1e-9) t8 = (u - a6 * t6) / a8;
-      else if (std::abs(b8) > 1e-9) t8 = (q_drive - b6 * t6) / b8;
+      else if (std::abs(b8) > 1e-9) t8 = (q_wheels - b6 * t6) / b8;
     }
     t8 = std::clamp(t8, tm_min, tm_max);
     t_gen = t6;
     t_tm = t8;
     const double achieved = a6 * t_gen + a8 * t_tm;
-    if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.engine_speed, achieved);
+    if (speed_loop && std::abs(achieved - u) > 1e-6) pi_.saturated(state.engine_speed, achieved);
   }
   if (in.brake.regen_possible && engine_state == EngineState::off) {
     // Regenerative braking with the engine at rest: the generator and the motor share the

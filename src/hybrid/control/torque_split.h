@@ -4,8 +4,9 @@
 // 4.2.1), deliver the battery power set point through the machines and keep the wheel torque
 // the pedal asks for (torque compensation while charging, 4.4.5); in lock-up the generator
 // charges; in electric drive the traction motor drives (its torque matched to the hybrid
-// traction, fig. 4.7) while the generator cranks or lets down the engine, or both machines
-// brake regeneratively with the engine at rest.
+// traction, fig. 4.7) while the generator cranks or lets down the engine, the pair
+// compensating the reaction of the engine's inertia at the wheels, or both machines brake
+// regeneratively (with the engine at rest or while it is let down).
 //
 // The hybrid split's memory (its last losses) is kept only from one hybrid step to the next.
 //
@@ -24,6 +25,9 @@ namespace hevsim::control {
 
 struct TorqueSplitState {
   SpeedControllerState engine_speed;
+  // Fired and not yet at its set point since: the engine runs up on its own torque and the
+  // speed loop's proportional action, the traction motor keeping the electric drive's traction.
+  bool running_up = false;
   // The hybrid split's last losses (the start of its fixed-point passes) and the conditions
   // they were found in.
   struct SplitMemory {
@@ -43,6 +47,7 @@ struct SplitInputs {
   MachineMaps::TorqueLimits limits{};
   BrakeDemand brake;
   double auxiliary_power_w = 0.0;
+  double acceleration_m_s2 = 0.0;  // measured vehicle acceleration (the last step's)
 };
 
 struct SplitTorques {

@@ -87,13 +87,31 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   0.5840030689993013, modes {0, 811.16, 21.59, 855.62, 111.63} -> {0, 811.16, 21.89, 855.32,
 //   111.63}. (Lock-up by table 4.1's gradients, the same change, acts on grades only: the four
 //   cycles are level.)
+// - Issue 18 item 2, start and stop transients: crank and let-down torques compensated through
+//   the traction motor with the driveline's coupled inertia, regenerative braking while the
+//   engine is let down, and after firing the engine run up to its set point by the speed loop's
+//   proportional action with the electric drive's traction held (the mode-2 wheel-torque floor
+//   solved for both machines at once): NEDC 383.0781787307906 -> 375.3678525260505 g (-2.01 %),
+//   SOC 0.570937951756519 -> 0.5681125354722588, modes {0, 693.82, 0, 361.21, 124.97} -> {0,
+//   695.23, 0, 359.80, 124.97}; FTP-75 631.6467222005125 -> 612.3284919644626 g (-3.06 %), SOC
+//   0.5148280429626203 -> 0.5119771113417406, modes {31.98, 891.26, 126.72, 768.74, 55.30} ->
+//   {60.77, 850.15, 131.67, 777.23, 54.18}; US06 624.1644669782276 -> 622.6242210254774 g
+//   (-0.25 %), SOC 0.6360054312527106 -> 0.6449548919903567, modes {2.62, 98.23, 24.89, 460.15,
+//   14.11} -> {2.62, 96.80, 24.98, 461.84, 13.76}, starts 10 -> 8 (its two stalls gone), missed
+//   11.66 -> 8.17 s; WLTC 3b 895.5922259916621 -> 880.845154034712 g (-1.65 %), SOC
+//   0.5839999547905078 -> 0.5911323504303501, modes {0, 811.16, 21.59, 855.62, 111.63} -> {0,
+//   809.07, 0, 879.75, 111.18}.
+// - Both of the last two together (merged): NEDC, FTP-75 and WLTC 3b as with item 2 alone (their
+//   late 1-2 crossings were in the transients item 2 removed); US06 622.6242210254774 ->
+//   622.6237255508304 g, SOC 0.6449548919903567 -> 0.6449538323927152, modes {2.62, 96.80, 24.98,
+//   461.84, 13.76} -> {2.62, 96.80, 24.95, 461.87, 13.76}.
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
-        Golden{"nedc", 383.0781787307906, 0.570937951756519, {0.00, 693.82, 0.00, 361.21, 124.97}, 5, 0.00},
-        Golden{"ftp75", 631.6542405979644, 0.5148285346545217, {32.01, 891.26, 126.90, 768.53, 55.30}, 22, 0.00},
-        Golden{"us06", 624.1491007567673, 0.6359687957457377, {2.62, 98.23, 23.83, 461.21, 14.11}, 10, 11.66},
-        Golden{"wltc3b", 895.6035772626327, 0.5840030689993013, {0.00, 811.16, 21.89, 855.32, 111.63}, 18, 0.00}),
+        Golden{"nedc", 375.3678525260505, 0.5681125354722588, {0.00, 695.23, 0.00, 359.80, 124.97}, 5, 0.00},
+        Golden{"ftp75", 612.3284919644626, 0.5119771113417406, {60.77, 850.15, 131.67, 777.23, 54.18}, 22, 0.00},
+        Golden{"us06", 622.6237255508304, 0.6449538323927152, {2.62, 96.80, 24.95, 461.87, 13.76}, 8, 8.17},
+        Golden{"wltc3b", 880.845154034712, 0.5911323504303501, {0.00, 809.07, 0.00, 879.75, 111.18}, 18, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });
 
 }  // namespace

@@ -90,6 +90,7 @@ control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, dou
   p.rolling_coefficient = b.rolling_resistance_coefficient;
   p.air_density_kg_m3 = b.air_density_kg_m3;
   p.gravity_m_s2 = b.gravity_m_s2;
+  p.auxiliary_power_w = b.auxiliary_load_w;
   return p;
 }
 
@@ -132,7 +133,10 @@ HybridVehicle::HybridVehicle(vehicle::VehicleSpec spec, const vehicle::BuildOpti
   } catch (const std::invalid_argument& e) {
     throw io::DataError(e.what());
   }
-  control_unit_ = std::make_unique<control::ControlUnit>(plant, calibration, variogram);
+  // The control unit's tables read the machines' losses through a lookup memory of their own.
+  components::Machine::Lookup generator_lookup, traction_motor_lookup;
+  const ComponentMaps maps(generator, generator_lookup, traction_motor, traction_motor_lookup);
+  control_unit_ = std::make_unique<control::ControlUnit>(plant, calibration, variogram, &maps);
 }
 
 std::unique_ptr<HybridVehicle> HybridVehicle::build(const vehicle::VehicleSpec& spec, const vehicle::BuildOptions& options) {

@@ -145,6 +145,7 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     e.mode_1_pedal_min = t.number("mode_1_pedal_min", io::fraction);
     e.max_speed_m_s = curve(t, "pedal", "max_speed_kmh", io::between(0.0, 1.1), io::between(0, 400), 1.0, kmh_to_m_s);
     e.reentry_speed_m_s = t.number("reentry_speed_kmh", io::between(0, 400)) * kmh_to_m_s;
+    e.stop_speed_margin_m_s = t.number("stop_speed_margin_kmh", io::between(0, 100)) * kmh_to_m_s;
     e.traction_motor_max_torque_nm = t.number("traction_motor_max_torque_nm", io::Range{0, 1e4, true, false});
     e.match_speed_m_s = t.number("match_speed_kmh", io::Range{0, 400, true, false}) * kmh_to_m_s;
     t.finish();

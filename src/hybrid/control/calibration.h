@@ -35,8 +35,9 @@ struct ElectricPropulsionRules {
   double mode_1_pedal_min = 0.0;           // take-off pedal above this chooses electric mode 1
   numerics::Table1D max_speed_m_s;         // against pedal: the engine starts above it
   double reentry_speed_m_s = 0.0;          // pedal released below this speed: back to electric
+  double stop_speed_margin_m_s = 0.0;      // a running engine stops only this far below max_speed_m_s
   double traction_motor_max_torque_nm = 0.0;  // electric propulsion torque cap (thesis fig. 4.7)
-  double match_speed_m_s = 0.0;            // electric torque matched to the hybrid force at this speed
+  double match_speed_m_s = 0.0;            // hybrid take-off: the electric torque's wheel torque as a floor, faded out by this speed; the ECMS' pedal demand's speed
 };
 
 struct EngineStartRules {

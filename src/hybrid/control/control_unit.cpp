@@ -26,13 +26,14 @@ const char* name(EngineState s) {
   return "?";
 }
 
-RuleBasedStrategy::RuleBasedStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram)
+RuleBasedStrategy::RuleBasedStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+                                     const MachineMaps* maps)
     : plant_(plant),
       cal_(cal),
       supervisor_(plant, cal),
       mode_control_(plant, cal, variogram),
       energy_(plant, cal),
-      split_(plant, cal, variogram) {}
+      split_(plant, cal, variogram, maps) {}
 
 RuleBasedState RuleBasedStrategy::initial_state(bool engine_running, int transmission_mode) const {
   RuleBasedState s;
@@ -69,7 +70,8 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
   const double regen_line_w =
       brake.regen_possible ? energy_.regen_line_w(state.energy, in.soc, in.battery_max_charge_w) : 0.0;  // <= 0
   const SplitInputs split_in{w,  v,     in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
-                             maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s), brake, in.auxiliary_power_w};
+                             maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s), brake, in.auxiliary_power_w,
+                             in.soc};
 
   // 3. Torques.
   SplitTorques torques;
@@ -104,8 +106,11 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
     // synchronous at rest); only then does the generator crank the engine.
     const int electric_mode = state.supervisor.electric_mode;
     const bool engaging = standstill && in.engine_held && tmode != electric_mode;
-    wanted = (engine_state == EngineState::off || engaging) ? electric_mode : e;
-    torques = split_.electric(state.split, maps, split_in, e, engine_state, engaging, regen_line_w,
+    // The take-off mode is engaged only so (a car creeping off, its engine not held, keeps its
+    // mode: the drive torque for one mode would act in the other's gearing against the take-off).
+    wanted = engaging ? electric_mode : e;
+    const double drive_nm = split_.electric_motor_torque_nm(e, in.pedal, in.soc, state.split.ev_torque_hints[e]);
+    torques = split_.electric(state.split, maps, split_in, e, engine_state, engaging, drive_nm, regen_line_w,
                               in.battery_max_discharge_w, dt_s);
     out.set_point_rad_s = torques.set_point_rad_s;          // the cranking target (0: none)
     out.battery_power_set_w = torques.battery_power_set_w;  // the regen line (0: none)
@@ -131,17 +136,19 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
 }
 
 namespace {
-ControlStrategy make_strategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram) {
+ControlStrategy make_strategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+                              const MachineMaps* maps) {
   switch (cal.strategy) {
-    case StrategyKind::rule_based: return RuleBasedStrategy(plant, cal, variogram);
+    case StrategyKind::rule_based: return RuleBasedStrategy(plant, cal, variogram, maps);
     case StrategyKind::ecms:
-    case StrategyKind::replay: return EcmsStrategy(plant, cal, variogram);
+    case StrategyKind::replay: return EcmsStrategy(plant, cal, variogram, maps);
   }
-  return RuleBasedStrategy(plant, cal, variogram);
+  return RuleBasedStrategy(plant, cal, variogram, maps);
 }
 }  // namespace
 
-ControlUnit::ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram)
-    : strategy_(make_strategy(plant, cal, variogram)) {}
+ControlUnit::ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+                         const MachineMaps* maps)
+    : strategy_(make_strategy(plant, cal, variogram, maps)) {}
 
 }  // namespace hevsim::control

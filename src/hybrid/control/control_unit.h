@@ -89,7 +89,8 @@ struct RuleBasedState {
 // with torque compensation, engine-speed PI through the generator).
 class RuleBasedStrategy {
  public:
-  RuleBasedStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
+  RuleBasedStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+                    const MachineMaps* maps = nullptr);
   RuleBasedState initial_state(bool engine_running, int transmission_mode) const;
   ControlOutputs step(RuleBasedState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
 
@@ -109,7 +110,9 @@ using ControlState = std::variant<RuleBasedState, EcmsState>;
 // The control software with its calibration: immutable, shared by every run of a vehicle.
 class ControlUnit {
  public:
-  ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
+  // `maps` (may be null: the tables built without machine losses) is read only while building.
+  ControlUnit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+              const MachineMaps* maps = nullptr);
 
   // One control cycle: reads the inputs and the run's state, updates the state. The machine
   // maps are the run's (they keep the run's lookup memory).

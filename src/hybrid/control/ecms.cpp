@@ -7,13 +7,14 @@
 
 namespace hevsim::control {
 
-EcmsStrategy::EcmsStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram)
+EcmsStrategy::EcmsStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+                           const MachineMaps* maps)
     : plant_(plant),
       cal_(cal),
       ecms_(cal.ecms),
       supervisor_(plant, cal),
       energy_(plant, cal),
-      split_(plant, cal, variogram),
+      split_(plant, cal, variogram, maps),
       pi_(cal.engine_speed) {}
 
 EcmsState EcmsStrategy::initial_state(bool engine_running, int transmission_mode) const {
@@ -31,8 +32,7 @@ double EcmsStrategy::equivalence(double soc) const {
 }
 
 double EcmsStrategy::wheel_torque_demand_nm(double pedal, int e, TorqueSplitState& split) const {
-  return plant_.electric[e].per_wheel[traction_motor] *
-         split_.electric_motor_torque_nm(e)(std::clamp(pedal, 0.0, 1.0), split.ev_torque_hints[e]);
+  return plant_.electric[e].per_wheel[traction_motor] * split_.pedal_demand_motor_nm(e, pedal, split.pedal_demand_hints[e]);
 }
 
 EcmsPoint EcmsStrategy::best_point(int mode, double w_lo, double w_hi, const EcmsConditions& c, const MachineMaps& maps,
@@ -298,11 +298,14 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
   } else {
     // Electric drive, cranking and stopping: the rule-based strategy's electric split.
     const SplitInputs split_in{w, v, in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
-                               limits, brake, in.auxiliary_power_w};
+                               limits, brake, in.auxiliary_power_w, in.soc};
     const int electric_mode = state.supervisor.electric_mode;
     const bool engaging = standstill && in.engine_held && tmode != electric_mode;
-    wanted = (engine_state == EngineState::off || engaging) ? electric_mode : e;
-    torques = split_.electric(state.split, maps, split_in, e, engine_state, engaging, regen_line_w,
+    // The take-off mode is engaged only so (a car creeping off, its engine not held, keeps its
+    // mode: the drive torque for one mode would act in the other's gearing against the take-off).
+    wanted = engaging ? electric_mode : e;
+    const double drive_nm = split_.pedal_demand_motor_nm(e, in.pedal, state.split.pedal_demand_hints[e]);
+    torques = split_.electric(state.split, maps, split_in, e, engine_state, engaging, drive_nm, regen_line_w,
                               in.battery_max_discharge_w, dt_s);
     out.set_point_rad_s = torques.set_point_rad_s;
     out.battery_power_set_w = torques.battery_power_set_w;

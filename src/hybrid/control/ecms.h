@@ -89,7 +89,8 @@ struct EcmsConditions {
 
 class EcmsStrategy {
  public:
-  EcmsStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
+  EcmsStrategy(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+               const MachineMaps* maps = nullptr);
   EcmsState initial_state(bool engine_running, int transmission_mode) const;
   ControlOutputs step(EcmsState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
 

@@ -52,6 +52,7 @@ struct PlantFigures {
   // Road load on level road, for the calibration generator
   double wheel_radius_m = 0.0, mass_kg = 0.0, cd_a_m2 = 0.0, rolling_coefficient = 0.0;
   double air_density_kg_m3 = 0.0, gravity_m_s2 = 0.0;
+  double auxiliary_power_w = 0.0;  // the electrical auxiliaries' load on the battery
   double road_load_force_n(double speed_m_s, double grade = 0.0) const;
 };
 

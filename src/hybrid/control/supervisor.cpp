@@ -20,7 +20,10 @@ SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& 
   if (standstill || (in.pedal <= 0.0 && v < cal_.electric.reentry_speed_m_s)) s.electric_allowed = true;
   const bool soc_ok = in.soc > cal_.electric.soc_min;
   const bool urgent = in.pedal >= 0.999 || !soc_ok;
-  const bool wants_engine = urgent || v > cal_.electric.max_speed_m_s(in.pedal, s.electric_max_speed_hint);
+  const double electric_max_m_s = cal_.electric.max_speed_m_s(in.pedal, s.electric_max_speed_hint);
+  const bool wants_engine = urgent || v > electric_max_m_s;
+  // A running engine stops only a margin below the line (no stop and restart about it).
+  const bool may_go_electric = !urgent && v < electric_max_m_s - cal_.electric.stop_speed_margin_m_s;
   if (s.engine_state == EngineState::running) s.run_s += in.dt_s;
   if (s.engine_state == EngineState::off) s.off_s += in.dt_s;
   const bool may_stop = s.run_s >= cal_.start.min_run_s;
@@ -49,7 +52,7 @@ SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& 
         // Stop the engine, shift at rest, start again in mode 1.
         s.engine_state = EngineState::stopping;
         s.electric_mode = 0;
-      } else if (may_stop && s.electric_allowed && !wants_engine &&
+      } else if (may_stop && s.electric_allowed && may_go_electric &&
                  in.soc > cal_.electric.soc_min + cal_.electric.soc_stop_margin && tmode != 2) {
         s.engine_state = EngineState::stopping;
         s.electric_mode = std::min(tmode, 1);

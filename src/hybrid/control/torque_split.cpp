@@ -2,35 +2,107 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 #include <vector>
 
 namespace hevsim::control {
 
-TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram)
+namespace {
+
+// The union of the axes, within [lo, hi], rising.
+std::vector<double> merged_axis(std::initializer_list<const std::vector<double>*> axes, double lo, double hi) {
+  std::vector<double> x;
+  for (const auto* a : axes)
+    for (double v : *a)
+      if (v >= lo && v <= hi) x.push_back(v);
+  std::sort(x.begin(), x.end());
+  x.erase(std::unique(x.begin(), x.end()), x.end());
+  return x;
+}
+
+}  // namespace
+
+TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+                         const MachineMaps* maps)
     : plant_(plant), cal_(cal), pi_(cal.engine_speed) {
-  // Electric propulsion torque (thesis fig. 4.7): the traction-motor torque that gives, in
-  // each electric mode, the wheel torque the hybrid gives at the same pedal at the match speed.
-  const double w = cal_.electric.match_speed_m_s / plant_.wheel_radius_m;
-  std::vector<double> pedals;
-  for (int i = 0; i <= 20; ++i) pedals.push_back(0.05 * i);
+  // Electric propulsion torque (thesis 4.4.2, fig. 4.7): in electric mode e, the traction-motor
+  // torque that gives the wheel torque hybrid mode e (the mode the engine start hands over to)
+  // gives at the same pedal and SOC at the pedal's changeover speed, at the steady split the
+  // hybrid split holds there: the engine at the variogram's set point with the pedal's torque,
+  // the engine coordinate balanced, the machines' shafts taking the SOCogram's battery power
+  // less the auxiliaries and their losses, the engine compensating a charging power. The pedal
+  // axis holds every breakpoint of the pedal tables that shape it, the SOC axis the SOCogram's.
+  const std::vector<double> pedals =
+      merged_axis({&cal_.pedal_peak_torque_fraction.x(), &cal_.electric.max_speed_m_s.x(), &cal_.socogram.power_w[0].x(),
+                   &cal_.socogram.power_w[1].x(), &cal_.variogram.cruise_pedals},
+                  0.0, 1.0);
+  const std::vector<double> socs =
+      merged_axis({&cal_.socogram.power_w[0].y(), &cal_.socogram.power_w[1].y()}, 0.0, 1.0);
+  const double aux = plant_.auxiliary_power_w, cap = cal_.electric.traction_motor_max_torque_nm;
+  auto loss_w = [&](double w6, double t6, double w8, double t8) {
+    return maps ? maps->generator_loss_w(w6, t6) + maps->traction_motor_loss_w(w8, t8) : 0.0;
+  };
+  for (int e = 0; e < 2; ++e) {
+    const auto& k = plant_.hybrid[e];
+    const double per = plant_.electric[e].per_wheel[traction_motor];
+    if (std::abs(per) < 1e-12) throw std::invalid_argument("electric mode without traction-motor drive");
+    const double a_e = k.per_engine[engine], a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
+    std::vector<double> torque;
+    torque.reserve(pedals.size() * socs.size());
+    for (double p : pedals) {
+      const double w = cal_.electric.max_speed_m_s(p) / plant_.wheel_radius_m;
+      const double sp = std::max(variogram.engine_speed_rad_s(p, w), plant_.engine_idle_rad_s);
+      const double t_full = plant_.engine_full_load_nm(sp);
+      const double t_pedal = std::min(cal_.pedal_peak_torque_fraction(p) * plant_.engine_peak_torque_nm, t_full);
+      const double w6 = k.speed(generator, w, sp), w8 = k.speed(traction_motor, w, sp);
+      const double det = a6 * w8 - a8 * w6;
+      // The machines' torques that balance the engine coordinate and put p_mech into their shafts.
+      auto split = [&](double t_eng, double p_mech, double& t6, double& t8) {
+        const double rhs = -a_e * t_eng;
+        if (std::abs(det) > 1e-9) {
+          t6 = (rhs * w8 - a8 * p_mech) / det;
+          t8 = (a6 * p_mech - w6 * rhs) / det;
+        } else {
+          t8 = 0.0;
+          t6 = std::abs(a6) > 1e-12 ? rhs / a6 : 0.0;
+        }
+        return loss_w(w6, t6, w8, t8);
+      };
+      // The neutral split (no battery power): the compensation's reference.
+      double t6 = 0.0, t8 = 0.0, loss = 0.0;
+      for (int pass = 0; pass < 3; ++pass) loss = split(t_pedal, -aux - loss, t6, t8);
+      const double p_mech_neutral = -aux - loss;
+      for (double soc : socs) {
+        const double p_set = cal_.socogram.power_w[e](p, soc);
+        double t_engine = t_pedal, l = loss;
+        for (int pass = 0; pass < 3; ++pass) {
+          const double p_mech = p_set - aux - l;
+          if (p_set < 0.0) t_engine = std::min(t_pedal - (p_mech - p_mech_neutral) / sp, t_full);
+          l = split(t_engine, p_mech, t6, t8);
+        }
+        const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t6 + k.per_wheel[traction_motor] * t8;
+        // The motor may turn backwards in an electric mode (mode 2): the sign follows the gearing.
+        torque.push_back(std::clamp(std::max(wheel, 0.0) / per, -cap, cap));
+      }
+    }
+    ev_torque_[e] = numerics::Table2D(pedals, socs, std::move(torque), numerics::Extrapolation::clamp,
+                                      "electric propulsion torque");
+  }
+  // The ECMS' pedal demand (its equivalence factor, not the SOCogram, looks after the battery).
+  const double w_match = cal_.electric.match_speed_m_s / plant_.wheel_radius_m;
   for (int e = 0; e < 2; ++e) {
     std::vector<double> torque;
     for (double p : pedals) {
-      const double sp = variogram.engine_speed_rad_s(p, w);
-      const int m = (w / sp) < plant_.itot_shift_1_2 ? 0 : 1;
-      const auto& k = plant_.hybrid[m];
+      const double sp = variogram.engine_speed_rad_s(p, w_match);
+      const auto& k = plant_.hybrid[(w_match / sp) < plant_.itot_shift_1_2 ? 0 : 1];
       const double t_engine =
           std::min(cal_.pedal_peak_torque_fraction(p) * plant_.engine_peak_torque_nm, plant_.engine_full_load_nm(sp));
       const double t_gen = -k.per_engine[engine] * t_engine / k.per_engine[generator];
       const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_gen;
-      const double per = plant_.electric[e].per_wheel[traction_motor];
-      if (std::abs(per) < 1e-12) throw std::invalid_argument("electric mode without traction-motor drive");
-      // The motor may turn backwards in an electric mode (mode 2): the sign follows the gearing.
-      const double t = wheel / per, cap = cal_.electric.traction_motor_max_torque_nm;
-      torque.push_back(std::clamp(t, -cap, cap));
+      torque.push_back(std::clamp(wheel / plant_.electric[e].per_wheel[traction_motor], -cap, cap));
     }
-    ev_torque_[e] = numerics::Table1D(pedals, torque, numerics::Extrapolation::clamp, "electric propulsion torque");
+    pedal_demand_[e] = numerics::Table1D(pedals, torque, numerics::Extrapolation::clamp, "ECMS pedal demand");
   }
 }
 
@@ -56,7 +128,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   const int e_mode = std::min(tmode, 1);
   const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
   const double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
-                                          ev_torque_[e_mode](std::min(in.pedal, 1.0), state.ev_torque_hints[e_mode])
+                                          electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
                                     : 0.0;
   // The split's invariants, out of its passes.
   const double a_engine = k.per_engine[engine];
@@ -167,7 +239,7 @@ SplitTorques TorqueSplit::lockup(TorqueSplitState& state, const MachineMaps& map
 }
 
 SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int e,
-                                   EngineState engine_state, bool engaging, double regen_line_w,
+                                   EngineState engine_state, bool engaging, double drive_nm, double regen_line_w,
                                    double battery_max_discharge_w, double dt_s) const {
   SplitTorques out;
   state.memory.valid = false;
@@ -175,7 +247,7 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
   const double gen_min = in.limits.generator_min_nm, gen_max = in.limits.generator_max_nm;
   const double tm_min = in.limits.traction_motor_min_nm, tm_max = in.limits.traction_motor_max_nm;
   double t_gen = 0.0;
-  double t_tm = braking ? 0.0 : ev_torque_[e](std::clamp(in.pedal, 0.0, 1.0), state.ev_torque_hints[e]);
+  double t_tm = braking ? 0.0 : drive_nm;
   if (engaging) {
     t_tm = 0.0;
   } else if (engine_state == EngineState::cranking ||

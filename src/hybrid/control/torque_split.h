@@ -4,12 +4,13 @@
 // 4.2.1), deliver the battery power set point through the machines and keep the wheel torque
 // the pedal asks for (torque compensation while charging, 4.4.5); in lock-up the generator
 // charges; in electric drive the traction motor drives (its torque matched to the hybrid
-// traction, fig. 4.7) while the generator cranks or lets down the engine, or both machines
-// brake regeneratively with the engine at rest.
+// traction at the changeover, fig. 4.7) while the generator cranks or lets down the engine, or
+// both machines brake regeneratively with the engine at rest.
 //
 // The hybrid split's memory (its last losses) is kept only from one hybrid step to the next.
 //
 // Sign convention: machine torque positive = motoring; battery power positive = discharge.
+#include <algorithm>
 #include <array>
 
 #include "hybrid/control/brakes.h"
@@ -32,7 +33,8 @@ struct TorqueSplitState {
     bool adjust = false, compensate = false;
     double neutral_loss_w = 0.0, loss_w = 0.0;
   } memory;
-  std::array<numerics::SegmentHint, 2> ev_torque_hints;
+  std::array<numerics::Hint2D, 2> ev_torque_hints;
+  std::array<numerics::SegmentHint, 2> pedal_demand_hints;
 };
 
 // What every split reads: the measured speeds and the machines' limits.
@@ -43,6 +45,7 @@ struct SplitInputs {
   MachineMaps::TorqueLimits limits{};
   BrakeDemand brake;
   double auxiliary_power_w = 0.0;
+  double soc = 0.0;  // the battery's state of charge (the electric torque matches the SOCogram's assist at it)
 };
 
 struct SplitTorques {
@@ -55,7 +58,9 @@ struct SplitTorques {
 
 class TorqueSplit {
  public:
-  TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram);
+  // `maps` (may be null: no machine losses) is read only while the electric torque table is built.
+  TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
+              const MachineMaps* maps = nullptr);
 
   // Hybrid modes 1 and 2 (the engine speed a free coordinate).
   SplitTorques hybrid(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int transmission_mode,
@@ -64,20 +69,36 @@ class TorqueSplit {
   // Lock-up (mode 3): the traction motor stands still, the generator charges.
   SplitTorques lockup(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in,
                       double engine_pedal_torque_nm, double engine_full_load_nm, double battery_power_set_w) const;
-  // Electric drive (engine off, cranking or stopping) in electric mode `electric_mode`;
-  // `engaging`: the take-off mode is being engaged at rest (no torque).
+  // Electric drive (engine off, cranking or stopping) in electric mode `electric_mode`, the
+  // traction motor asked for `drive_nm` while not braking; `engaging`: the take-off mode is
+  // being engaged at rest (no torque).
   SplitTorques electric(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int electric_mode,
-                        EngineState engine_state, bool engaging, double regen_line_w, double battery_max_discharge_w,
-                        double dt_s) const;
+                        EngineState engine_state, bool engaging, double drive_nm, double regen_line_w,
+                        double battery_max_discharge_w, double dt_s) const;
 
-  // Electric propulsion torques matched to the hybrid traction force (thesis fig. 4.7).
-  const numerics::Table1D& electric_motor_torque_nm(int electric_mode) const { return ev_torque_[electric_mode]; }
+  // Electric propulsion torque (thesis fig. 4.7) against pedal and SOC: the traction-motor
+  // torque that gives, in electric mode `electric_mode`, the wheel torque the hybrid mode it hands
+  // over to gives at the same pedal and SOC at the pedal's changeover speed (the engine starts
+  // above it): the engine's pedal torque at the variogram's set point through the split, the
+  // SOCogram's battery power (the torque compensation keeps a charging power off the wheels),
+  // less the auxiliaries and the machines' losses; never negative, within the calibration's cap.
+  const numerics::Table2D& electric_motor_torque_nm(int electric_mode) const { return ev_torque_[electric_mode]; }
+  double electric_motor_torque_nm(int electric_mode, double pedal, double soc, numerics::Hint2D& hint) const {
+    return ev_torque_[electric_mode](std::clamp(pedal, 0.0, 1.0), soc, hint);
+  }
+  // The ECMS' pedal demand in traction-motor torque of electric mode `electric_mode`: the
+  // engine's pedal torque at the variogram's set point at match_speed_kmh through the split's
+  // mechanical path (the generator reacting it, the motor idle), within the cap; no SOC in it.
+  double pedal_demand_motor_nm(int electric_mode, double pedal, numerics::SegmentHint& hint) const {
+    return pedal_demand_[electric_mode](std::clamp(pedal, 0.0, 1.0), hint);
+  }
 
  private:
   const PlantFigures& plant_;
   const ControlCalibration& cal_;
   EngineSpeedController pi_;
-  std::array<numerics::Table1D, 2> ev_torque_;
+  std::array<numerics::Table2D, 2> ev_torque_;
+  std::array<numerics::Table1D, 2> pedal_demand_;
 };
 
 }  // namespace hevsim::control

@@ -307,7 +307,9 @@ TEST_P(TakeoffOnAGrade, MovesOffWithoutRollingBack) {
   o.soc_start = soc;
   o.record_interval_s = 0.01;
   const auto r = run_cycle(*car, cycle::load_cycle(file), o);
-  EXPECT_GE(r.summary.min_speed_m_s, 0.0);
+  // No rollback: at most the rounding of the hold's catch at rest (a car creeping at 1 mm/s when
+  // the take-off mode engages is caught at -3e-12 m/s).
+  EXPECT_GE(r.summary.min_speed_m_s, -1e-9);
   double t15 = -1.0;
   for (const auto& x : r.series.rows<hybrid::Sample>())
     if (x.speed_kmh >= 15.0) {

@@ -270,7 +270,17 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
       // wheels' torque the demand; the speed control has priority when a machine saturates.
       const double u = pi_.step(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s, dt_s);
       const double a_e = k.per_engine[engine], a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
-      const double re = u - a_e * te, rw = c.wheel_torque_nm - b_e * te;
+      // The replay: the wheels' coordinate also carries the reaction of the engine's
+      // acceleration through the coupled inertia (plant.h ReducedInertia), so that the engine
+      // moving between the DP's set points does not push or hold back the car, which the DP's
+      // plant (the engine coordinate unaccelerated, the car on the trace) does not have.
+      double q_coupling = 0.0;
+      const auto& inertia = plant_.free_engine_inertia[tmode];
+      if (replay && inertia.engine_kgm2 > 0.0 && plant_.wheel_radius_m > 0.0) {
+        const double a_wheels = in.acceleration_m_s2 / plant_.wheel_radius_m;
+        q_coupling = inertia.coupling_kgm2 * (u - inertia.coupling_kgm2 * a_wheels) / inertia.engine_kgm2;
+      }
+      const double re = u - a_e * te, rw = c.wheel_torque_nm + q_coupling - b_e * te;
       const double det = a6 * b8 - a8 * b6;
       tg = (re * b8 - a8 * rw) / det;
       tm = (a6 * rw - b6 * re) / det;

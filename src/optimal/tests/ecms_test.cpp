@@ -144,7 +144,13 @@ TEST(Replay, TheDpKeepsItsModeClutchAndItsDecisionsBurnWithinThreePerCentOfItsFu
   EXPECT_GT(r.soc_value_g, 0.0);
   EXPECT_GT(r.corrected_fuel_g, r.fuel_g);  // the replay ends below the DP's SOC
   EXPECT_EQ(r.engine_starts, r.dp_engine_starts);
-  EXPECT_LT(r.trace_error_max_kmh, 2.0);
+  // The engine moving between the DP's set points does not push the car off the trace (the
+  // replay carries the reaction of its acceleration through the coupled inertia at the wheels,
+  // as the DP's plant has the car on the trace whatever the engine does).
+  EXPECT_LT(r.trace_error_max_kmh, 1.3);
+  // Corrected to the DP's end SOC, within 5.8 % of the DP's fuel (not yet the 3 %: the
+  // DP's engine-speed steps, engine stops and clutch changes at speed are free in its plant).
+  EXPECT_LT(r.corrected_error_percent, 5.8) << r.corrected_fuel_g << " g against " << r.dp_fuel_g << " g";
   EXPECT_LT(r.soc_end, r.dp_soc_end);
   EXPECT_GT(r.soc_end, r.dp_soc_end - 0.1);
 }

@@ -2,6 +2,7 @@
 // mode logic in closed loop, SOC window, determinism and an allocation-free step.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -494,6 +495,110 @@ TEST(StartStop, NoStallAndAtMostOneStartPerTripOnTheCitySuburbanAndAggressiveCyc
     EXPECT_LE(d.engine_starts, 1.0 + trace.duration_s() / (cal.start.min_run_s + cal.start.min_off_s));
     if (std::string(c.cycle) != "ftp75" && std::string(c.cycle) != "wltc3b") {
       EXPECT_LE(d.engine_starts, trips + 1);
+    }
+  }
+}
+
+namespace {
+// Issue 18 item 5a: accelerate at 1 m/s2 to `kmh` on level road and hold it for `hold_s`.
+cycle::DriveCycle hold_at(double kmh, double hold_s) {
+  cycle::DriveCycle c;
+  c.name = "hold";
+  const double t_end = std::ceil(kmh / 3.6) + hold_s;
+  for (double t = 0; t <= t_end + 1e-9; t += 1.0) {
+    c.time_s.push_back(t);
+    c.speed_m_s.push_back(std::min(t * 1.0, kmh / 3.6));
+    c.grade.push_back(0.0);
+  }
+  return c;
+}
+
+// Peak-to-peak of engine speed, pedal and acceleration, and the engine speed's largest
+// distance from its set point, over the samples in [t0, t1]; with the modes seen there.
+struct HoldFigures {
+  double engine_pp_rpm = 0, pedal_pp = 0, accel_max_m_s2 = 0, error_max_rpm = 0;
+  bool engine_running = true;
+  int transmission_mode_min = 9, transmission_mode_max = 0;
+};
+HoldFigures hold_figures(const sim::RunResult& r, double t0, double t1) {
+  HoldFigures f;
+  double e_lo = 1e300, e_hi = -1e300, p_lo = 1e300, p_hi = -1e300;
+  for (const auto& s : r.series.rows<hybrid::Sample>()) {
+    if (s.time_s < t0 - 1e-9 || s.time_s > t1 + 1e-9) continue;
+    e_lo = std::min(e_lo, s.engine_speed_rpm);
+    e_hi = std::max(e_hi, s.engine_speed_rpm);
+    p_lo = std::min(p_lo, s.pedal);
+    p_hi = std::max(p_hi, s.pedal);
+    f.accel_max_m_s2 = std::max(f.accel_max_m_s2, std::abs(s.acceleration_m_s2));
+    f.error_max_rpm = std::max(f.error_max_rpm, std::abs(s.engine_speed_rpm - s.engine_set_point_rpm));
+    f.engine_running = f.engine_running && s.engine_state == static_cast<int>(control::EngineState::running);
+    f.transmission_mode_min = std::min(f.transmission_mode_min, s.transmission_mode);
+    f.transmission_mode_max = std::max(f.transmission_mode_max, s.transmission_mode);
+  }
+  f.engine_pp_rpm = e_hi - e_lo;
+  f.pedal_pp = p_hi - p_lo;
+  return f;
+}
+}  // namespace
+
+// Issue 18 item 5a, limit cycles: a steady speed on level road with the engine running settles
+// and stays settled (the issue saw, at a steady 35 km/h in hybrid mode 2, a sustained 2.7 s
+// oscillation through the driver: engine 725-1500 rpm, pedal 0-0.46, +-0.5 m/s2). From 20 s
+// after reaching the speed (the engine-speed PI, 2.2 rad/s in mode 2, and the driver's speed
+// loop have settled many times over), for 60 s:
+// - engine speed peak-to-peak below 20 rpm and within 20 rpm of its set point: the set point
+//   moves only with the pedal, and a held speed needs a held pedal; 20 rpm is 1/40 of the
+//   issue's swing and below a tachometer's resolution;
+// - acceleration within +-0.1 m/s2, about the threshold a passenger perceives (and 1/5 of the
+//   issue's);
+// - the pedal still within 0.02.
+// 35 km/h from SOC 0.4: above that SOC the car holds 35 km/h electrically (engine off); 50 km/h
+// in mode 2 and 90 km/h in lock-up from SOC 0.6.
+TEST(LimitCycle, SteadySpeedOnTheLevelSettlesAt35And50And90) {
+  struct Case {
+    double kmh, soc;
+    int mode;
+  };
+  for (const Case c : {Case{35.0, 0.4, 2}, Case{50.0, 0.6, 2}, Case{90.0, 0.6, 3}}) {
+    SCOPED_TRACE(c.kmh);
+    auto car = hybrid::HybridVehicle::build(spec());
+    sim::RunOptions o;
+    o.soc_start = c.soc;
+    o.record = true;
+    o.record_interval_s = 0.1;
+    const double t_reach = std::ceil(c.kmh / 3.6);
+    const auto r = run_cycle(*car, hold_at(c.kmh, 80.0), o);
+    const auto f = hold_figures(r, t_reach + 20.0, t_reach + 80.0);
+    EXPECT_TRUE(f.engine_running);
+    EXPECT_EQ(f.transmission_mode_min, c.mode);
+    EXPECT_EQ(f.transmission_mode_max, c.mode);
+    EXPECT_LT(f.engine_pp_rpm, 20.0);
+    EXPECT_LT(f.error_max_rpm, 20.0);
+    EXPECT_LT(f.accel_max_m_s2, 0.1);
+    EXPECT_LT(f.pedal_pp, 0.02);
+  }
+}
+
+// The issue's case itself: the ECE's 35 km/h holds (four in ECE x4, 13 s each, entered from
+// 50 km/h with the engine running in mode 2), from 4 s into the hold to 1 s before its end
+// (the driver lifts for the deceleration ahead). The bands are wider than the long holds':
+// 4 s after the deceleration the engine's set point still moves with the settling pedal. Engine
+// speed peak-to-peak below 100 rpm (the issue: 775), pedal within 0.05 (0.46), acceleration
+// within +-0.1 m/s2 (+-0.5); the engine follows its set point within 50 rpm.
+TEST(LimitCycle, Ece35KmhHoldsDoNotOscillate) {
+  for (const double soc : {0.47, 0.6}) {
+    SCOPED_TRACE(soc);
+    const auto r = run("ece15x4", soc, 1, true);
+    for (const double t_hold : {163.0, 358.0, 553.0, 748.0}) {
+      SCOPED_TRACE(t_hold);
+      const auto f = hold_figures(r, t_hold + 4.0, t_hold + 12.0);
+      EXPECT_TRUE(f.engine_running);
+      EXPECT_EQ(f.transmission_mode_min, 2);
+      EXPECT_EQ(f.transmission_mode_max, 2);
+      EXPECT_LT(f.engine_pp_rpm, 100.0);
+      EXPECT_LT(f.error_max_rpm, 50.0);
+      EXPECT_LT(f.accel_max_m_s2, 0.1);
+      EXPECT_LT(f.pedal_pp, 0.05);
     }
   }
 }

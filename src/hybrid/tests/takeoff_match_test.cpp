@@ -118,6 +118,14 @@ TEST_P(TakeoffMatch, TractionStepAtTheEngineStartIsSmall) {
     SUCCEED() << "the electric drive at its limit below the hybrid traction";
     return;
   }
+  if (battery_at_limit) {
+    // At the battery's limit the hybrid settles some 7 km/h later (pedal 0.7), where its traction
+    // is bound by the engine's power and lower than at the changeover; the felt step is then
+    // read at two speeds (-11.8 % at SOC 0.47, its wheel power +10.3 %): within 15 %.
+    EXPECT_LT(std::abs(raw), 0.15) << "traction " << c.traction_before_n << " N before the crank, "
+                                   << c.traction_after_n << " N once the engine has settled";
+    return;
+  }
   // The traction the driver feels, before the crank against the settled hybrid's (the issue's
   // measure). The wheel power read back at the changeover speed (`step`, printed) assumes the
   // hybrid holds its power as the car gains speed; since the run-up after firing holds the

@@ -24,16 +24,19 @@ ModeDecision ModeControl::step(ModeControlState& s, double pedal, double w, int 
   double sp = raw;
   int hold = 0;
   const bool steady = std::abs(acceleration_m_s2) < cal_.mode.lockup_steady_accel_m_s2;
-  // The lock-up's zone read on the level pedal, and table 4.1's gradients at this speed.
+  // Table 4.1's gradients at this speed, and the lock-up's zone read on the level pedal where
+  // lock-up may hold (beyond those gradients the pedal's own line decides, as on the level: a
+  // car climbing a steep grade in mode 2 needs its engine speed, not the lock-up line's).
   const bool near_lockup = tmode == 2 || (tmode == 1 && itot_raw >= i12);
-  const double itot_lock =
-      grade == 0.0 || !near_lockup ? itot_raw : w / variogram_.engine_speed_rad_s(level_pedal(pedal, w, grade), w, s.variogram_hint);
   double uphill = 0.0, downhill = 0.0;
   if (near_lockup) {
     const double v = w * plant_.wheel_radius_m;
     uphill = cal_.mode.lockup_release_uphill(v);
     downhill = cal_.mode.lockup_release_downhill(v);
   }
+  const bool lockup_grade = grade != 0.0 && near_lockup && grade <= uphill && grade >= -downhill;
+  const double itot_lock =
+      lockup_grade ? w / variogram_.engine_speed_rad_s(level_pedal(pedal, w, grade), w, s.variogram_hint) : itot_raw;
   if (tmode == 0) {
     // The pedal's line lies in mode 2: follow the 1-2 line and shift as soon as the
     // clutch is synchronous on it. The way back needs the far edge of the zone (below).

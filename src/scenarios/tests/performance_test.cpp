@@ -258,6 +258,10 @@ TEST(Performance, GradeAtNinetyHeldOnAGentleGradeNotOnASteepOne) {
   const auto gentle = run_grade_trial(spec, definition(), c, 90.0, 4.0);
   EXPECT_TRUE(gentle.held);
   EXPECT_NEAR(gentle.state.mean_speed_kmh, 90.0, 1.0);
+  // A grade beyond table 4.1's lock-up gradients is climbed on the pedal's own variogram line
+  // (the gradient held is 15.9 %). Reading the lock-up zone on the grade-corrected pedal there
+  // too held the engine on the lock-up line's speed, and 9.4 % was the most held.
+  EXPECT_TRUE(run_grade_trial(spec, definition(), c, 90.0, 12.0).held);
   const auto steep = run_grade_trial(spec, definition(), c, 90.0, 30.0);
   EXPECT_FALSE(steep.held);
   EXPECT_LT(steep.state.mean_speed_kmh, 85.0);

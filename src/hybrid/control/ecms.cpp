@@ -274,12 +274,8 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
       // acceleration through the coupled inertia (plant.h ReducedInertia), so that the engine
       // moving between the DP's set points does not push or hold back the car, which the DP's
       // plant (the engine coordinate unaccelerated, the car on the trace) does not have.
-      double q_coupling = 0.0;
-      const auto& inertia = plant_.free_engine_inertia[tmode];
-      if (replay && inertia.engine_kgm2 > 0.0 && plant_.wheel_radius_m > 0.0) {
-        const double a_wheels = in.acceleration_m_s2 / plant_.wheel_radius_m;
-        q_coupling = inertia.coupling_kgm2 * (u - inertia.coupling_kgm2 * a_wheels) / inertia.engine_kgm2;
-      }
+      const double q_coupling =
+          replay ? plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m) : 0.0;
       const double re = u - a_e * te, rw = c.wheel_torque_nm + q_coupling - b_e * te;
       const double det = a6 * b8 - a8 * b6;
       tg = (re * b8 - a8 * rw) / det;

@@ -36,6 +36,18 @@ struct ModeKinematics {
 // With the engine held, `wheels` alone is the electric mode's inertia.
 struct ReducedInertia {
   double wheels_kgm2 = 0.0, coupling_kgm2 = 0.0, engine_kgm2 = 0.0;
+
+  bool known() const { return engine_kgm2 > 0.0; }
+  // The engine's acceleration under the generalized torque q_engine_nm (all of it: machines,
+  // engine, drag) with the wheels accelerating at a_wheels_rad_s2.
+  double engine_acceleration(double q_engine_nm, double a_wheels_rad_s2) const {
+    return (q_engine_nm - coupling_kgm2 * a_wheels_rad_s2) / engine_kgm2;
+  }
+  // The wheel torque that cancels, at the wheels, the reaction of the engine's acceleration
+  // under q_engine_nm: coupling * a_engine (0 where the inertia is not known).
+  double wheel_reaction_nm(double q_engine_nm, double a_wheels_rad_s2) const {
+    return known() ? coupling_kgm2 * (q_engine_nm - coupling_kgm2 * a_wheels_rad_s2) / engine_kgm2 : 0.0;
+  }
 };
 
 struct PlantFigures {

@@ -141,13 +141,9 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     // point holds the machines' power): the traction stays at least the electric drive's for
     // this pedal, with the reaction of the engine's acceleration through the coupled inertia
     // (as while cranking), the battery giving the difference.
-    const auto& inertia = plant_.free_engine_inertia[tmode];
-    double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] *
-                      electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]);
-    if (inertia.engine_kgm2 > 0.0 && plant_.wheel_radius_m > 0.0) {
-      const double a_wheels = in.acceleration_m_s2 / plant_.wheel_radius_m;
-      q_run_up += inertia.coupling_kgm2 * (u - inertia.coupling_kgm2 * a_wheels) / inertia.engine_kgm2;
-    }
+    const double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] *
+                                electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]) +
+                            plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m);
     q_floor = std::max(q_floor, q_run_up);
   }
   // The split's invariants, out of its passes.
@@ -303,13 +299,13 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
     // The engine's acceleration these torques give (with the wheels accelerating as they
     // do), from the engine coordinate's equation of motion: the machines' u and the unfuelled
     // engine's closed-throttle torque; held at rest by the one-way clutch, none backwards.
-    const bool coupled = inertia.engine_kgm2 > 0.0 && plant_.wheel_radius_m > 0.0;
+    const bool coupled = inertia.known();
     const double a_wheels = coupled ? in.acceleration_m_s2 / plant_.wheel_radius_m : 0.0;
     const double t_motoring =
         coupled ? k.per_engine[engine] * std::min(0.0, plant_.engine_motoring_nm(std::max(0.0, in.engine_rad_s))) : 0.0;
     auto coupling_nm = [&](double q_engine) {
       if (!coupled) return 0.0;
-      double a_engine = (q_engine + t_motoring - inertia.coupling_kgm2 * a_wheels) / inertia.engine_kgm2;
+      double a_engine = inertia.engine_acceleration(q_engine + t_motoring, a_wheels);
       if (in.engine_rad_s <= 0.0) a_engine = std::max(a_engine, 0.0);
       return inertia.coupling_kgm2 * a_engine;
     };

@@ -234,3 +234,60 @@ TEST(ControlCalibration, BadFilesAreRefusedWithTheirPlace) {
   EXPECT_NE(with("mode_1 = \"socogram_mode_1.csv\"", "mode_1 = \"bad_socogram.csv\"").find("expected SOC values in [0, 1]"),
             std::string::npos);
 }
+
+// The thesis' chart of the mode-2 SOCogram (its appendix C) is missing: the shipped one
+// (socogram_mode_2.csv) is mode 1's with each charging cell asking the same share of the
+// engine's available power as in mode 1 (the charge control's limit, thesis 4.4.5: the engine
+// supplies the charging power until it reaches its full-load torque). That power is the
+// full-load power at the variogram's engine speed, averaged over every pedal line and 0.1 km/h
+// of the grid inside each mode's Itot range; the discharging cells (the battery's assist, the
+// same battery in both modes) are mode 1's. A mode-2 file that is a copy of mode 1's fails.
+TEST(Socogram, Mode2ChargesInProportionToTheEnginesAvailablePower) {
+  auto v = reference();
+  const auto& p = v->plant;
+  const auto& vg = v->variogram;
+  double power[2] = {0.0, 0.0};
+  int points[2] = {0, 0};
+  const double dw = 0.1 / 3.6 / p.wheel_radius_m;
+  const int n = static_cast<int>(std::lround(v->calibration.variogram.grid_max_speed_m_s / p.wheel_radius_m / dw));
+  for (double pedal : vg.lines().x())
+    for (int i = 1; i <= n; ++i) {
+      const double w = i * dw, we = vg.engine_speed_rad_s(pedal, w), itot = w / we;
+      const int m = itot < p.itot_shift_1_2 ? 0 : itot < p.itot_lockup ? 1 : -1;
+      if (m < 0) continue;
+      power[m] += p.engine_full_load_nm(we) * we;
+      ++points[m];
+    }
+  ASSERT_GT(points[0], 1000);
+  ASSERT_GT(points[1], 1000);
+  const double ratio = (power[1] / points[1]) / (power[0] / points[0]);
+  EXPECT_NEAR(ratio, 1.43, 0.02);  // 75.0 kW against 52.5 kW
+  const auto& mode_1 = v->calibration.socogram.power_w[0];
+  const auto& mode_2 = v->calibration.socogram.power_w[1];
+  ASSERT_EQ(mode_1.x(), mode_2.x());
+  ASSERT_EQ(mode_1.y(), mode_2.y());
+  int charging = 0;
+  for (std::size_t i = 0; i < mode_1.x().size(); ++i)
+    for (std::size_t j = 0; j < mode_1.y().size(); ++j) {
+      SCOPED_TRACE("pedal " + std::to_string(mode_1.x()[i]) + ", SOC " + std::to_string(mode_1.y()[j]));
+      const double p1 = mode_1.value(i, j), p2 = mode_2.value(i, j);
+      if (p1 < 0.0) {
+        ++charging;
+        EXPECT_NEAR(p2 / p1, ratio, 0.015 * ratio);
+      } else {
+        EXPECT_EQ(p2, p1);
+      }
+    }
+  EXPECT_GT(charging, 30);
+  // The control unit charges by the mode-2 chart in mode 2 (and by mode 1's in mode 1).
+  for (int mode : {0, 1}) {
+    EcuRun cu(*v);
+    cu.reset(true, mode);
+    const double kmh = mode == 0 ? 40.0 : 70.0, pedal = 0.3, soc = 0.3;
+    const double rpm = vg.engine_speed_rad_s(pedal, kmh / 3.6 / p.wheel_radius_m) * 60.0 / (2.0 * M_PI);
+    const auto out = cu.step(steady_inputs(*v, mode, kmh, rpm, pedal, soc), 0.01);
+    EXPECT_DOUBLE_EQ(out.battery_power_set_w, v->calibration.socogram.power_w[mode](pedal, soc)) << "mode " << mode;
+  }
+  const double p1 = mode_1(0.3, 0.3), p2 = mode_2(0.3, 0.3);
+  EXPECT_LT(p2, p1 - 2000.0);  // -9285 W against -6500 W
+}

@@ -6,7 +6,8 @@
 //     dropped and whose first valid segment is extended linearly down to idle. Above the last
 //     point the torque falls linearly to zero at max_speed_rpm (governor).
 //  2. Fuel map below its first speed: constant fuel per revolution at the same torque,
-//     m_dot(w, T) = m_dot(w_1, T) w / w_1, written as one added row at idle; above its last
+//     m_dot(w, T) = m_dot(w_1, T) w / w_1, written as one added row at idle and one at the
+//     firing speed (below idle, down to where the engine is fuelled at all); above its last
 //     speed likewise, one added row at max_speed_rpm.
 //  3. Motoring torque below its first speed: proportional to speed (zero at standstill, the
 //     dominant linear term of ADVISOR's correlation); above the last speed: linear extrapolation.
@@ -182,15 +183,15 @@ EngineParams load_engine(io::TomlReader& t) {
   }
   const double peak_full_load_nm = *std::max_element(fy.begin(), fy.end());
   p.max_torque_nm = numerics::Table1D(to_rad_s(fx), fy, numerics::Extrapolation::clamp, "full-load torque");
-  std::vector<double> mx = speed, my = motoring;
-  for (double& y : my) y *= scale;
-  for (std::size_t i = 0; i < my.size(); ++i)
+  // From rest (0 N m at 0 rad/s) when the table starts above it.
+  const std::size_t first = speed.front() > 0 ? 1 : 0;
+  std::vector<double> mx(first + speed.size(), 0.0), my(first + speed.size(), 0.0);
+  for (std::size_t i = 0; i < speed.size(); ++i) {
     if (motoring[i] > 0 || motoring[i] < -1e4)
       io::fail(curves_file, curves.lines[i], "closed_throttle_torque_Nm",
                "expected a torque in [-10000, 0] N m (drag), found " + std::to_string(motoring[i]));
-  if (mx.front() > 0) {
-    mx.insert(mx.begin(), 0.0);
-    my.insert(my.begin(), 0.0);
+    mx[first + i] = speed[i];
+    my[first + i] = motoring[i] * scale;
   }
   p.motoring_torque_nm = numerics::Table1D(to_rad_s(mx), my, numerics::Extrapolation::linear, "motoring torque");
 
@@ -208,15 +209,15 @@ EngineParams load_engine(io::TomlReader& t) {
   for (double& v : g.values) v *= scale;
   const std::size_t nc = g.column_axis.size();
   // A row added at `at` (0 or the end) at speed rpm: the row `from` at constant fuel per revolution.
-  auto add_row = [&g, nc](std::size_t at, double rpm, std::size_t from) {
-    const std::size_t nr = g.row_axis.size();
-    std::vector<double> axis(nr + 1), values((nr + 1) * nc);
+  auto add_row = [&g](std::size_t at, double rpm, std::size_t from) {
+    const std::size_t nr = g.row_axis.size(), n_columns = g.column_axis.size();
+    std::vector<double> axis(nr + 1), values((nr + 1) * n_columns);
     for (std::size_t i = 0, k = 0; i <= nr; ++i) {
       const bool added = i == at;
       const std::size_t src = added ? from : k++;
       axis[i] = added ? rpm : g.row_axis[src];
       const double ratio = added ? rpm / g.row_axis[from] : 1.0;
-      for (std::size_t j = 0; j < nc; ++j) values[i * nc + j] = g.values[src * nc + j] * ratio;
+      for (std::size_t j = 0; j < n_columns; ++j) values[i * n_columns + j] = g.values[src * n_columns + j] * ratio;
     }
     g.row_axis = std::move(axis);
     g.values = std::move(values);
@@ -256,6 +257,11 @@ EngineParams load_engine(io::TomlReader& t) {
       return a;
     });
   }
+  // Below idle down to the firing speed (the run-up after a start, an engine pulled below idle):
+  // constant fuel per revolution at the same torque as well, one row at the firing speed, added
+  // last so that the Willans line is fitted on measured rows only. Below the firing speed the
+  // engine is not fuelled (Engine::evaluate).
+  if (firing_rpm < g.row_axis.front()) add_row(0, firing_rpm, 0);
   p.fuel_rate_hot_g_s = numerics::Table2D(to_rad_s(g.row_axis), g.column_axis, g.values,
                                           numerics::Extrapolation::clamp, fuel_file.filename().string());
 

@@ -107,6 +107,32 @@ TEST(Engine, MapsAreExtendedToIdleAndMaxSpeedByTheDocumentedRules) {
   EXPECT_EQ(e.motoring_torque_nm(0.0), 0.0);
 }
 
+// Below idle (a run-up after firing, an engine pulled below idle) the engine burns idle's fuel
+// per revolution at the torque it gives, down to its firing speed (500 rpm), not idle's fuel per
+// second; below the firing speed it is not fuelled at all.
+TEST(Engine, BelowIdleTheFuelPerRevolutionIsIdlesDownToTheFiringSpeed) {
+  Engine e = reference_engine();
+  components::EngineState s = e.initial_state(95.0);  // warm: factor 1
+  const double idle = 800 * rpm;
+  for (double speed_rpm : {500.0, 560.0, 650.0, 799.0}) {
+    const double w = speed_rpm * rpm;
+    for (double torque : {0.0, 5.0, 50.0, 100.0, 122.0}) {
+      SCOPED_TRACE(std::to_string(speed_rpm) + " rpm, " + std::to_string(torque) + " N m");
+      EXPECT_NEAR(e.fuel_rate_hot_g_s(w, torque), e.fuel_rate_hot_g_s(idle, torque) * w / idle, 1e-12);
+      const auto out = e.evaluate(s, w, torque, true);
+      EXPECT_FALSE(out.fuel_cut);
+      EXPECT_NEAR(out.fuel_rate_g_s, e.fuel_rate_hot_g_s(idle, torque) * w / idle, 1e-12);
+    }
+  }
+  // At 50 N m and 650 rpm: 0.5468 g/s at 1250 rpm (the map's first row) times 650/1250.
+  EXPECT_NEAR(e.fuel_rate_hot_g_s(650 * rpm, 50.0), 0.5468 * 650 / 1250, 1e-12);
+  // Just below the firing speed: no fuel, the closed-throttle drag.
+  const auto cranked = e.evaluate(s, 499 * rpm, 50.0, true);
+  EXPECT_TRUE(cranked.fuel_cut);
+  EXPECT_EQ(cranked.fuel_rate_g_s, 0.0);
+  EXPECT_NEAR(cranked.torque_nm, e.motoring_torque_nm(499 * rpm), 1e-12);
+}
+
 // Below the map's first column (10 Nm) the fuel rate follows the Willans line of each speed:
 // the least-squares line through the lowest fuel_map_willans_rows (6) columns, computed here
 // from the CSV. Its value at 0 N m is what the engine burns with no brake torque.

@@ -81,6 +81,9 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   in.transmission_mode = v_.control_mode_of(run_.transmission.mode);
   in.engine_held = run_.transmission.engine_held;
   in.grade = grade;
+  // The control unit's state before this cycle: a shift engaged at the step's start (step 4)
+  // takes the cycle again in the engaged mode.
+  const control::ControlState control_before = run_.control;
   run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
 
   // 4. Mode shift on synchronous clutches; a shift whose clutches are not yet synchronous is
@@ -99,6 +102,14 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
     if (approaching.ok) {
       record_shift(tx.shift(run_.transmission, wanted));
       approaching = {};
+      // The torques were split for the mode left: in the engaged mode's kinematics they act
+      // otherwise (on the 2-1 shift the generator's torque changes sign, and one step of
+      // mode 2's torques in mode 1 gave -0.9 kN under the pedal and the engine +36 rpm). The
+      // control unit commands the shift and the new mode's torques in the same cycle.
+      run_.control = control_before;
+      in.transmission_mode = v_.control_mode_of(run_.transmission.mode);
+      in.engine_held = run_.transmission.engine_held;
+      run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
     }
   }
 

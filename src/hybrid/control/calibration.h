@@ -43,6 +43,7 @@ struct ElectricPropulsionRules {
   double stop_speed_margin_m_s = 0.0;      // a running engine stops only this far below max_speed_m_s
   double traction_motor_max_torque_nm = 0.0;  // electric propulsion torque cap (thesis fig. 4.7)
   double match_speed_m_s = 0.0;            // hybrid take-off: the electric torque's wheel torque as a floor, faded out by this speed; the ECMS' pedal demand's speed
+  double ceiling_speed_m_s = 0.0;          // hybrid near standstill: the electric torque's wheel torque as a ceiling, divided by the fade to this speed
 };
 
 struct EngineStartRules {

@@ -304,7 +304,8 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
   } else {
     // Electric drive, cranking and stopping: the rule-based strategy's electric split.
     const SplitInputs split_in{w, v, in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
-                               limits, brake, in.auxiliary_power_w, in.acceleration_m_s2, in.soc};
+                               limits, brake, in.auxiliary_power_w, in.acceleration_m_s2, in.soc, false,
+                               in.battery_max_charge_w};
     const int electric_mode = state.supervisor.electric_mode;
     const bool engaging = standstill && in.engine_held && tmode != electric_mode;
     // The take-off mode is engaged only so (a car creeping off, its engine not held, keeps its

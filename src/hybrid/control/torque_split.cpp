@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace hevsim::control {
@@ -136,6 +138,26 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
                                     electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
                               : 0.0;
+  // Near standstill the battery's set point, met through a motor that barely turns, asks it
+  // for the power divided by its speed: the wheel torque would follow every change of the
+  // engine's speed loop and of the machines' losses with that gain (step by step between the
+  // motor's limits, 6 kN apart, in hybrid mode 1 at 1 ... 4 km/h). There the wheels get at
+  // most the electric take-off's torque for this pedal, divided by the fade to the ceiling
+  // speed (no ceiling from it on), and the battery takes the difference; full pedal keeps the
+  // hybrid's whole traction.
+  const double ceiling_fade = 1.0 - v / cal_.electric.ceiling_speed_m_s;
+  const double q_ceiling =
+      ceiling_fade > 0.0 && !in.max_performance
+          ? plant_.electric[e_mode].per_wheel[traction_motor] *
+                electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]) / ceiling_fade
+          : std::numeric_limits<double>::infinity();
+  // The traction felt is the machines' and the engine's wheel torque less the reaction of the
+  // engine's acceleration through the coupled inertia: the floor holds for the felt traction
+  // too. The speed loop brings the engine back from below its set point (in mode 2 at 0.37
+  // damping the engine undershot a lifted pedal's set point by 290 rpm at 47 km/h), and its
+  // acceleration took -0.3 kN from the wheels under the pedal; the battery gives it instead.
+  q_floor = std::max(q_floor, q_floor + plant_.free_engine_inertia[tmode].wheel_reaction_nm(
+                                            u, in.acceleration_m_s2 / plant_.wheel_radius_m));
   if (running_up && tmode < 2) {
     // The engine's run-up would take its kinetic energy from the wheels (the battery's set
     // point holds the machines' power): the traction stays at least the electric drive's for
@@ -178,16 +200,18 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     }
     // Near standstill the motor cannot take the power the battery target asks for (its
     // speed is near zero): there it gives at least the electric take-off's wheel torque
-    // for this pedal, fading out by the match speed, and never a braking torque.
+    // for this pedal, fading out by the match speed, and never a braking torque; and at
+    // most the ceiling above.
     const double q_wheels = b_engine * t_eng + b6 * t_g + b8 * t_m;
-    if (floor_applies && q_wheels < q_floor) {
+    const double q_bound = q_wheels < q_floor ? q_floor : std::min(q_wheels, q_ceiling);
+    if (floor_applies && q_bound != q_wheels) {
       if (std::abs(a8) > 1e-9 && regular_pair) {
         // Both machines act on both coordinates (mode 2): the pair that gives the engine
         // coordinate rhs and the wheels the floor together.
-        const double q_machines = q_floor - b_engine * t_eng;
+        const double q_machines = q_bound - b_engine * t_eng;
         t_m = std::clamp((a6 * q_machines - b6 * rhs) * inv_pair_det, tm_min, tm_max);
       } else {
-        t_m = std::clamp(t_m + (q_floor - q_wheels) * inv_b8, tm_min, tm_max);
+        t_m = std::clamp(t_m + (q_bound - q_wheels) * inv_b8, tm_min, tm_max);
       }
       if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
     }
@@ -310,10 +334,44 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       return inertia.coupling_kgm2 * a_engine;
     };
     const double q_drive = plant_.electric[e].per_wheel[traction_motor] * t_tm;
-    const double q_base = q_drive + coupling_nm(u);
     const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
     const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
     const double det = a6 * b8 - a8 * b6;
+    const double u_pi = u;
+    if (stopping && speed_loop && !braking) {
+      // Under the pedal the let-down gives way to the traction: the engine coordinate gets at
+      // most the torque with which both machines stay within their limits, and their power
+      // within the battery's charge limit, while the wheels keep the electric drive's torque
+      // (with the coupling term; all linear in it). A stop asked for at speed (the SOC margin
+      // reached while the driver accelerates in hybrid mode 1 at 1 460 rpm) otherwise charged
+      // 46 kW from the engine's let-down, beyond the battery's limit, whose cut at the slow
+      // motor gave -3.7 kN under the pedal.
+      auto machines = [&](double q_engine, double& t6u, double& t8u) {
+        const double q = q_drive + coupling_nm(q_engine);
+        t6u = (q_engine * b8 - a8 * q) / det;
+        t8u = (a6 * q - b6 * q_engine) / det;
+      };
+      double g0 = 0.0, m0 = 0.0, g1 = 0.0, m1 = 0.0;
+      machines(0.0, g0, m0);
+      machines(1.0, g1, m1);
+      double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+      auto within = [&](double f0, double f1, double f_min, double f_max) {
+        const double slope = f1 - f0;
+        if (std::abs(slope) < 1e-12) return;
+        double x = (f_min - f0) / slope, y = (f_max - f0) / slope;
+        if (x > y) std::swap(x, y);
+        lo = std::max(lo, x);
+        hi = std::min(hi, y);
+      };
+      within(g0, g1, gen_min, gen_max);
+      within(m0, m1, tm_min, tm_max);
+      // The shafts' power without the machines' losses (which charge less): a bound on the safe side.
+      const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
+      within(g0 * w6 + m0 * w8, g1 * w6 + m1 * w8, in.battery_max_charge_w - in.auxiliary_power_w,
+             std::numeric_limits<double>::infinity());
+      if (lo <= hi && u < lo) u = std::min(lo, 0.0);
+    }
+    const double q_base = q_drive + coupling_nm(u);
     double t6 = (u * b8 - a8 * q_base) / det, t8 = (a6 * q_base - b6 * u) / det;
     double q_wheels = q_base;
     if (stopping && in.brake.regen_possible && in.wheel_rad_s > 0.0) {
@@ -348,7 +406,7 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
     t_gen = t6;
     t_tm = t8;
     const double achieved = a6 * t_gen + a8 * t_tm;
-    if (speed_loop && std::abs(achieved - u) > 1e-6) pi_.saturated(state.engine_speed, achieved);
+    if (speed_loop && std::abs(achieved - u_pi) > 1e-6) pi_.saturated(state.engine_speed, achieved);
   }
   if (in.brake.regen_possible && engine_state == EngineState::off) {
     // Regenerative braking with the engine at rest: the generator and the motor share the

@@ -13,6 +13,7 @@
 // Sign convention: machine torque positive = motoring; battery power positive = discharge.
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "hybrid/control/brakes.h"
 #include "hybrid/control/calibration.h"
@@ -51,6 +52,8 @@ struct SplitInputs {
   double auxiliary_power_w = 0.0;
   double acceleration_m_s2 = 0.0;  // measured vehicle acceleration (the last step's)
   double soc = 0.0;  // the battery's state of charge (the electric torque matches the SOCogram's assist at it)
+  bool max_performance = false;  // the supervisor's maximum-performance line (full pedal): no traction ceiling
+  double battery_max_charge_w = -std::numeric_limits<double>::infinity();  // <= 0: the battery's charge limit
 };
 
 struct SplitTorques {

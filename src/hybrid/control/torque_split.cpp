@@ -176,6 +176,12 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   // The passes run one after the other: a multiplication in each rather than two divisions.
   const double inv_det = regular ? 1.0 / det : 0.0;
   const bool floor_applies = !braking && std::abs(b8) > 1e-9;
+  // Braking below the regenerative speed the machines brake nothing: rolling near standstill
+  // their wheel torque is held between none and the ceiling too (the set point through the
+  // slow motor gave -5 kN for a step as the driver touched the brake at 1 km/h). At rest the
+  // friction brakes hold the car and the motor, not turning, takes no power.
+  const bool band_applies =
+      floor_applies || (!regen_possible && v > 0.0 && ceiling_fade > 0.0 && std::abs(b8) > 1e-9);
   const double inv_a6 = 1.0 / a6, inv_a8 = 1.0 / a8, inv_b8 = 1.0 / b8;  // used only where finite
   const double pair_det = a6 * b8 - a8 * b6;  // the pair's determinant on (engine, wheels)
   const bool regular_pair = std::abs(pair_det) > 1e-9;
@@ -203,8 +209,9 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     // for this pedal, fading out by the match speed, and never a braking torque; and at
     // most the ceiling above.
     const double q_wheels = b_engine * t_eng + b6 * t_g + b8 * t_m;
-    const double q_bound = q_wheels < q_floor ? q_floor : std::min(q_wheels, q_ceiling);
-    if (floor_applies && q_bound != q_wheels) {
+    const double q_low = floor_applies ? q_floor : 0.0;
+    const double q_bound = q_wheels < q_low ? q_low : std::min(q_wheels, q_ceiling);
+    if (band_applies && q_bound != q_wheels) {
       if (std::abs(a8) > 1e-9 && regular_pair) {
         // Both machines act on both coordinates (mode 2): the pair that gives the engine
         // coordinate rhs and the wheels the floor together.

@@ -41,13 +41,14 @@ const std::vector<double> kSocs = {0.3, 0.5};
 const std::vector<double> kSocs = {0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
 #endif
 
-// The jerk bound: |da/dt| of the steps' mean accelerations at its 99th percentile. The
-// near-standstill chatter this test guards against (the traction 6 kN apart from one step to
-// the next) put the percentile at 17 ... 683 m/s3 on the cycles that had a few seconds of it;
-// without it the percentile is at most 13.1 m/s3 (US06 from SOC 0.3: its steep ramps, driven
-// with the engine running), 10.4 m/s3 from SOC 0.6. (The maximum, one step, stays at about
-// 300 m/s3 from low SOCs: not bounded here.)
-constexpr double kJerkP99Max_m_s3 = 15.0;
+// The jerk bounds: |da/dt| of the steps' mean accelerations, its 99th percentile and its
+// maximum. The near-standstill chatter this test guards against (the traction 6 kN apart from
+// one step to the next) put the percentile at 17 ... 683 m/s3 on the cycles that had a few
+// seconds of it and the maximum at 682 ... 686 m/s3 (one step of it). Without it the percentile
+// is at most 10.4 m/s3 (US06, its steep ramps, at every start SOC) and the maximum 273 m/s3
+// (US06's full-pedal take-offs, 267 ... 270 m/s3 at every start SOC before this test too).
+constexpr double kJerkP99Max_m_s3 = 12.0;
+constexpr double kJerkMax_m_s3 = 350.0;
 
 using Case = std::tuple<std::string, double>;
 
@@ -66,7 +67,8 @@ TEST_P(AllCycles, NoStallAndNoTractionReversalUnderPedal) {
   ASSERT_TRUE(d.stalls.has_value());
   EXPECT_EQ(*d.stalls, 0) << "engine starts " << d.engine_starts;
   EXPECT_EQ(d.traction_reversals, 0);
-  EXPECT_LE(d.jerk_p99_m_s3, kJerkP99Max_m_s3) << "jerk max " << d.jerk_max_m_s3 << " m/s3";
+  EXPECT_LE(d.jerk_p99_m_s3, kJerkP99Max_m_s3);
+  EXPECT_LE(d.jerk_max_m_s3, kJerkMax_m_s3);
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedCycles, AllCycles, ::testing::Combine(::testing::ValuesIn(kCycles), ::testing::ValuesIn(kSocs)),

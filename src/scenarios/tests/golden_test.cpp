@@ -131,13 +131,15 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   809.07, 0, 879.75, 111.18} -> {0, 819.91, 0, 868.98, 111.11}, starts 18 -> 17.
 // - Issue 18, every shipped cycle at start SOC 0.3 ... 0.8 without a traction reversal under the
 //   pedal (all_cycles_test.cpp): the hybrid split's wheel-torque ceiling near standstill
-//   (ceiling_speed_kmh), its floor held for the traction felt (the engine's inertial reaction),
+//   (ceiling_speed_kmh; rolling and braking below the regenerative speed, the machines' wheel
+//   torque held between none and it), its floor held for the traction felt (the engine's
+//   inertial reaction),
 //   the let-down under the pedal within the machines' and the battery's limits, and a shift
 //   engaged at a step's start split in the engaged mode: NEDC 378.8079814181928 ->
 //   378.7922993930534 g (-0.004 %), SOC 0.5729252368929632 -> 0.5728619681226683, modes
-//   unchanged; FTP-75 610.4006889409709 -> 609.431637790415 g (-0.16 %), SOC 0.5172654251800416
-//   -> 0.5147068224979982, modes {3.13, 931.81, 108.50, 776.39, 54.17} -> {0.24, 935.36, 97.01,
-//   787.18, 54.21}, starts 22 -> 23; US06 609.1180854963992 -> 609.0526363224974 g (-0.011 %), SOC
+//   unchanged; FTP-75 610.4006889409709 -> 609.2372768093448 g (-0.19 %), SOC 0.5172654251800416
+//   -> 0.5146575913427083, modes {3.13, 931.81, 108.50, 776.39, 54.17} -> {0.24, 935.65, 97.01,
+//   786.89, 54.21}, starts 22 -> 23; US06 609.1180854963992 -> 609.0526363224974 g (-0.011 %), SOC
 //   0.624479448229131 -> 0.6244309641277933, modes {5.67, 102.09, 17.17, 460.78, 14.29} -> {5.69,
 //   102.06, 17.85, 460.06, 14.34}, missed 4.76 -> 4.68 s; WLTC 3b 877.0744055740699 ->
 //   876.625725542258 g (-0.051 %), SOC 0.5848983748987607 -> 0.5845280145830258, modes {0,
@@ -146,7 +148,7 @@ INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
         Golden{"nedc", 378.7922993930534, 0.5728619681226683, {0.00, 690.71, 0.00, 364.32, 124.97}, 5, 0.00},
-        Golden{"ftp75", 609.431637790415, 0.5147068224979982, {0.24, 935.36, 97.01, 787.18, 54.21}, 23, 0.00},
+        Golden{"ftp75", 609.2372768093448, 0.5146575913427083, {0.24, 935.65, 97.01, 786.89, 54.21}, 23, 0.00},
         Golden{"us06", 609.0526363224974, 0.6244309641277933, {5.69, 102.06, 17.85, 460.06, 14.34}, 8, 4.68},
         Golden{"wltc3b", 876.625725542258, 0.5845280145830258, {0.00, 819.92, 0.00, 869.09, 110.99}, 17, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });

@@ -19,6 +19,8 @@
 //   4. brakes: friction brakes for what the regenerative braking leaves; standing uphill, the
 //      hill hold keeps them on until the drive torque holds the car (a car that cannot take off
 //      stays held instead of rolling back).
+// Steps 1, 2 and 4 and the electric split of 3 are the parts it shares with ECMS
+// (strategy_parts.h).
 //
 // Sign convention: machine torque positive = motoring; battery power positive = discharge.
 #include <variant>
@@ -32,6 +34,7 @@
 #include "hybrid/control/modes.h"
 #include "hybrid/control/plant.h"
 #include "hybrid/control/speed_controller.h"
+#include "hybrid/control/strategy_parts.h"
 #include "hybrid/control/supervisor.h"
 #include "hybrid/control/torque_split.h"
 #include "hybrid/control/variogram.h"
@@ -75,14 +78,10 @@ struct ControlOutputs {
   bool hill_hold = false;  // the hill hold keeps the friction brakes on
 };
 
-// The rule-based strategy's run state: its parts' states.
-struct RuleBasedState {
-  int last_transmission_mode = -1;  // a mode change starts the PI and the mode timers anew
-  SupervisorState supervisor;
+// The rule-based strategy's run state: its parts' states (a mode change also starts the mode
+// timers anew).
+struct RuleBasedState : StrategyState {
   ModeControlState mode_control;
-  EnergyManagementState energy;
-  TorqueSplitState split;
-  HillHoldState hill_hold;
 };
 
 // The thesis' rule-based strategy (variogram, mode hysteresis, electric propulsion, SOCogram
@@ -95,12 +94,8 @@ class RuleBasedStrategy {
   ControlOutputs step(RuleBasedState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
 
  private:
-  const PlantFigures& plant_;
-  const ControlCalibration& cal_;
-  Supervisor supervisor_;
+  StrategyParts parts_;
   ModeControl mode_control_;
-  EnergyManagement energy_;
-  TorqueSplit split_;
 };
 
 // The strategies, and their run states in the same order.

@@ -12,16 +12,12 @@ EcmsStrategy::EcmsStrategy(const PlantFigures& plant, const ControlCalibration& 
     : plant_(plant),
       cal_(cal),
       ecms_(cal.ecms),
-      supervisor_(plant, cal),
-      energy_(plant, cal),
-      split_(plant, cal, variogram, maps),
+      parts_(plant, cal, variogram, maps),
       pi_(cal.engine_speed) {}
 
 EcmsState EcmsStrategy::initial_state(bool engine_running, int transmission_mode) const {
   EcmsState s;
-  s.supervisor.engine_state = engine_running ? EngineState::running : EngineState::off;
-  s.supervisor.electric_mode = std::min(transmission_mode, 1);
-  s.supervisor.electric_allowed = !engine_running;
+  parts_.initial_state(s, engine_running, transmission_mode);
   s.wanted_mode = transmission_mode;
   return s;
 }
@@ -32,7 +28,7 @@ double EcmsStrategy::equivalence(double soc) const {
 }
 
 double EcmsStrategy::wheel_torque_demand_nm(double pedal, int e, TorqueSplitState& split) const {
-  return plant_.electric[e].per_wheel[traction_motor] * split_.pedal_demand_motor_nm(e, pedal, split.pedal_demand_hints[e]);
+  return plant_.electric[e].per_wheel[traction_motor] * parts_.split().pedal_demand_motor_nm(e, pedal, split.pedal_demand_hints[e]);
 }
 
 EcmsPoint EcmsStrategy::best_point(int mode, double w_lo, double w_hi, const EcmsConditions& c, const MachineMaps& maps,
@@ -204,41 +200,24 @@ SupervisorDecision EcmsStrategy::follow(EcmsState& s, const ControlInputs& in, i
 
 ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const {
   ControlOutputs out;
-  const double w = in.wheel_rad_s;
-  const double v = w * plant_.wheel_radius_m;
-  const bool standstill = std::abs(v) < 0.1;
-  const int tmode = in.transmission_mode;
-  if (tmode != state.last_transmission_mode) {
-    state.split.engine_speed = {};
-    state.since_decision_s = std::numeric_limits<double>::infinity();
-    state.last_transmission_mode = tmode;
-  }
+  const StepFrame f = parts_.begin(state, maps, in);
+  if (f.mode_changed) state.since_decision_s = std::numeric_limits<double>::infinity();
+  const double w = f.wheel_rad_s;
+  const int tmode = f.transmission_mode;
+  const BrakeDemand& brake = f.brake;
+  const auto& limits = f.split.limits;
 
   // 1. Supervisor: the rule-based strategy's start/stop rules.
   const bool replay = cal_.schedule != nullptr;
   const SupervisorDecision sup =
-      replay ? follow(state, in, tmode, standstill, dt_s)
-             : supervisor_.step(state.supervisor,
-                               {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode, dt_s});
-  if (sup.engine_fired) {
-    state.split.engine_speed = {};
-    state.since_decision_s = std::numeric_limits<double>::infinity();
-  }
+      replay ? follow(state, in, tmode, f.standstill, dt_s) : parts_.supervise(state, f, in, dt_s);
+  parts_.take(state, sup, out);
+  if (sup.engine_fired) state.since_decision_s = std::numeric_limits<double>::infinity();
   const EngineState engine_state = sup.engine_state;
-  out.effective_pedal = sup.effective_pedal;
-  out.max_performance = sup.max_performance;
-  out.engine_state = engine_state;
 
-  // 2. Brakes.
-  const BrakeDemand brake = brake_demand(in.brake, in.brake_max_torque_nm, v, cal_.regen_speed_min_m_s);
-  const double regen_line_w =
-      brake.regen_possible ? energy_.regen_line_w(state.energy, in.soc, in.battery_max_charge_w) : 0.0;  // <= 0
-  const auto limits = maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s);
-
-  // 3. Torques.
+  // 2. Brakes: the demand and the regenerative line (the frame's). 3. Torques.
   SplitTorques torques;
-  int wanted = tmode;
-  const int e = std::min(tmode, 1);
+  const int e = f.electric_mode;
   if (engine_state == EngineState::running) {
     EcmsConditions c;
     c.wheel_rad_s = w;
@@ -246,7 +225,7 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
                                       : wheel_torque_demand_nm(sup.effective_pedal, e, state.split);
     c.auxiliary_power_w = in.auxiliary_power_w;
     c.battery_max_discharge_w = in.battery_max_discharge_w;
-    c.battery_max_charge_w = brake.regen_possible ? regen_line_w : in.battery_max_charge_w;
+    c.battery_max_charge_w = brake.regen_possible ? f.regen_line_w : in.battery_max_charge_w;
     c.equivalence = equivalence(in.soc);
     state.since_decision_s += dt_s;
     if (!replay && state.since_decision_s >= ecms_.decision_period_s) {
@@ -254,7 +233,7 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
       state.equivalence = c.equivalence;
       state.since_decision_s = 0.0;
     }
-    wanted = state.wanted_mode;
+    out.wanted_transmission_mode = state.wanted_mode;
     const auto& k = plant_.hybrid[tmode];
     const double b_e = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
     const double t_full = plant_.engine_full_load_nm(std::max(in.engine_rad_s, plant_.engine_idle_rad_s),
@@ -302,39 +281,16 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
     out.raw_set_point_rad_s = out.set_point_rad_s = state.engine_set_rad_s;
     out.battery_power_set_w = state.battery_power_w;
   } else {
-    // Electric drive, cranking and stopping: the rule-based strategy's electric split.
-    const SplitInputs split_in{w, v, in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
-                               limits, brake, in.auxiliary_power_w, in.acceleration_m_s2, in.soc};
-    const int electric_mode = state.supervisor.electric_mode;
-    const bool engaging = standstill && in.engine_held && tmode != electric_mode;
-    // The take-off mode is engaged only so (a car creeping off, its engine not held, keeps its
-    // mode: the drive torque for one mode would act in the other's gearing against the take-off).
-    wanted = engaging ? electric_mode : e;
-    const double drive_nm = split_.pedal_demand_motor_nm(e, in.pedal, state.split.pedal_demand_hints[e]);
-    torques = split_.electric(state.split, maps, split_in, e, engine_state, engaging, drive_nm, regen_line_w,
-                              in.battery_max_discharge_w, dt_s);
-    out.set_point_rad_s = torques.set_point_rad_s;
-    out.battery_power_set_w = torques.battery_power_set_w;
+    // Electric drive, cranking and stopping: the traction motor asked for the pedal demand.
+    const double drive_nm = parts_.split().pedal_demand_motor_nm(e, in.pedal, state.split.pedal_demand_hints[e]);
+    torques = parts_.electric(state, maps, f, in, engine_state, drive_nm, dt_s, out);
     state.since_decision_s = std::numeric_limits<double>::infinity();
-    if (!replay) state.wanted_mode = wanted;
+    if (!replay) state.wanted_mode = out.wanted_transmission_mode;
     state.decided = false;
   }
 
-  // 4. Friction brakes and the hill hold.
-  const double hold_brake_nm =
-      hill_hold_torque_nm(state.hill_hold, plant_, in.grade, standstill, brake.braking, in.engine_held, engine_state,
-                          tmode, torques.engine_nm, torques.generator_nm, torques.traction_motor_nm);
-  out.hill_hold = state.hill_hold.armed;
-  out.engine_torque_nm = torques.engine_nm;
-  out.fuel_on = engine_state == EngineState::running && !(replay && state.engine_torque_nm < 0.0);
-  out.generator_torque_nm = torques.generator_nm;
-  out.traction_motor_torque_nm = torques.traction_motor_nm;
-  out.regen_wheel_torque_nm = torques.regen_wheel_nm;
-  out.friction_brake_torque_nm =
-      std::max(friction_brake_torque_nm(brake, torques.regen_wheel_nm), std::min(hold_brake_nm, in.brake_max_torque_nm));
-  out.wanted_transmission_mode = wanted;
-  if (engine_state != EngineState::running) out.mode = e == 0 ? OperatingMode::electric_1 : OperatingMode::electric_2;
-  else out.mode = tmode == 0 ? OperatingMode::hybrid_1 : tmode == 1 ? OperatingMode::hybrid_2 : OperatingMode::lockup;
+  // 4. Friction brakes, the hill hold and the outputs (the replay's lock-up without fuel unfuelled).
+  parts_.finish(state, f, in, engine_state, torques, replay && state.engine_torque_nm < 0.0, out);
   return out;
 }
 

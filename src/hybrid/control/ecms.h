@@ -30,7 +30,7 @@
 //
 // Shared with the rule-based strategy: the supervisor (pedal interpretation, electric
 // propulsion and the engine's start/stop rules), the brakes (demand, regenerative line,
-// friction brakes, hill hold) and the electric drive with the engine off (torque_split.h).
+// friction brakes, hill hold) and the electric drive with the engine off (strategy_parts.h).
 // The pedal asks for the wheel torque the electric drive gives at that pedal (matched to the
 // rule-based hybrid traction at the match speed), so that starting and stopping the engine
 // does not change the traction.
@@ -43,21 +43,14 @@
 #include "hybrid/control/machine_maps.h"
 #include "hybrid/control/plant.h"
 #include "hybrid/control/speed_controller.h"
+#include "hybrid/control/strategy_parts.h"
 #include "hybrid/control/supervisor.h"
 #include "hybrid/control/torque_split.h"
 #include "hybrid/control/variogram.h"
 
 namespace hevsim::control {
 
-struct ControlInputs;   // control_unit.h
-struct ControlOutputs;
-
-struct EcmsState {
-  int last_transmission_mode = -1;
-  SupervisorState supervisor;
-  EnergyManagementState energy;  // the regenerative line's lookup
-  TorqueSplitState split;        // electric drive and the engine-speed PI
-  HillHoldState hill_hold;
+struct EcmsState : StrategyState {
   // The held decision: the wanted mode, the engine's speed set point and torque.
   double since_decision_s = std::numeric_limits<double>::infinity();
   bool decided = false;  // a decision holds (since the engine runs)
@@ -111,9 +104,7 @@ class EcmsStrategy {
   const PlantFigures& plant_;
   const ControlCalibration& cal_;
   const EcmsCalibration& ecms_;
-  Supervisor supervisor_;
-  EnergyManagement energy_;
-  TorqueSplit split_;
+  StrategyParts parts_;
   EngineSpeedController pi_;
 };
 

@@ -21,6 +21,56 @@ std::vector<double> merged_axis(std::initializer_list<const std::vector<double>*
   return x;
 }
 
+// The machines' steady split: the generator and traction-motor torques (t6, t8) that give the
+// engine coordinate q_engine (a6 t6 + a8 t8) and put p_mech into the machines' shafts
+// (w6 t6 + w8 t8) at their speeds w6, w8. Where the pair is near singular (the machines' speeds
+// in nearly the proportion of their gearing on the engine), the generator alone balances the
+// engine coordinate. The hybrid split solves it in each of its passes, the electric torque table
+// at the steady split the hybrid split holds.
+class MachineSplit {
+ public:
+  // The last rounding: the hybrid split's passes run one after the other, a multiplication by
+  // the reciprocal in each rather than two divisions; the table, built once, divides (the
+  // reciprocal would move a sixth of its entries by a rounding).
+  enum class Rounding { division, reciprocal };
+
+  MachineSplit(double a6, double a8, double w6, double w8)
+      : a6_(a6), a8_(a8), w6_(w6), w8_(w8), det_(a6 * w8 - a8 * w6) {
+    regular_ = std::abs(det_) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0});
+    inv_det_ = regular_ ? 1.0 / det_ : 0.0;
+  }
+
+  template <Rounding rounding>
+  void solve(double q_engine, double p_mech, double& t6, double& t8) const {
+    if (regular_) {
+      const double n6 = q_engine * w8_ - a8_ * p_mech, n8 = a6_ * p_mech - w6_ * q_engine;
+      if constexpr (rounding == Rounding::reciprocal) {
+        t6 = n6 * inv_det_;
+        t8 = n8 * inv_det_;
+      } else {
+        t6 = n6 / det_;
+        t8 = n8 / det_;
+      }
+    } else {
+      t8 = 0.0;
+      t6 = std::abs(a6_) > 1e-12 ? q_engine / a6_ : 0.0;
+    }
+  }
+
+ private:
+  double a6_, a8_, w6_, w8_, det_;
+  bool regular_ = false;
+  double inv_det_ = 0.0;
+};
+
+// The scale (at most `scale`, not below 0) of a change d of a machine's torque from `base` that
+// keeps the torque within [lo, hi].
+double within_limits(double scale, double base, double d, double lo, double hi) {
+  if (d > 0.0 && base + scale * d > hi) return std::max(0.0, (hi - base) / d);
+  if (d < 0.0 && base + scale * d < lo) return std::max(0.0, (lo - base) / d);
+  return scale;
+}
+
 }  // namespace
 
 TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
@@ -56,17 +106,10 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
       const double t_full = plant_.engine_full_load_nm(sp);
       const double t_pedal = std::min(cal_.pedal_peak_torque_fraction(p) * plant_.engine_peak_torque_nm, t_full);
       const double w6 = k.speed(generator, w, sp), w8 = k.speed(traction_motor, w, sp);
-      const double det = a6 * w8 - a8 * w6;
+      const MachineSplit machines(a6, a8, w6, w8);
       // The machines' torques that balance the engine coordinate and put p_mech into their shafts.
       auto split = [&](double t_eng, double p_mech, double& t6, double& t8) {
-        const double rhs = -a_e * t_eng;
-        if (std::abs(det) > 1e-9) {
-          t6 = (rhs * w8 - a8 * p_mech) / det;
-          t8 = (a6 * p_mech - w6 * rhs) / det;
-        } else {
-          t8 = 0.0;
-          t6 = std::abs(a6) > 1e-12 ? rhs / a6 : 0.0;
-        }
+        machines.solve<MachineSplit::Rounding::division>(-a_e * t_eng, p_mech, t6, t8);
         return loss_w(w6, t6, w8, t8);
       };
       // The neutral split (no battery power): the compensation's reference.
@@ -149,10 +192,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   // The split's invariants, out of its passes.
   const double a_engine = k.per_engine[engine];
   const double b_engine = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
-  const double det = a6 * w8 - a8 * w6;
-  const bool regular = std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0});
-  // The passes run one after the other: a multiplication in each rather than two divisions.
-  const double inv_det = regular ? 1.0 / det : 0.0;
+  const MachineSplit machines(a6, a8, w6, w8);
   const bool floor_applies = !braking && std::abs(b8) > 1e-9;
   const double inv_a6 = 1.0 / a6, inv_a8 = 1.0 / a8, inv_b8 = 1.0 / b8;  // used only where finite
   const double pair_det = a6 * b8 - a8 * b6;  // the pair's determinant on (engine, wheels)
@@ -160,13 +200,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   const double inv_pair_det = regular_pair ? 1.0 / pair_det : 0.0;
   auto split = [&](double t_eng, double p_mech) {
     const double rhs = u - a_engine * t_eng;
-    if (regular) {
-      t_g = (rhs * w8 - a8 * p_mech) * inv_det;
-      t_m = (a6 * p_mech - w6 * rhs) * inv_det;
-    } else {
-      t_m = 0.0;
-      t_g = std::abs(a6) > 1e-12 ? rhs / a6 : 0.0;
-    }
+    machines.solve<MachineSplit::Rounding::reciprocal>(rhs, p_mech, t_g, t_m);
     // Speed control has priority: a saturated machine leaves the other to hold the engine speed.
     if (t_g < gen_min || t_g > gen_max) {
       t_g = std::clamp(t_g, gen_min, gen_max);
@@ -325,13 +359,7 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       double q_regen = std::max(-in.brake.wheel_torque_nm, std::min(0.0, q_line));
       // Within the machines' limits, taken from the braking share (the let-down keeps them).
       const double d6 = -a8 * q_regen / det, d8 = a6 * q_regen / det;
-      double scale = 1.0;
-      auto bound = [&scale](double base, double d, double lo, double hi) {
-        if (d > 0.0 && base + scale * d > hi) scale = std::max(0.0, (hi - base) / d);
-        if (d < 0.0 && base + scale * d < lo) scale = std::max(0.0, (lo - base) / d);
-      };
-      bound(t6, d6, gen_min, gen_max);
-      bound(t8, d8, tm_min, tm_max);
+      const double scale = within_limits(within_limits(1.0, t6, d6, gen_min, gen_max), t8, d8, tm_min, tm_max);
       q_regen *= scale;
       t6 += scale * d6;
       t8 += scale * d8;
@@ -366,10 +394,7 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       const double p_floor = regen_line_w - in.auxiliary_power_w;
       const double p_mech = t6 * in.generator_rad_s + t8 * in.traction_motor_rad_s;
       double scale = p_mech < p_floor && p_mech < 0.0 ? p_floor / p_mech : 1.0;
-      if (t6 * scale < gen_min) scale = std::min(scale, gen_min / t6);
-      if (t6 * scale > gen_max) scale = std::min(scale, gen_max / t6);
-      if (t8 * scale < tm_min) scale = std::min(scale, tm_min / t8);
-      if (t8 * scale > tm_max) scale = std::min(scale, tm_max / t8);
+      scale = within_limits(within_limits(scale, 0.0, t6, gen_min, gen_max), 0.0, t8, tm_min, tm_max);
       scale = std::clamp(scale, 0.0, 1.0);
       t_gen = t6 * scale;
       t_tm = t8 * scale;

@@ -11,7 +11,8 @@
 //   4. the friction brakes for what the regenerative braking leaves, the hill hold (the drive's
 //      wheel torque by virtual power), the outputs and the operating mode.
 // Each strategy adds its own resets to 1 and 2 and its own traction-motor demand to 3. The step
-// functions are inline: each strategy's step compiles them into itself (a frame in registers).
+// functions are inline, so that each strategy's step compiles them into itself rather than
+// calling them.
 #include <algorithm>
 #include <cmath>
 

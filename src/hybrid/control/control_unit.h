@@ -19,12 +19,15 @@
 //   4. brakes: friction brakes for what the regenerative braking leaves; standing uphill, the
 //      hill hold keeps them on until the drive torque holds the car (a car that cannot take off
 //      stays held instead of rolling back).
+// Steps 1, 2 and 4 and the electric split of 3 are the parts it shares with ECMS
+// (strategy_parts.h).
 //
 // Sign convention: machine torque positive = motoring; battery power positive = discharge.
 #include <variant>
 
 #include "hybrid/control/brakes.h"
 #include "hybrid/control/calibration.h"
+#include "hybrid/control/control_io.h"
 #include "hybrid/control/ecms.h"
 #include "hybrid/control/energy_management.h"
 #include "hybrid/control/machine_maps.h"
@@ -32,57 +35,17 @@
 #include "hybrid/control/modes.h"
 #include "hybrid/control/plant.h"
 #include "hybrid/control/speed_controller.h"
+#include "hybrid/control/strategy_parts.h"
 #include "hybrid/control/supervisor.h"
 #include "hybrid/control/torque_split.h"
 #include "hybrid/control/variogram.h"
 
 namespace hevsim::control {
 
-struct ControlInputs {
-  double pedal = 0.0;  // accelerator, 0 ... 1
-  double brake = 0.0;  // brake pedal, 0 ... 1 (fraction of the friction brakes' maximum torque)
-  double wheel_rad_s = 0.0, engine_rad_s = 0.0, generator_rad_s = 0.0, traction_motor_rad_s = 0.0;
-  double acceleration_m_s2 = 0.0;  // measured vehicle acceleration
-  double soc = 0.0;
-  double battery_max_discharge_w = 0.0;  // >= 0
-  double battery_max_charge_w = 0.0;     // <= 0
-  double auxiliary_power_w = 0.0;
-  double brake_max_torque_nm = 0.0;  // friction brakes' maximum torque at the wheels
-  int transmission_mode = 0;         // 0 mode 1, 1 mode 2, 2 mode 3 (actual)
-  bool engine_held = true;           // the one-way clutch holds the engine at rest
-  double grade = 0.0;                // road grade from the inclination sensor (rise over run)
-};
-
-struct ControlOutputs {
-  double engine_torque_nm = 0.0;
-  bool fuel_on = false;
-  double generator_torque_nm = 0.0;
-  double traction_motor_torque_nm = 0.0;
-  double friction_brake_torque_nm = 0.0;  // magnitude, at the wheels
-  int wanted_transmission_mode = 0;
-
-  // Recorded state of the modules
-  OperatingMode mode = OperatingMode::electric_2;
-  EngineState engine_state = EngineState::off;
-  double effective_pedal = 0.0;
-  double raw_set_point_rad_s = 0.0;  // the pedal's own variogram line
-  double set_point_rad_s = 0.0;      // after the mode hysteresis
-  int holding_line = 0;              // 0 none, 1 the 1-2 shift line, 2 the lock-up line
-  double battery_power_set_w = 0.0;  // SOCogram (or regen line)
-  double compensation_torque_nm = 0.0;
-  double regen_wheel_torque_nm = 0.0;
-  bool max_performance = false;
-  bool hill_hold = false;  // the hill hold keeps the friction brakes on
-};
-
-// The rule-based strategy's run state: its parts' states.
-struct RuleBasedState {
-  int last_transmission_mode = -1;  // a mode change starts the PI and the mode timers anew
-  SupervisorState supervisor;
+// The rule-based strategy's run state: its parts' states (a mode change also starts the mode
+// timers anew).
+struct RuleBasedState : StrategyState {
   ModeControlState mode_control;
-  EnergyManagementState energy;
-  TorqueSplitState split;
-  HillHoldState hill_hold;
 };
 
 // The thesis' rule-based strategy (variogram, mode hysteresis, electric propulsion, SOCogram
@@ -95,12 +58,8 @@ class RuleBasedStrategy {
   ControlOutputs step(RuleBasedState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
 
  private:
-  const PlantFigures& plant_;
-  const ControlCalibration& cal_;
-  Supervisor supervisor_;
+  StrategyParts parts_;
   ModeControl mode_control_;
-  EnergyManagement energy_;
-  TorqueSplit split_;
 };
 
 // The strategies, and their run states in the same order.

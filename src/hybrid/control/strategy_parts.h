@@ -76,7 +76,6 @@ class StrategyParts {
   void finish(StrategyState& s, const StepFrame& f, const ControlInputs& in, EngineState engine_state,
               const SplitTorques& torques, bool dragged, ControlOutputs& out) const;
 
-  const Supervisor& supervisor() const { return supervisor_; }
   const EnergyManagement& energy() const { return energy_; }
   const TorqueSplit& split() const { return split_; }
 

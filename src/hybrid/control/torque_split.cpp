@@ -178,9 +178,14 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   double t_g = 0.0, t_m = 0.0;
   const int e_mode = std::min(tmode, 1);
   const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
-  double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
-                                    electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
-                              : 0.0;
+  const double ceiling_fade = 1.0 - v / cal_.electric.ceiling_speed_m_s;
+  const bool has_ceiling = ceiling_fade > 0.0 && !in.max_performance;
+  // The electric take-off's motor torque for this pedal, which the floor, the ceiling and the
+  // run-up's floor below are made of (looked up once, where one of them applies).
+  const double t_electric = fade > 0.0 || has_ceiling || (running_up && tmode < 2)
+                                ? electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
+                                : 0.0;
+  double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] * t_electric : 0.0;
   // Near standstill the battery's set point, met through a motor that barely turns, asks it
   // for the power divided by its speed: the wheel torque would follow every change of the
   // engine's speed loop and of the machines' losses with that gain (step by step between the
@@ -188,12 +193,8 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   // most the electric take-off's torque for this pedal, divided by the fade to the ceiling
   // speed (no ceiling from it on), and the battery takes the difference; full pedal keeps the
   // hybrid's whole traction.
-  const double ceiling_fade = 1.0 - v / cal_.electric.ceiling_speed_m_s;
-  const double q_ceiling =
-      ceiling_fade > 0.0 && !in.max_performance
-          ? plant_.electric[e_mode].per_wheel[traction_motor] *
-                electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]) / ceiling_fade
-          : std::numeric_limits<double>::infinity();
+  const double q_ceiling = has_ceiling ? plant_.electric[e_mode].per_wheel[traction_motor] * t_electric / ceiling_fade
+                                       : std::numeric_limits<double>::infinity();
   // The traction felt is the machines' and the engine's wheel torque less the reaction of the
   // engine's acceleration through the coupled inertia: the floor holds for the felt traction
   // too. The speed loop brings the engine back from below its set point (in mode 2 at 0.37
@@ -206,8 +207,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     // point holds the machines' power): the traction stays at least the electric drive's for
     // this pedal, with the reaction of the engine's acceleration through the coupled inertia
     // (as while cranking), the battery giving the difference.
-    const double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] *
-                                electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]) +
+    const double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] * t_electric +
                             plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m);
     q_floor = std::max(q_floor, q_run_up);
   }

@@ -4,9 +4,11 @@ add_executable(hevsim main.cpp ${HEVSIM_COMMAND_SOURCES})
 target_link_libraries(hevsim PRIVATE hevsim_io hevsim_transmission hevsim_vehicle hevsim_sim hevsim_scenarios hevsim_optimal hevsim_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt-header-only hevsim_warnings)
 set_target_properties(hevsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # The C++ runtime linked in (and fmt header-only): the dynamic loader's symbol lookups and
-# relocations for libstdc++ and libfmt were about half of every start-up (bench/README.md). The
-# sanitizer builds keep the shared runtime their interceptors expect.
+# relocations for libstdc++ and libfmt were about half of every start-up (bench/README.md). Not
+# position-independent: a PIE's 4 500 relative relocations write into pages the start-up would
+# not touch otherwise, and every page touched is a page fault. The sanitizer builds keep the
+# shared runtime their interceptors expect.
 if(NOT HEVSIM_SANITIZE AND NOT HEVSIM_FUZZ)
-  target_link_options(hevsim PRIVATE -static-libstdc++ -static-libgcc)
+  target_link_options(hevsim PRIVATE -static-libstdc++ -static-libgcc -no-pie)
 endif()
 add_subdirectory(tests)

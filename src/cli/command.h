@@ -10,11 +10,15 @@ namespace hevsim::cli {
 
 using AddCommand = std::function<void(CLI::App& app)>;
 
+// `name` is the subcommand's name, as `add` gives it to CLI11.
 struct CommandRegistration {
-  CommandRegistration(int order, AddCommand add);
+  CommandRegistration(int order, std::string name, AddCommand add);
 };
 
-void add_registered_commands(CLI::App& app);
+// Adds the subcommand the command line names (argv[1]), or all of them when it names none
+// (`hevsim --help`, a mistyped name): building every subcommand's options cost the start-up of
+// each command a third of its heap pages, and every page touched is a page fault.
+void add_registered_commands(CLI::App& app, int argc, const char* const* argv);
 
 // Prints a JSON document (pretty) to stdout.
 void print_json(const nlohmann::json& j);

@@ -1,6 +1,9 @@
 // hevsim: the command-line front end. Parsing and printing only; the work is in the libraries.
+#include <algorithm>
 #include <iostream>
 #include <map>
+#include <stdexcept>
+#include <string>
 
 #include "cli/command.h"
 #include "io/error.h"
@@ -9,16 +12,32 @@
 namespace hevsim::cli {
 
 namespace {
-std::multimap<int, AddCommand>& registry() {
-  static std::multimap<int, AddCommand> r;
+struct Registered {
+  std::string name;
+  AddCommand add;
+};
+std::multimap<int, Registered>& registry() {
+  static std::multimap<int, Registered> r;
   return r;
 }
 }  // namespace
 
-CommandRegistration::CommandRegistration(int order, AddCommand add) { registry().emplace(order, std::move(add)); }
+CommandRegistration::CommandRegistration(int order, std::string name, AddCommand add) {
+  registry().emplace(order, Registered{std::move(name), std::move(add)});
+}
 
-void add_registered_commands(CLI::App& app) {
-  for (auto& [order, add] : registry()) add(app);
+void add_registered_commands(CLI::App& app, int argc, const char* const* argv) {
+  const std::string named = argc > 1 ? argv[1] : "";
+  const bool known = std::any_of(registry().begin(), registry().end(), [&](const auto& r) { return r.second.name == named; });
+  for (auto& [order, r] : registry()) {
+    if (known && r.name != named) continue;
+    r.add(app);
+    try {
+      app.get_subcommand(r.name);
+    } catch (const CLI::OptionNotFound&) {
+      throw std::logic_error("registered subcommand \"" + r.name + "\" is not the name it adds");
+    }
+  }
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
@@ -39,8 +58,8 @@ int main(int argc, char** argv) {
   CLI::App app{"hevsim: forward-facing simulator of hybrid-electric vehicle powertrains"};
   app.set_version_flag("--version", "hevsim 0.1.0");
   app.require_subcommand(1);
-  hevsim::cli::add_registered_commands(app);
   try {
+    hevsim::cli::add_registered_commands(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; a refused option or argument is bad input, exit code 2 as a data error.

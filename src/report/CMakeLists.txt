@@ -9,7 +9,12 @@ find_library(HEVSIM_MATIO_FILE NAMES ${HEVSIM_MATIO_LIBRARY} HINTS ${MATIO_LIBRA
 if(NOT HEVSIM_MATIO_FILE)
   message(FATAL_ERROR "${HEVSIM_MATIO_LIBRARY} not found (Debian package libmatio11): set HEVSIM_MATIO_LIBRARY to the soname of libmatio")
 endif()
-find_package(ZLIB REQUIRED)  # the inlined Plotly.js is gzipped
+# The inlined Plotly.js is gzipped. zlib is linked in (libz.a, zlib1g-dev): loading libz.so
+# cost the start-up ten page faults (bench/README.md). The sanitizer builds link it shared.
+if(NOT HEVSIM_SANITIZE AND NOT HEVSIM_FUZZ)
+  set(ZLIB_USE_STATIC_LIBS ON)
+endif()
+find_package(ZLIB REQUIRED)
 # scripts/setup.sh installs Plotly.js from npm here; HEVSIM_PLOTLY_JS at run time overrides it.
 set(HEVSIM_PLOTLY_JS "${PROJECT_SOURCE_DIR}/build/npm/node_modules/plotly.js-dist-min/plotly.min.js"
   CACHE FILEPATH "Plotly.js (plotly.min.js) inlined into the HTML reports")

@@ -264,7 +264,7 @@ void Transmission::add_external_inertias(std::initializer_list<ExternalInertia> 
 
 void Transmission::build_variants() {
   variants_.clear();
-  variants_.reserve(desc_.modes.size() * 4);  // variants are large (fixed-capacity matrices): no regrowth copies
+  variants_.reserve(desc_.modes.size() * 4);
   for (std::size_t m = 0; m < desc_.modes.size(); ++m)
     for (int e = 0; e < 2; ++e)
       for (int w = 0; w < 2; ++w) variants_.push_back(build_variant(m, e == 1, w == 1));

@@ -71,11 +71,14 @@ inline constexpr int kMaxElements = 32;
 using MemberVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMembers, 1>;
 using ElementVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxElements, 1>;
 using DofVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
-using KinematicMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxMembers, kMaxDof>;    // T (n x d)
-using ConstraintMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxMembers>;  // A (r x n)
-using DofMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
-using DofByMember = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxMembers>;
-using MemberMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxMembers, kMaxMembers>;
+// The modes' matrices, built with the transmission and only read afterwards: sized to the
+// transmission (a fixed capacity of 16 members would make each mode's four variants 35 kB, and
+// every page of them touched while loading is a page fault).
+using KinematicMap = Eigen::MatrixXd;      // T (n x d)
+using ConstraintMatrix = Eigen::MatrixXd;  // A (r x n)
+using DofMatrix = Eigen::MatrixXd;         // d x d
+using DofByMember = Eigen::MatrixXd;       // d x n
+using MemberMatrix = Eigen::MatrixXd;      // n x n
 
 inline constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
 

@@ -95,3 +95,16 @@ if(HEVSIM_BUILD_TESTS)
             ${CMAKE_CURRENT_BINARY_DIR}/interrupted_study)
   set_tests_properties(cli_interrupted_study PROPERTIES TIMEOUT 900 LABELS study)
 endif()
+
+if(HEVSIM_BUILD_TESTS)
+  # The front end builds only the subcommand the command line names (main.cpp), so each
+  # registration carries its subcommand's name: `--help` builds them all and fails (exit 3) if a
+  # registered name is not the one its subcommand adds; a named subcommand gets its own options.
+  add_test(NAME cli_help_lists_every_subcommand COMMAND hevsim --help)
+  set_tests_properties(cli_help_lists_every_subcommand PROPERTIES TIMEOUT 10 PASS_REGULAR_EXPRESSION
+    "list.*check.*cycle.*fuel.*optimal.*perf.*transmission.*study.*compare.*sweep")
+  foreach(sub list check cycle fuel optimal perf transmission study compare sweep)
+    add_test(NAME cli_help_of_${sub} COMMAND hevsim ${sub} --help)
+    set_tests_properties(cli_help_of_${sub} PROPERTIES TIMEOUT 10 PASS_REGULAR_EXPRESSION "Usage: .*hevsim ${sub}")
+  endforeach()
+endif()

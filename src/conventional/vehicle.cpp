@@ -57,7 +57,7 @@ std::unique_ptr<ConventionalVehicle> ConventionalVehicle::build(const vehicle::V
   return std::unique_ptr<ConventionalVehicle>(new ConventionalVehicle(spec, options));
 }
 
-driver::DriverVehicleFeel ConventionalVehicle::driver_feel() const {
+driver::DriverVehicleFeel ConventionalVehicle::driver_feel(double /*soc*/) const {
   const auto& b = spec_.body;
   return driver::feel_for(mass_kg_, b.wheel_radius_m, b.wheel_inertia_kg_m2, b.rolling_resistance_coefficient,
                           b.gravity_m_s2, b.air_density_kg_m3, b.drag_coefficient * b.frontal_area_m2,

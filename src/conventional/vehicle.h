@@ -33,7 +33,11 @@ class ConventionalVehicle {
   const vehicle::VehicleSpec& spec() const { return spec_; }
   double mass_kg() const { return mass_kg_; }
   const components::BodyParams& body() const { return spec_.body; }
-  driver::DriverVehicleFeel driver_feel() const;
+  // The driver's feel for this car: its body, with the driver's linear pedal feel (no
+  // progression: the throttle's torque is linear in the pedal in every gear, and the launch's
+  // progression, read through the gears as the power's, followed the traces worse). `soc`: no
+  // battery to feel (the hybrid's signature).
+  driver::DriverVehicleFeel driver_feel(double soc) const;
 
   components::Engine engine;
   transmission::Transmission transmission;

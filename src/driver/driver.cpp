@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "io/toml_reader.h"
 
@@ -34,6 +35,41 @@ DriverVehicleFeel feel_for(double mass_kg, double r, double wheel_inertia_kg_m2,
   return f;
 }
 
+void set_progression(DriverVehicleFeel& feel, std::vector<double> pedal, std::vector<double> force_n) {
+  for (std::size_t i = 1; i < force_n.size(); ++i) force_n[i] = std::max(force_n[i], force_n[i - 1]);
+  feel.progression_pedal = std::move(pedal);
+  feel.progression_force_n = std::move(force_n);
+}
+
+Driver::Driver(DriverParams params, DriverVehicleFeel feel) : p_(params), feel_(std::move(feel)) {
+  const auto& x = feel_.progression_pedal;
+  const auto& f = feel_.progression_force_n;
+  if (x.size() != f.size()) throw std::invalid_argument("driver feel: progression pedals and forces differ in length");
+  if (x.empty()) return;
+  if (x.size() < 2 || x.front() != 0.0 || x.back() != 1.0)
+    throw std::invalid_argument("driver feel: the progression's pedals must run from 0 to 1");
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if (!(x[i] > x[i - 1])) throw std::invalid_argument("driver feel: the progression's pedals must rise");
+    if (!(f[i] >= f[i - 1])) throw std::invalid_argument("driver feel: the progression's forces must not fall");
+  }
+  if (!(f.front() >= 0.0) || !(f.back() > 0.0))
+    throw std::invalid_argument("driver feel: the progression's forces must be >= 0 and end positive");
+}
+
+double Driver::takeoff_full_force_n() const {
+  return feel_.progression_force_n.empty() ? p_.full_pedal_force_n : feel_.progression_force_n.back();
+}
+
+double Driver::pedal_for_takeoff_force(double force) const {
+  const auto& x = feel_.progression_pedal;
+  const auto& f = feel_.progression_force_n;
+  if (x.empty()) return std::clamp(force / p_.full_pedal_force_n, 0.0, 1.0);
+  if (force <= f.front()) return 0.0;
+  for (std::size_t i = 1; i < x.size(); ++i)
+    if (force <= f[i]) return x[i - 1] + (x[i] - x[i - 1]) * (force - f[i - 1]) / (f[i] - f[i - 1]);
+  return 1.0;
+}
+
 DriverCommand Driver::step(double target_now, double target_ahead, double accel_ahead, double v, double grade_ahead,
                            double dt) {
   DriverCommand c;
@@ -50,9 +86,12 @@ DriverCommand Driver::step(double target_now, double target_ahead, double accel_
     const double error = target_now - v;
     const double ff = feel_.effective_mass_kg * accel_ahead + road;
     double force = ff + p_.kp_n_per_m_s * error + p_.ki_n_per_m * integral_;
-    const double full = std::min(p_.full_pedal_force_n, p_.full_pedal_power_w / std::max(v, 1.0));
+    const double takeoff_full = takeoff_full_force_n();
+    const double full = std::min(takeoff_full, p_.full_pedal_power_w / std::max(v, 1.0));
     double pedal = 0.0, brake = 0.0;
-    if (force >= 0.0) pedal = force / full;
+    if (force >= 0.0)
+      pedal = feel_.progression_pedal.empty() || force >= full ? force / full
+                                                                : pedal_for_takeoff_force(force * takeoff_full / full);
     else if (force < p_.coast_force_n) brake = (p_.coast_force_n - force) / feel_.brake_max_force_n;
     const bool saturated = (pedal >= 1.0 && error > 0.0) || (brake >= 1.0 && error < 0.0);
     if (!saturated) integral_ += error * dt;

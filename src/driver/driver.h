@@ -4,13 +4,18 @@
 // Each step the driver wants the force that the trace needs a look-ahead time from now,
 //   F = m_eff a_trace(t + t_look) + F_road(v_trace(t + t_look))      (feed-forward)
 //     + kp e + ki integral(e),  e = v_trace(t + t_look / 2) - v       (feedback)
-// and turns it into a pedal through a rough feel for the car's full-pedal force,
-// F_full(v) = min(F_max, P_max / v), or, when F is below what coasting gives, into
-// brake pedal, brake = (F_coast - F) / F_brake_max. At a standstill with the trace at
+// and turns it into a pedal through its feel for the car, or, when F is below what coasting
+// gives, into brake pedal, brake = (F_coast - F) / F_brake_max. The feel: the car's full-pedal
+// force F_full(v) = min(F_0, P_max / v) and its pedal progression, the take-off traction F_t(p)
+// the car gives against pedal (F_0 = F_t(1)); the pedal for F is the one whose take-off
+// traction is F F_0 / F_full(v), so at take-off it is the pedal that gives the force wanted
+// (thesis 4.4.2 reads the take-off's electric mode on it), at speed the progression scaled to
+// the power. A car that gives no progression is felt as linear, F_t(p) = p F_max. At a standstill with the trace at
 // rest the driver holds the brake. The integral stops growing while a pedal saturates.
 // A manoeuvre can override the accelerator (full pedal, kickdown at a time).
 #include <filesystem>
 #include <optional>
+#include <vector>
 
 namespace hevsim::driver {
 
@@ -18,7 +23,7 @@ struct DriverParams {
   double look_ahead_s = 0.0;
   double kp_n_per_m_s = 0.0;
   double ki_n_per_m = 0.0;
-  double full_pedal_force_n = 0.0;   // the driver's feel: force at full pedal at low speed
+  double full_pedal_force_n = 0.0;   // the driver's feel: force at full pedal at low speed (a car without a progression)
   double full_pedal_power_w = 0.0;   // ... and the power at full pedal
   double coast_force_n = 0.0;        // below this force demand (negative) the brake is used
   double standstill_brake = 0.0;     // brake pedal held at rest
@@ -27,13 +32,22 @@ struct DriverParams {
 
 DriverParams load_driver(const std::filesystem::path& driver_toml);
 
-// What the driver knows of the car: its mass and road load (for the feed-forward).
+// What the driver knows of the car: its mass and road load (for the feed-forward) and its
+// pedal progression (for the pedal that gives a force).
 struct DriverVehicleFeel {
   double effective_mass_kg = 0.0;  // mass plus rotating inertia
   double road_load_a_n = 0.0;      // F_road = a + c v^2 on a level road
   double road_load_c_n_s2_m2 = 0.0;
   double brake_max_force_n = 0.0;
+  // The take-off traction F_t (N) at the pedals: pedals rising from 0 to 1, forces not falling,
+  // the last positive. Both empty: the linear feel of DriverParams::full_pedal_force_n.
+  std::vector<double> progression_pedal;
+  std::vector<double> progression_force_n;
 };
+
+// The progression of `force` against `pedal` as the driver feels it: the running maximum (a
+// force the car gives at some pedal is pressed for at the first pedal that gives it).
+void set_progression(DriverVehicleFeel& feel, std::vector<double> pedal, std::vector<double> force_n);
 
 // The feel for a car of this body and mass: its inertia, level road load and brakes.
 DriverVehicleFeel feel_for(double mass_kg, double wheel_radius_m, double wheel_inertia_kg_m2, double rolling_coefficient,
@@ -47,7 +61,8 @@ struct DriverCommand {
 
 class Driver {
  public:
-  Driver(DriverParams params, DriverVehicleFeel feel) : p_(params), feel_(feel) {}
+  // Throws std::invalid_argument for a progression that breaks the rules above.
+  Driver(DriverParams params, DriverVehicleFeel feel);
 
   // target_now and target_ahead: trace speeds (m/s) at the end of this step and at t + t_look;
   // accel_ahead: the trace's acceleration at t + t_look.
@@ -60,6 +75,10 @@ class Driver {
     pedal_ = brake_ = 0.0;
   }
   const DriverParams& params() const { return p_; }
+  // The pedal whose take-off traction is `force_n` (0 ... 1; 1 beyond the full-pedal force).
+  double pedal_for_takeoff_force(double force_n) const;
+  // The full-pedal force at take-off the driver feels: F_t(1), or full_pedal_force_n.
+  double takeoff_full_force_n() const;
 
  private:
   DriverParams p_;

@@ -1,8 +1,10 @@
 #include "hybrid/vehicle.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "hybrid/control/torque_split.h"
 #include "io/error.h"
 
 namespace hevsim::hybrid {
@@ -154,11 +156,34 @@ std::unique_ptr<HybridVehicle> HybridVehicle::build(const vehicle::VehicleSpec& 
   return std::unique_ptr<HybridVehicle>(new HybridVehicle(spec, options));
 }
 
-driver::DriverVehicleFeel HybridVehicle::driver_feel() const {
+driver::DriverVehicleFeel HybridVehicle::driver_feel(double soc) const {
   const auto& b = spec_.body;
-  return driver::feel_for(mass_kg_, b.wheel_radius_m, b.wheel_inertia_kg_m2, b.rolling_resistance_coefficient,
-                          b.gravity_m_s2, b.air_density_kg_m3, b.drag_coefficient * b.frontal_area_m2,
-                          b.friction_brake_max_torque_nm);
+  auto feel = driver::feel_for(mass_kg_, b.wheel_radius_m, b.wheel_inertia_kg_m2, b.rolling_resistance_coefficient,
+                               b.gravity_m_s2, b.air_density_kg_m3, b.drag_coefficient * b.frontal_area_m2,
+                               b.friction_brake_max_torque_nm);
+  // The take-off drives the machines with the wheels (the engine held): their inertia is part
+  // of what the driver pushes off (the larger of the two electric modes').
+  double takeoff_inertia_kgm2 = 0.0;
+  for (const auto& m : plant.free_engine_inertia) takeoff_inertia_kgm2 = std::max(takeoff_inertia_kgm2, m.wheels_kgm2);
+  feel.effective_mass_kg = std::max(feel.effective_mass_kg, takeoff_inertia_kgm2 / (b.wheel_radius_m * b.wheel_radius_m));
+  components::Machine::Lookup generator_lookup, traction_motor_lookup;
+  const ComponentMaps maps(generator, generator_lookup, traction_motor, traction_motor_lookup);
+  const control::TorqueSplit split(plant, calibration, variogram, &maps);
+  // The table's pedal axis (every breakpoint that shapes it) and the choice's pedal.
+  std::vector<double> pedals = split.electric_motor_torque_nm(0).x();
+  const double choice = calibration.electric.mode_1_pedal_min;
+  if (choice > 0.0 && choice < 1.0 && !std::binary_search(pedals.begin(), pedals.end(), choice))
+    pedals.insert(std::upper_bound(pedals.begin(), pedals.end(), choice), choice);
+  std::vector<double> force;
+  force.reserve(pedals.size());
+  for (double p : pedals) {
+    const int e = p > calibration.electric.mode_1_pedal_min ? 0 : 1;
+    numerics::Hint2D hint;
+    force.push_back(std::abs(split.electric_motor_torque_nm(e, p, soc, hint) * plant.electric[e].per_wheel[control::traction_motor]) /
+                    plant.wheel_radius_m);
+  }
+  driver::set_progression(feel, std::move(pedals), std::move(force));
+  return feel;
 }
 
 }  // namespace hevsim::hybrid

@@ -216,7 +216,7 @@ Car<A> make_car(const vehicle::VehicleSpec& spec, const PerformanceConditions& c
   car.vehicle = A::Vehicle::build(spec, b);
   car.mass_kg = car.vehicle->mass_kg();
   car.sim = std::make_unique<typename A::Sim>(*car.vehicle, sim::InitialState{c.soc_start, c.engine_temp_c, start_speed_m_s});
-  car.driver = std::make_unique<driver::Driver>(car.vehicle->driver_params, car.vehicle->driver_feel());
+  car.driver = std::make_unique<driver::Driver>(car.vehicle->driver_params, car.vehicle->driver_feel(c.soc_start));
   return car;
 }
 

@@ -156,7 +156,7 @@ cycle::DriveCycle repeated(const cycle::DriveCycle& c, int repeat);
 // The cycle loop shared by the hybrid and the conventional car (Sim: hybrid::Simulation or
 // conventional::ConventionalSimulation, constructed from (Vehicle&, InitialState), with its
 // sample type Sim::Sample, sample(target), mode_time_s() and totals(); Vehicle offers
-// driver_params, driver_feel(), engine, spec(), mass_kg()); its drivability_scope() and
+// driver_params, driver_feel(soc), engine, spec(), mass_kg()); its drivability_scope() and
 // drivability_reading() feed the drivability meter. A Sim with set_cycle() is told
 // the cycle (regulated gear tables); one with details_json() adds its own figures.
 template <class Sim, class Vehicle>
@@ -174,7 +174,7 @@ RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, 
 
   Sim sim(v, {o.soc_start, o.engine_temp_c, 0.0});
   if constexpr (requires { sim.set_cycle(cycle_once); }) sim.set_cycle(cycle_once);
-  driver::Driver driver(v.driver_params, v.driver_feel());
+  driver::Driver driver(v.driver_params, v.driver_feel(o.soc_start));
 
   RunResult result;
   RunSummary& s = result.summary;

@@ -28,7 +28,7 @@ TEST(ConventionalRunState, ASnapshotTakenMidCycleResumesBitForBit) {
   conventional::ConventionalSimulation whole(*car, {0.6, 20.0, 0.0});
   whole.set_cycle(nedc);
   ASSERT_TRUE(whole.regulated());
-  driver::Driver driver(car->driver_params, car->driver_feel());
+  driver::Driver driver(car->driver_params, car->driver_feel(0.6));
   hevsim::testing::drive_trace(whole, driver, nedc, 0, half, dt);
   ASSERT_TRUE(whole.clutch_engaged());
   ASSERT_GE(whole.gear(), 4);

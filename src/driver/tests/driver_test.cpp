@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "driver/driver.h"
 #include "io/error.h"
@@ -22,7 +24,7 @@ DriverParams params() {
   p.pedal_rate_per_s = 5.0;
   return p;
 }
-DriverVehicleFeel feel() { return {1736.0, 158.4, 0.3828, 18987.0}; }
+DriverVehicleFeel feel() { return {1736.0, 158.4, 0.3828, 18987.0, {}, {}}; }
 
 // A point mass driven by the pedal as the driver imagines it (force = pedal * full force,
 // brake = brake * brake force), to check the closed loop.
@@ -92,4 +94,45 @@ TEST(Driver, BadDriverFileIsRefusedWithTheKey) {
                                         "full_pedal_power_kw = 1\ncoast_force_n = -1\nstandstill_brake = 0.3\npedal_rate_per_s = 5\n");
   const auto msg = hevsim::testing::error_of([&] { load_driver(p); });
   EXPECT_NE(msg.find("driver.toml:2: kp_n_per_m_s: expected a number in [0, 1e+06], found the integer -1"), std::string::npos) << msg;
+}
+
+// A car with a progressive pedal (a quarter of its take-off traction at half pedal): the driver
+// presses, at rest, the pedal whose take-off traction is the force the trace asks for, and at
+// speed the progression scaled to the power. A linear feel would press 0.33 for the 1 963 N
+// below (6 000 N at full pedal); this car gives that force at about 0.63.
+TEST(Driver, PressesThePedalWhoseTakeoffTractionIsTheForceWanted) {
+  DriverVehicleFeel f = feel();
+  set_progression(f, {0.0, 0.5, 1.0}, {0.0, 1250.0, 5000.0});
+  Driver d(params(), f);
+  EXPECT_DOUBLE_EQ(d.takeoff_full_force_n(), 5000.0);
+  EXPECT_DOUBLE_EQ(d.pedal_for_takeoff_force(625.0), 0.25);
+  EXPECT_DOUBLE_EQ(d.pedal_for_takeoff_force(3125.0), 0.75);
+  EXPECT_DOUBLE_EQ(d.pedal_for_takeoff_force(6000.0), 1.0);
+  // At rest, the trace taking off at 1.04 m/s2 half a look-ahead from now: feed-forward only.
+  const double force = 1736.0 * 1.04 + 158.4 + 0.3828 * 0.3 * 0.3;
+  DriverCommand c{};
+  for (int i = 0; i < 100; ++i) c = d.step(0.0, 0.3, 1.04, 0.0, 0.0, 0.01);
+  EXPECT_NEAR(c.pedal, 0.5 + 0.5 * (force - 1250.0) / 3750.0, 1e-9);
+  // At 30 m/s the full force is the power's, 3 000 N: 1 000 N is a third of it, the pedal that
+  // gives a third of the take-off traction.
+  Driver at_speed(params(), f);
+  DriverCommand s{};
+  for (int i = 0; i < 100; ++i) s = at_speed.step(30.0, 30.0, (1000.0 - 158.4 - 0.3828 * 900.0) / 1736.0, 30.0, 0.0, 0.01);
+  EXPECT_NEAR(s.pedal, 0.5 + 0.5 * (5000.0 / 3.0 - 1250.0) / 3750.0, 1e-9);
+}
+
+// A force the car gives at two pedals (a dip in its table) is pressed for at the first.
+TEST(Driver, AProgressionIsFeltAsItsRunningMaximumAndABadOneIsRefused) {
+  DriverVehicleFeel f = feel();
+  set_progression(f, {0.0, 0.5, 0.8, 1.0}, {0.0, 2000.0, 1500.0, 4000.0});
+  EXPECT_EQ(f.progression_force_n, (std::vector<double>{0.0, 2000.0, 2000.0, 4000.0}));
+  Driver d(params(), f);
+  EXPECT_DOUBLE_EQ(d.pedal_for_takeoff_force(2000.0), 0.5);
+  EXPECT_DOUBLE_EQ(d.pedal_for_takeoff_force(3000.0), 0.9);
+  DriverVehicleFeel short_axis = feel();
+  set_progression(short_axis, {0.0, 0.5}, {0.0, 2000.0});
+  EXPECT_THROW(Driver(params(), short_axis), std::invalid_argument);
+  DriverVehicleFeel no_force = feel();
+  set_progression(no_force, {0.0, 1.0}, {0.0, 0.0});
+  EXPECT_THROW(Driver(params(), no_force), std::invalid_argument);
 }

@@ -157,6 +157,7 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     e.soc_min = t.number("soc_min", io::fraction);
     e.soc_stop_margin = t.number("soc_stop_margin", io::between(0.0, 0.5));
     e.mode_1_pedal_min = t.number("mode_1_pedal_min", io::fraction);
+    e.choice_pedal_rate_per_s = t.number("choice_pedal_rate_per_s", io::Range{0, 1000, true, false});
     e.max_speed_m_s = curve(t, "pedal", "max_speed_kmh", io::between(0.0, 1.1), io::between(0, 400), 1.0, kmh_to_m_s);
     e.reentry_speed_m_s = t.number("reentry_speed_kmh", io::between(0, 400)) * kmh_to_m_s;
     e.stop_speed_margin_m_s = t.number("stop_speed_margin_kmh", io::between(0, 100)) * kmh_to_m_s;

@@ -38,6 +38,7 @@ struct ElectricPropulsionRules {
   double soc_min = 0.0;                    // electric modes only above this SOC
   double soc_stop_margin = 0.0;            // a running engine stops only above soc_min + this
   double mode_1_pedal_min = 0.0;           // take-off pedal above this chooses electric mode 1
+  double choice_pedal_rate_per_s = 0.0;    // ... read at rest once the pedal rises slower than this
   numerics::Table1D max_speed_m_s;         // against pedal: the engine starts above it
   double reentry_speed_m_s = 0.0;          // pedal released below this speed: back to electric
   double stop_speed_margin_m_s = 0.0;      // a running engine stops only this far below max_speed_m_s

@@ -30,8 +30,14 @@ SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& 
   const bool may_start = urgent || s.off_s >= cal_.start.min_off_s;
   switch (s.engine_state) {
     case EngineState::off:
-      if (standstill && (in.pedal > 0.0 || !soc_ok))
+      // The take-off's electric mode (thesis 4.4.2), kept until hybrid propulsion: read at rest
+      // on the pedal the driver has put down (rising slower than the choice's rate) and held
+      // from then; until then, on the pedal of the moment.
+      if (!standstill || in.pedal <= 0.0) s.takeoff_chosen = false;
+      if (standstill && (in.pedal > 0.0 || !soc_ok) && !s.takeoff_chosen) {
         s.electric_mode = (in.pedal > cal_.electric.mode_1_pedal_min || !soc_ok) ? 0 : 1;
+        s.takeoff_chosen = in.pedal > 0.0 && in.pedal - s.last_pedal <= cal_.electric.choice_pedal_rate_per_s * in.dt_s;
+      }
       if ((wants_engine || !s.electric_allowed) && may_start) s.engine_state = EngineState::cranking;
       break;
     case EngineState::cranking:
@@ -74,6 +80,7 @@ SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& 
   if (s.engine_state != EngineState::running || in.engine_rad_s >= plant_.engine_idle_rad_s) s.running_up = false;
   d.running_up = s.running_up;
   d.engine_state = s.engine_state;
+  s.last_pedal = in.pedal;
   return d;
 }
 

@@ -19,6 +19,8 @@ namespace hevsim::control {
 struct SupervisorState {
   EngineState engine_state = EngineState::off;
   int electric_mode = 1;  // 0 electric 1, 1 electric 2
+  bool takeoff_chosen = false;  // at rest: the take-off's mode read on the settled pedal
+  double last_pedal = 0.0;      // the pedal of the step before (its rate)
   bool max_performance = false;
   bool electric_allowed = true;
   double run_s = 0.0;   // time since the engine fired

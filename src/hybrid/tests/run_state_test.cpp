@@ -66,7 +66,7 @@ TEST(RunState, ASnapshotTakenMidCycleResumesBitForBit) {
   const long steps = std::lround(nedc.duration_s() / dt), half = std::lround(900.0 / dt);
 
   hybrid::Simulation whole(*car, {0.6, 20.0, 0.0});
-  driver::Driver driver(car->driver_params, car->driver_feel());
+  driver::Driver driver(car->driver_params, car->driver_feel(0.6));
   drive(whole, driver, nedc, 0, half, dt);
   ASSERT_EQ(whole.control_outputs().engine_state, control::EngineState::running);
   const hybrid::HybridRunState snapshot = whole.state();

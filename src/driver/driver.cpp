@@ -21,6 +21,10 @@ DriverParams load_driver(const std::filesystem::path& file) {
   p.coast_force_n = t.number("coast_force_n", io::Range{-1e5, 0.0});
   p.standstill_brake = t.number("standstill_brake", io::fraction);
   p.pedal_rate_per_s = t.number("pedal_rate_per_s", io::Range{0, 1000, true, false});
+  p.takeoff_feel_speed_m_s = t.number("takeoff_feel_speed_kmh", io::between(0.0, 400.0)) / 3.6;
+  p.linear_feel_speed_m_s = t.number("linear_feel_speed_kmh", io::Range{0, 400, true, false}) / 3.6;
+  if (!(p.linear_feel_speed_m_s > p.takeoff_feel_speed_m_s))
+    t.fail("linear_feel_speed_kmh", "must be above takeoff_feel_speed_kmh");
   t.finish();
   return p;
 }
@@ -42,6 +46,8 @@ void set_progression(DriverVehicleFeel& feel, std::vector<double> pedal, std::ve
 }
 
 Driver::Driver(DriverParams params, DriverVehicleFeel feel) : p_(params), feel_(std::move(feel)) {
+  if (!feel_.progression_pedal.empty() && !(p_.linear_feel_speed_m_s > p_.takeoff_feel_speed_m_s))
+    throw std::invalid_argument("driver feel: the linear feel's speed must be above the take-off feel's");
   const auto& x = feel_.progression_pedal;
   const auto& f = feel_.progression_force_n;
   if (x.size() != f.size()) throw std::invalid_argument("driver feel: progression pedals and forces differ in length");
@@ -81,17 +87,32 @@ DriverCommand Driver::step(double target_now, double target_ahead, double accel_
     c.brake = std::max(p_.standstill_brake, brake_);
     if (v < rest) c.brake = p_.standstill_brake;
   } else {
+    // The weight of the linear feel (1 from linear_feel_speed_m_s, 0 up to takeoff_feel_speed_m_s).
+    const double w = feel_.progression_pedal.empty()
+                         ? 1.0
+                         : std::clamp((v - p_.takeoff_feel_speed_m_s) / (p_.linear_feel_speed_m_s - p_.takeoff_feel_speed_m_s),
+                                      0.0, 1.0);
+    const double mass = w >= 1.0 || feel_.takeoff_effective_mass_kg <= 0.0
+                            ? feel_.effective_mass_kg
+                            : w * feel_.effective_mass_kg + (1.0 - w) * feel_.takeoff_effective_mass_kg;
     const double road = feel_.road_load_a_n + feel_.road_load_c_n_s2_m2 * target_ahead * target_ahead +
-                        feel_.effective_mass_kg * 9.81 * grade_ahead;
+                        mass * 9.81 * grade_ahead;
     const double error = target_now - v;
-    const double ff = feel_.effective_mass_kg * accel_ahead + road;
+    const double ff = mass * accel_ahead + road;
     double force = ff + p_.kp_n_per_m_s * error + p_.ki_n_per_m * integral_;
-    const double takeoff_full = takeoff_full_force_n();
-    const double full = std::min(takeoff_full, p_.full_pedal_power_w / std::max(v, 1.0));
+    const double power_full = p_.full_pedal_power_w / std::max(v, 1.0);
     double pedal = 0.0, brake = 0.0;
-    if (force >= 0.0)
-      pedal = feel_.progression_pedal.empty() || force >= full ? force / full
-                                                                : pedal_for_takeoff_force(force * takeoff_full / full);
+    if (force >= 0.0) {
+      const double linear = force / std::min(p_.full_pedal_force_n, power_full);
+      if (w >= 1.0) {
+        pedal = linear;
+      } else {
+        const double takeoff_full = takeoff_full_force_n();
+        const double full = std::min(takeoff_full, power_full);
+        const double progressive = force >= full ? force / full : pedal_for_takeoff_force(force * takeoff_full / full);
+        pedal = w * linear + (1.0 - w) * progressive;
+      }
+    }
     else if (force < p_.coast_force_n) brake = (p_.coast_force_n - force) / feel_.brake_max_force_n;
     const bool saturated = (pedal >= 1.0 && error > 0.0) || (brake >= 1.0 && error < 0.0);
     if (!saturated) integral_ += error * dt;

@@ -10,7 +10,9 @@
 // the car gives against pedal (F_0 = F_t(1)); the pedal for F is the one whose take-off
 // traction is F F_0 / F_full(v), so at take-off it is the pedal that gives the force wanted
 // (thesis 4.4.2 reads the take-off's electric mode on it), at speed the progression scaled to
-// the power. A car that gives no progression is felt as linear, F_t(p) = p F_max. At a standstill with the trace at
+// the power. The progression is felt at take-off only: from a speed it blends into the linear
+// feel F_full(v) = min(F_max, P_max / v), pedal F / F_full(v), which alone drives the cruise
+// and the braking; a car that gives no progression is felt as linear throughout. At a standstill with the trace at
 // rest the driver holds the brake. The integral stops growing while a pedal saturates.
 // A manoeuvre can override the accelerator (full pedal, kickdown at a time).
 #include <filesystem>
@@ -28,6 +30,11 @@ struct DriverParams {
   double coast_force_n = 0.0;        // below this force demand (negative) the brake is used
   double standstill_brake = 0.0;     // brake pedal held at rest
   double pedal_rate_per_s = 0.0;     // how fast the feet move (pedal units per second)
+  // The progression is a take-off feel: felt alone up to takeoff_feel_speed_m_s, blended into
+  // the linear feel of full_pedal_force_n by linear_feel_speed_m_s (> takeoff_feel_speed_m_s),
+  // the linear feel alone from there (and the car's mass without the take-off's inertia).
+  double takeoff_feel_speed_m_s = 0.0;
+  double linear_feel_speed_m_s = 0.0;
 };
 
 DriverParams load_driver(const std::filesystem::path& driver_toml);
@@ -43,6 +50,8 @@ struct DriverVehicleFeel {
   // the last positive. Both empty: the linear feel of DriverParams::full_pedal_force_n.
   std::vector<double> progression_pedal;
   std::vector<double> progression_force_n;
+  // The effective mass at take-off (with the machines the wheels drive then); 0: effective_mass_kg.
+  double takeoff_effective_mass_kg = 0.0;
 };
 
 // The progression of `force` against `pedal` as the driver feels it: the running maximum (a

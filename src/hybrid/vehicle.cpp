@@ -165,7 +165,8 @@ driver::DriverVehicleFeel HybridVehicle::driver_feel(double soc) const {
   // of what the driver pushes off (the larger of the two electric modes').
   double takeoff_inertia_kgm2 = 0.0;
   for (const auto& m : plant.free_engine_inertia) takeoff_inertia_kgm2 = std::max(takeoff_inertia_kgm2, m.wheels_kgm2);
-  feel.effective_mass_kg = std::max(feel.effective_mass_kg, takeoff_inertia_kgm2 / (b.wheel_radius_m * b.wheel_radius_m));
+  feel.takeoff_effective_mass_kg =
+      std::max(feel.effective_mass_kg, takeoff_inertia_kgm2 / (b.wheel_radius_m * b.wheel_radius_m));
   components::Machine::Lookup generator_lookup, traction_motor_lookup;
   const ComponentMaps maps(generator, generator_lookup, traction_motor, traction_motor_lookup);
   const control::TorqueSplit split(plant, calibration, variogram, &maps);

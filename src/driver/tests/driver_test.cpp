@@ -22,6 +22,8 @@ DriverParams params() {
   p.coast_force_n = -150;
   p.standstill_brake = 0.3;
   p.pedal_rate_per_s = 5.0;
+  p.takeoff_feel_speed_m_s = 5.0 / 3.6;
+  p.linear_feel_speed_m_s = 15.0 / 3.6;
   return p;
 }
 DriverVehicleFeel feel() { return {1736.0, 158.4, 0.3828, 18987.0, {}, {}}; }
@@ -91,7 +93,8 @@ TEST(Driver, OverrideGivesTheManoeuvresPedal) {
 TEST(Driver, BadDriverFileIsRefusedWithTheKey) {
   const auto p = hevsim::testing::write("driver.toml",
                                         "look_ahead_s = 0.5\nkp_n_per_m_s = -1\nki_n_per_m = 1\nfull_pedal_force_n = 1\n"
-                                        "full_pedal_power_kw = 1\ncoast_force_n = -1\nstandstill_brake = 0.3\npedal_rate_per_s = 5\n");
+                                        "full_pedal_power_kw = 1\ncoast_force_n = -1\nstandstill_brake = 0.3\npedal_rate_per_s = 5\n"
+                                        "takeoff_feel_speed_kmh = 5\nlinear_feel_speed_kmh = 15\n");
   const auto msg = hevsim::testing::error_of([&] { load_driver(p); });
   EXPECT_NE(msg.find("driver.toml:2: kp_n_per_m_s: expected a number in [0, 1e+06], found the integer -1"), std::string::npos) << msg;
 }
@@ -113,12 +116,19 @@ TEST(Driver, PressesThePedalWhoseTakeoffTractionIsTheForceWanted) {
   DriverCommand c{};
   for (int i = 0; i < 100; ++i) c = d.step(0.0, 0.3, 1.04, 0.0, 0.0, 0.01);
   EXPECT_NEAR(c.pedal, 0.5 + 0.5 * (force - 1250.0) / 3750.0, 1e-9);
-  // At 30 m/s the full force is the power's, 3 000 N: 1 000 N is a third of it, the pedal that
-  // gives a third of the take-off traction.
+  // At 30 m/s, past the take-off, the linear feel: the full force is the power's, 3 000 N, and
+  // 1 000 N is a third of the pedal (the progression would press 0.56).
   Driver at_speed(params(), f);
   DriverCommand s{};
   for (int i = 0; i < 100; ++i) s = at_speed.step(30.0, 30.0, (1000.0 - 158.4 - 0.3828 * 900.0) / 1736.0, 30.0, 0.0, 0.01);
-  EXPECT_NEAR(s.pedal, 0.5 + 0.5 * (5000.0 / 3.0 - 1250.0) / 3750.0, 1e-9);
+  EXPECT_NEAR(s.pedal, 1000.0 / 3000.0, 1e-9);
+  // At 10 km/h, half way from the take-off feel (5 km/h) to the linear one (15 km/h): the mean
+  // of the two pedals for 1 000 N (full force 6 000 N linear, 5 000 N progressive).
+  const double v = 10.0 / 3.6;
+  Driver blended(params(), f);
+  DriverCommand b{};
+  for (int i = 0; i < 100; ++i) b = blended.step(v, v, (1000.0 - 158.4 - 0.3828 * v * v) / 1736.0, v, 0.0, 0.01);
+  EXPECT_NEAR(b.pedal, 0.5 * (1000.0 / 6000.0) + 0.5 * (0.5 * 1000.0 / 1250.0), 1e-9);
 }
 
 // A force the car gives at two pedals (a dip in its table) is pressed for at the first.

@@ -57,7 +57,8 @@ sim::RunResult run(const std::string& cycle, double soc = 0.6, int repeat = 1, b
 }  // namespace
 
 // With one battery string, a high SOC floor and a heavy car the battery's limits bind in many
-// steps. The limits are applied to the bus at the step's start speeds, but the machines draw
+// steps (the take-off to 30 km/h in 6 s: a gentler one is taken in electric mode 1, whose
+// draw stays within the limits). The limits are applied to the bus at the step's start speeds, but the machines draw
 // their shaft power at the step's mean speeds; a draw beyond the battery's matched load cannot
 // be delivered, and the battery's clamp leaked energy no source gave. The step is cut back and
 // taken again at the speeds it used, so the audit closes to rounding.
@@ -68,7 +69,7 @@ TEST(Simulation, AuditClosesWhereTheBatteryLimitsBind) {
                      {vehicle::role_file(vehicle_toml, "control"), "electric_propulsion.soc_min", 0.59, std::nullopt},
                      {vehicle_toml, "body.test_mass_kg", 1900, std::nullopt}});
   const fs::path cycle_csv = fs::temp_directory_path() / "hevsim_battery_limited_cycle.csv";
-  std::ofstream(cycle_csv) << "time_s,speed_kmh\n0,0\n5,0\n15,30\n35,50\n45,20\n55,0\n60,0\n";
+  std::ofstream(cycle_csv) << "time_s,speed_kmh\n0,0\n5,0\n11,30\n35,50\n45,20\n55,0\n60,0\n";
   auto car = hybrid::HybridVehicle::build(limited);
   sim::RunOptions o;
   o.record = false;

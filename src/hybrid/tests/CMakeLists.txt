@@ -4,3 +4,4 @@ hevsim_add_tests(hybrid_run_state_tests SOURCES run_state_test.cpp LIBS hevsim_h
 hevsim_add_tests(hybrid_transients_tests SOURCES transients_test.cpp LIBS hevsim_hybrid)
 hevsim_add_tests(hybrid_takeoff_match_tests SOURCES takeoff_match_test.cpp LIBS hevsim_hybrid)
 hevsim_add_tests(hybrid_takeoff_choice_tests SOURCES takeoff_choice_test.cpp LIBS hevsim_hybrid)
+hevsim_add_tests(hybrid_all_cycles_tests SOURCES all_cycles_test.cpp LIBS hevsim_hybrid)

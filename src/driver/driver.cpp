@@ -88,7 +88,7 @@ DriverCommand Driver::step(double target_now, double target_ahead, double accel_
     if (v < rest) c.brake = p_.standstill_brake;
   } else {
     // The weight of the linear feel (1 from linear_feel_speed_m_s, 0 up to takeoff_feel_speed_m_s).
-    const double w = feel_.progression_pedal.empty()
+    const double w = feel_.progression_pedal.empty() || engine_running_
                          ? 1.0
                          : std::clamp((v - p_.takeoff_feel_speed_m_s) / (p_.linear_feel_speed_m_s - p_.takeoff_feel_speed_m_s),
                                       0.0, 1.0);

@@ -12,7 +12,8 @@
 // (thesis 4.4.2 reads the take-off's electric mode on it), at speed the progression scaled to
 // the power. The progression is felt at take-off only: from a speed it blends into the linear
 // feel F_full(v) = min(F_max, P_max / v), pedal F / F_full(v), which alone drives the cruise
-// and the braking; a car that gives no progression is felt as linear throughout. At a standstill with the trace at
+// and the braking; a car that gives no progression, or whose engine runs (the take-off is
+// then not the electric one the progression describes), is felt as linear throughout. At a standstill with the trace at
 // rest the driver holds the brake. The integral stops growing while a pedal saturates.
 // A manoeuvre can override the accelerator (full pedal, kickdown at a time).
 #include <filesystem>
@@ -79,6 +80,11 @@ class Driver {
                      double grade_ahead, double dt_s);
 
   void override_pedal(std::optional<double> pedal) { override_ = pedal; }
+  // What the driver hears of the car: its engine running (fuelled) or not. The progression is
+  // the car's electric take-off (engine held); a take-off with the engine running is the
+  // hybrid's, whose traction near standstill grows with the speed above the electric one's
+  // (the split's ceiling, torque_split.h): it is felt as linear, as at speed.
+  void hear_engine(bool running) { engine_running_ = running; }
   void reset() {
     integral_ = 0.0;
     pedal_ = brake_ = 0.0;
@@ -95,6 +101,7 @@ class Driver {
   std::optional<double> override_;
   double integral_ = 0.0;
   double pedal_ = 0.0, brake_ = 0.0;
+  bool engine_running_ = false;
 };
 
 }  // namespace hevsim::driver

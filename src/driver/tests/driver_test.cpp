@@ -146,3 +146,23 @@ TEST(Driver, AProgressionIsFeltAsItsRunningMaximumAndABadOneIsRefused) {
   set_progression(no_force, {0.0, 1.0}, {0.0, 0.0});
   EXPECT_THROW(Driver(params(), no_force), std::invalid_argument);
 }
+
+// The progression is the car's electric take-off: with its engine running the car takes off
+// in its hybrid mode (a traction near standstill the progression does not describe) and the
+// driver presses the linear feel's pedal, force / full_pedal_force_n.
+TEST(Driver, ATakeoffWithTheEngineRunningIsFeltAsLinear) {
+  DriverVehicleFeel f = feel();
+  set_progression(f, {0.0, 0.5, 1.0}, {0.0, 1250.0, 5000.0});
+  f.takeoff_effective_mass_kg = 1824.0;
+  Driver d(params(), f);
+  d.hear_engine(true);
+  const double force = 1736.0 * 1.04 + 158.4 + 0.3828 * 0.3 * 0.3;
+  DriverCommand c{};
+  for (int i = 0; i < 100; ++i) c = d.step(0.0, 0.3, 1.04, 0.0, 0.0, 0.01);
+  EXPECT_NEAR(c.pedal, force / 6000.0, 1e-9);
+  // The engine stopped: the electric take-off's feel again (with its inertia).
+  d.hear_engine(false);
+  for (int i = 0; i < 100; ++i) c = d.step(0.0, 0.3, 1.04, 0.0, 0.0, 0.01);
+  const double electric = 1824.0 * 1.04 + 158.4 + 0.3828 * 0.3 * 0.3;
+  EXPECT_NEAR(c.pedal, 0.5 + 0.5 * (electric - 1250.0) / 3750.0, 1e-9);
+}

@@ -39,7 +39,7 @@ RuleBasedState RuleBasedStrategy::initial_state(bool engine_running, int transmi
 ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps& maps, const ControlInputs& in,
                                        double dt_s) const {
   ControlOutputs out;
-  StepFrame f = parts_.begin(state, maps, in);
+  StepFrame f = parts_.begin(state, maps, in, dt_s);
   if (f.mode_changed) state.mode_control.steady_time_s = state.mode_control.downshift_time_s = 0.0;
   const double w = f.wheel_rad_s;
   const int tmode = f.transmission_mode;

@@ -200,7 +200,7 @@ SupervisorDecision EcmsStrategy::follow(EcmsState& s, const ControlInputs& in, i
 
 ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const {
   ControlOutputs out;
-  const StepFrame f = parts_.begin(state, maps, in);
+  const StepFrame f = parts_.begin(state, maps, in, dt_s);
   if (f.mode_changed) state.since_decision_s = std::numeric_limits<double>::infinity();
   const double w = f.wheel_rad_s;
   const int tmode = f.transmission_mode;

@@ -36,6 +36,9 @@ struct StrategyState {
   EnergyManagementState energy;  // the regenerative line's lookup (and the rule-based requests')
   TorqueSplitState split;        // electric drive and the engine-speed PI
   HillHoldState hill_hold;
+  // The machines' speeds at the last step's start and its length (0: no step yet): the limits
+  // of a step are read at the speed each machine reaches by its end.
+  double last_generator_rad_s = 0.0, last_traction_motor_rad_s = 0.0, last_step_s = 0.0;
 };
 
 // What a step reads once, for all its parts.
@@ -59,8 +62,8 @@ class StrategyParts {
   // The starting state: engine at rest (electric) or running.
   void initial_state(StrategyState& s, bool engine_running, int transmission_mode) const;
 
-  // 1. The step's frame; on a mode change the engine-speed PI starts anew.
-  StepFrame begin(StrategyState& s, const MachineMaps& maps, const ControlInputs& in) const;
+  // 1. The step's frame of a step of `dt_s`; on a mode change the engine-speed PI starts anew.
+  StepFrame begin(StrategyState& s, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
   // 2. The supervisor's decision (its start/stop rules).
   SupervisorDecision supervise(StrategyState& s, const StepFrame& f, const ControlInputs& in, double dt_s) const;
   // 2. A decision taken (the supervisor's or another's): a fired engine starts the engine-speed
@@ -87,7 +90,8 @@ class StrategyParts {
   TorqueSplit split_;
 };
 
-inline StepFrame StrategyParts::begin(StrategyState& s, const MachineMaps& maps, const ControlInputs& in) const {
+inline StepFrame StrategyParts::begin(StrategyState& s, const MachineMaps& maps, const ControlInputs& in,
+                                      double dt_s) const {
   StepFrame f;
   f.wheel_rad_s = in.wheel_rad_s;
   f.speed_m_s = in.wheel_rad_s * plant_.wheel_radius_m;
@@ -102,13 +106,28 @@ inline StepFrame StrategyParts::begin(StrategyState& s, const MachineMaps& maps,
   // The regenerative line only where used (a lookup a step saved otherwise).
   f.brake = brake_demand(in.brake, in.brake_max_torque_nm, f.speed_m_s, cal_.regen_speed_min_m_s);
   f.regen_line_w = f.brake.regen_possible ? energy_.regen_line_w(s.energy, in.soc, in.battery_max_charge_w) : 0.0;
+  // The machines' limits over the step, at the faster of a machine's speed now and the speed
+  // it reaches by the step's end if it changes as over the last step: a machine gives its
+  // torque through the step, and in its constant-power region the limit at the step's start
+  // speed is above the one at its end (US06's full-pedal engine start out of an electric
+  // mode 1 take-off: the motor's speed rises 3 % a step at 5 000 rpm).
+  auto faster = [](double now, double end) { return std::abs(end) > std::abs(now) ? end : now; };
+  double w_gen = in.generator_rad_s, w_tm = in.traction_motor_rad_s;
+  if (s.last_step_s > 0.0) {
+    const double k = dt_s / s.last_step_s;
+    w_gen = faster(w_gen, w_gen + k * (w_gen - s.last_generator_rad_s));
+    w_tm = faster(w_tm, w_tm + k * (w_tm - s.last_traction_motor_rad_s));
+  }
+  s.last_generator_rad_s = in.generator_rad_s;
+  s.last_traction_motor_rad_s = in.traction_motor_rad_s;
+  s.last_step_s = dt_s;
   f.split = {f.wheel_rad_s,
              f.speed_m_s,
              in.engine_rad_s,
              in.generator_rad_s,
              in.traction_motor_rad_s,
              in.pedal,
-             maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s),
+             maps.torque_limits(w_gen, w_tm),
              f.brake,
              in.auxiliary_power_w,
              in.acceleration_m_s2,

@@ -161,6 +161,7 @@ ControlCalibration load_control_calibration(const std::filesystem::path& file) {
     e.reentry_speed_m_s = t.number("reentry_speed_kmh", io::between(0, 400)) * kmh_to_m_s;
     e.stop_speed_margin_m_s = t.number("stop_speed_margin_kmh", io::between(0, 100)) * kmh_to_m_s;
     e.traction_motor_max_torque_nm = t.number("traction_motor_max_torque_nm", io::Range{0, 1e4, true, false});
+    e.generator_max_torque_nm = t.number("generator_max_torque_nm", io::between(0, 1e4));
     e.match_speed_m_s = t.number("match_speed_kmh", io::Range{0, 400, true, false}) * kmh_to_m_s;
     t.finish();
   }

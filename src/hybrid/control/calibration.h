@@ -42,6 +42,7 @@ struct ElectricPropulsionRules {
   double reentry_speed_m_s = 0.0;          // pedal released below this speed: back to electric
   double stop_speed_margin_m_s = 0.0;      // a running engine stops only this far below max_speed_m_s
   double traction_motor_max_torque_nm = 0.0;  // electric propulsion torque cap (thesis fig. 4.7)
+  double generator_max_torque_nm = 0.0;       // the generator's share in electric drive, its cap (fig. 4.7; 0: none)
   double match_speed_m_s = 0.0;            // hybrid take-off: the electric torque's wheel torque as a floor, faded out by this speed; the ECMS' pedal demand's speed
 };
 

@@ -113,7 +113,7 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
     // The take-off mode is engaged only so (a car creeping off, its engine not held, keeps its
     // mode: the drive torque for one mode would act in the other's gearing against the take-off).
     wanted = engaging ? electric_mode : e;
-    const double drive_nm = split_.electric_motor_torque_nm(e, in.pedal, in.soc, state.split.ev_torque_hints[e]);
+    const double drive_nm = split_.electric_wheel_torque_nm(e, in.pedal, in.soc, state.split.ev_torque_hints[e]);
     torques = split_.electric(state.split, maps, split_in, e, engine_state, engaging, drive_nm, regen_line_w,
                               in.battery_max_discharge_w, dt_s);
     out.set_point_rad_s = torques.set_point_rad_s;          // the cranking target (0: none)

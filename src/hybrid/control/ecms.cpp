@@ -32,7 +32,7 @@ double EcmsStrategy::equivalence(double soc) const {
 }
 
 double EcmsStrategy::wheel_torque_demand_nm(double pedal, int e, TorqueSplitState& split) const {
-  return plant_.electric[e].per_wheel[traction_motor] * split_.pedal_demand_motor_nm(e, pedal, split.pedal_demand_hints[e]);
+  return split_.pedal_demand_wheel_nm(e, pedal, split.pedal_demand_hints[e]);
 }
 
 EcmsPoint EcmsStrategy::best_point(int mode, double w_lo, double w_hi, const EcmsConditions& c, const MachineMaps& maps,
@@ -310,7 +310,7 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
     // The take-off mode is engaged only so (a car creeping off, its engine not held, keeps its
     // mode: the drive torque for one mode would act in the other's gearing against the take-off).
     wanted = engaging ? electric_mode : e;
-    const double drive_nm = split_.pedal_demand_motor_nm(e, in.pedal, state.split.pedal_demand_hints[e]);
+    const double drive_nm = split_.pedal_demand_wheel_nm(e, in.pedal, state.split.pedal_demand_hints[e]);
     torques = split_.electric(state.split, maps, split_in, e, engine_state, engaging, drive_nm, regen_line_w,
                               in.battery_max_discharge_w, dt_s);
     out.set_point_rad_s = torques.set_point_rad_s;

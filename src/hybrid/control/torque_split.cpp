@@ -40,6 +40,17 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
   const std::vector<double> socs =
       merged_axis({&cal_.socogram.power_w[0].y(), &cal_.socogram.power_w[1].y()}, 0.0, 1.0);
   const double aux = plant_.auxiliary_power_w, cap = cal_.electric.traction_motor_max_torque_nm;
+  const double cap_gen = cal_.electric.generator_max_torque_nm;
+  for (int e = 0; e < 2; ++e) {
+    // With the engine held, the generator's torque reaches the wheels through its planetary set,
+    // the engine's member reacting it: it drives where its motoring torque towards the wheels
+    // loads the one-way clutch (its share of the engine coordinate's torque <= 0), never where it
+    // would turn the engine forward.
+    const double b6 = plant_.electric[e].per_wheel[generator], a6 = plant_.hybrid[e].per_engine[generator];
+    generator_drives_[e] = cap_gen > 0.0 && std::abs(b6) > 1e-12 && a6 * b6 <= 0.0;
+    wheel_cap_nm_[e] = cap * std::abs(plant_.electric[e].per_wheel[traction_motor]) +
+                       (generator_drives_[e] ? cap_gen * std::abs(b6) : 0.0);
+  }
   auto loss_w = [&](double w6, double t6, double w8, double t8) {
     return maps ? maps->generator_loss_w(w6, t6) + maps->traction_motor_loss_w(w8, t8) : 0.0;
   };
@@ -82,8 +93,7 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
           l = split(t_engine, p_mech, t6, t8);
         }
         const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t6 + k.per_wheel[traction_motor] * t8;
-        // The motor may turn backwards in an electric mode (mode 2): the sign follows the gearing.
-        torque.push_back(std::clamp(std::max(wheel, 0.0) / per, -cap, cap));
+        torque.push_back(std::min(std::max(wheel, 0.0), wheel_cap_nm_[e]));
       }
     }
     ev_torque_[e] = numerics::Table2D(pedals, socs, std::move(torque), numerics::Extrapolation::clamp,
@@ -100,7 +110,9 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
           std::min(cal_.pedal_peak_torque_fraction(p) * plant_.engine_peak_torque_nm, plant_.engine_full_load_nm(sp));
       const double t_gen = -k.per_engine[engine] * t_engine / k.per_engine[generator];
       const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_gen;
-      torque.push_back(std::clamp(wheel / plant_.electric[e].per_wheel[traction_motor], -cap, cap));
+      // The motor may turn backwards in an electric mode (mode 2): the sign follows the gearing.
+      const double per = plant_.electric[e].per_wheel[traction_motor];
+      torque.push_back(per * std::clamp(wheel / per, -cap, cap));
     }
     pedal_demand_[e] = numerics::Table1D(pedals, torque, numerics::Extrapolation::clamp, "ECMS pedal demand");
   }
@@ -133,16 +145,14 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   double t_g = 0.0, t_m = 0.0;
   const int e_mode = std::min(tmode, 1);
   const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
-  double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
-                                    electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
+  double q_floor = fade > 0.0 ? fade * electric_wheel_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
                               : 0.0;
   if (running_up && tmode < 2) {
     // The engine's run-up would take its kinetic energy from the wheels (the battery's set
     // point holds the machines' power): the traction stays at least the electric drive's for
     // this pedal, with the reaction of the engine's acceleration through the coupled inertia
     // (as while cranking), the battery giving the difference.
-    const double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] *
-                                electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]) +
+    const double q_run_up = electric_wheel_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]) +
                             plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m);
     q_floor = std::max(q_floor, q_run_up);
   }
@@ -265,17 +275,18 @@ SplitTorques TorqueSplit::lockup(TorqueSplitState& state, const MachineMaps& map
 }
 
 SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int e,
-                                   EngineState engine_state, bool engaging, double drive_nm, double regen_line_w,
+                                   EngineState engine_state, bool engaging, double drive_wheel_nm, double regen_line_w,
                                    double battery_max_discharge_w, double dt_s) const {
   SplitTorques out;
   state.memory.valid = false;
   const bool braking = in.brake.braking;
   const double gen_min = in.limits.generator_min_nm, gen_max = in.limits.generator_max_nm;
   const double tm_min = in.limits.traction_motor_min_nm, tm_max = in.limits.traction_motor_max_nm;
-  double t_gen = 0.0;
-  double t_tm = braking ? 0.0 : drive_nm;
+  double t_gen = 0.0, t_tm = 0.0;
+  const double q_drive = braking ? 0.0 : drive_wheel_nm;
   if (engaging) {
-    t_tm = 0.0;
+  } else if (engine_state == EngineState::off) {
+    if (!braking) electric_drive(maps, in, e, q_drive, battery_max_discharge_w, t_gen, t_tm);
   } else if (engine_state == EngineState::cranking || engine_state == EngineState::stopping) {
     // The generator spins the engine up (or lets it down) while the pair keeps the traction
     // of electric drive: Q_engine = u from the PI (below the stop speed none: the engine comes
@@ -309,7 +320,6 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       if (in.engine_rad_s <= 0.0) a_engine = std::max(a_engine, 0.0);
       return inertia.coupling_kgm2 * a_engine;
     };
-    const double q_drive = plant_.electric[e].per_wheel[traction_motor] * t_tm;
     const double q_base = q_drive + coupling_nm(u);
     const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
     const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
@@ -387,6 +397,97 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
   out.generator_nm = t_gen;
   out.traction_motor_nm = t_tm;
   return out;
+}
+
+void TorqueSplit::electric_drive(const MachineMaps& maps, const SplitInputs& in, int e, double q, double battery_max_discharge_w,
+                                 double& t6, double& t8) const {
+  // Electric drive with the engine held (thesis 4.4.2, fig. 4.7: both machines drive): the
+  // wheel torque q shared as x (generator) + (q - x) (motor), each machine motoring towards the
+  // wheels only (no power circulating between them), within its torque limits at its speed and
+  // its calibrated cap, and the one-way clutch's reaction never negative (the machines' torque on
+  // the engine coordinate, Q_engine = a6 t6 + a8 t8 <= 0: the engine is not turned forward); the
+  // share is the one of least electric power from the machines' maps at their speeds; both are
+  // then scaled down together to the battery's discharge power less the auxiliaries.
+  const double b6 = plant_.electric[e].per_wheel[generator], b8 = plant_.electric[e].per_wheel[traction_motor];
+  t6 = 0.0;
+  t8 = q / b8;
+  if (!generator_drives_[e] || q <= 0.0) return;  // the motor alone, as limited by electric()
+  const double a6 = plant_.hybrid[e].per_engine[generator], a8 = plant_.hybrid[e].per_engine[traction_motor];
+  const double cap6 = cal_.electric.generator_max_torque_nm, cap8 = cal_.electric.traction_motor_max_torque_nm;
+  // The largest wheel torque a machine gives motoring towards the wheels.
+  auto reach = [](double b, double lo, double hi, double cap) {
+    return b > 0.0 ? b * std::max(0.0, std::min(hi, cap)) : b * std::min(0.0, std::max(lo, -cap));
+  };
+  const double x6_max = reach(b6, in.limits.generator_min_nm, in.limits.generator_max_nm, cap6);
+  const double x8_max = reach(b8, in.limits.traction_motor_min_nm, in.limits.traction_motor_max_nm, cap8);
+  // The machines' torque on the engine coordinate per unit of their wheel torque: c6 <= 0 (the
+  // generator drives only so); a motor with c8 > 0 needs the generator's share to hold it.
+  const double c6 = a6 / b6, c8 = a8 / b8;
+  const double q_max = x6_max + (c8 > 0.0 ? std::min(x8_max, -c6 * x6_max / c8) : x8_max);
+  q = std::min(q, q_max);
+  double x_lo = std::max(0.0, q - x8_max), x_hi = std::min(q, x6_max);
+  if (c8 > 0.0) x_lo = std::max(x_lo, c8 * q / (c8 - c6));
+  x_lo = std::min(x_lo, x_hi);
+  auto power = [&](double x) {
+    return maps.generator_electric_power_w(in.generator_rad_s, x / b6) +
+           maps.traction_motor_electric_power_w(in.traction_motor_rad_s, (q - x) / b8);
+  };
+  // Golden-section search for the least electric power; the ends are candidates too (the maps
+  // are interpolated tables: the power need not be unimodal in x).
+  double x = x_lo;
+  if (x_hi - x_lo > 1e-9 * std::max(1.0, q)) {
+    constexpr double kInvPhi = 0.6180339887498949;
+    constexpr int kIterations = 20;  // the bracket shrinks to 1.5e-5 of its width
+    double lo = x_lo, hi = x_hi;
+    double c = hi - kInvPhi * (hi - lo), d = lo + kInvPhi * (hi - lo);
+    double fc = power(c), fd = power(d);
+    for (int i = 0; i < kIterations; ++i) {
+      if (fc <= fd) {
+        hi = d;
+        d = c;
+        fd = fc;
+        c = hi - kInvPhi * (hi - lo);
+        fc = power(c);
+      } else {
+        lo = c;
+        c = d;
+        fc = fd;
+        d = lo + kInvPhi * (hi - lo);
+        fd = power(d);
+      }
+    }
+    x = fc <= fd ? c : d;
+    double best = std::min(fc, fd);
+    for (double end : {x_lo, x_hi}) {
+      const double f = power(end);
+      if (f < best) {
+        best = f;
+        x = end;
+      }
+    }
+  }
+  t6 = x / b6;
+  t8 = (q - x) / b8;
+  // The battery's discharge power: both torques scaled by one factor (bisection; the power
+  // rises with it while both motor).
+  const double p_max = battery_max_discharge_w - in.auxiliary_power_w;
+  auto scaled_power = [&](double s) {
+    return maps.generator_electric_power_w(in.generator_rad_s, s * t6) +
+           maps.traction_motor_electric_power_w(in.traction_motor_rad_s, s * t8);
+  };
+  if (scaled_power(1.0) > p_max) {
+    double lo = 0.0, hi = 1.0;
+    if (scaled_power(0.0) >= p_max) {
+      hi = 0.0;
+    } else {
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (scaled_power(mid) > p_max ? hi : lo) = mid;
+      }
+    }
+    t6 *= lo;
+    t8 *= lo;
+  }
 }
 
 }  // namespace hevsim::control

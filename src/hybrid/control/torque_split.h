@@ -3,10 +3,11 @@
 // that hold the engine on its set point (the engine-speed PI through the generator, thesis
 // 4.2.1), deliver the battery power set point through the machines and keep the wheel torque
 // the pedal asks for (torque compensation while charging, 4.4.5); in lock-up the generator
-// charges; in electric drive the traction motor drives (its torque matched to the hybrid
-// traction at the changeover, fig. 4.7) while the generator cranks or lets down the engine, the
-// pair compensating the reaction of the engine's inertia at the wheels, or both machines brake
-// regeneratively (with the engine at rest or while it is let down).
+// charges; in electric drive both machines drive (fig. 4.7: the wheel torque matched to the
+// hybrid traction at the changeover, shared between traction motor and generator at the least
+// electric power, the engine held on the one-way clutch), the generator cranks or lets down
+// the engine, the pair compensating the reaction of the engine's inertia at the wheels, or both
+// machines brake regeneratively (with the engine at rest or while it is let down).
 //
 // The hybrid split's memory (its last losses) is kept only from one hybrid step to the next.
 //
@@ -75,35 +76,50 @@ class TorqueSplit {
   SplitTorques lockup(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in,
                       double engine_pedal_torque_nm, double engine_full_load_nm, double battery_power_set_w) const;
   // Electric drive (engine off, cranking or stopping) in electric mode `electric_mode`, the
-  // traction motor asked for `drive_nm` while not braking; `engaging`: the take-off mode is
-  // being engaged at rest (no torque).
+  // machines asked for the wheel torque `drive_wheel_nm` while not braking; `engaging`: the
+  // take-off mode is being engaged at rest (no torque).
   SplitTorques electric(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int electric_mode,
-                        EngineState engine_state, bool engaging, double drive_nm, double regen_line_w,
+                        EngineState engine_state, bool engaging, double drive_wheel_nm, double regen_line_w,
                         double battery_max_discharge_w, double dt_s) const;
 
-  // Electric propulsion torque (thesis fig. 4.7) against pedal and SOC: the traction-motor
-  // torque that gives, in electric mode `electric_mode`, the wheel torque the hybrid mode it hands
-  // over to gives at the same pedal and SOC at the pedal's changeover speed (the engine starts
-  // above it): the engine's pedal torque at the variogram's set point through the split, the
-  // SOCogram's battery power (the torque compensation keeps a charging power off the wheels),
-  // less the auxiliaries and the machines' losses; never negative, within the calibration's cap.
-  const numerics::Table2D& electric_motor_torque_nm(int electric_mode) const { return ev_torque_[electric_mode]; }
-  double electric_motor_torque_nm(int electric_mode, double pedal, double soc, numerics::Hint2D& hint) const {
+  // Electric propulsion torque (thesis fig. 4.7) against pedal and SOC: the wheel torque that,
+  // in electric mode `electric_mode`, matches what the hybrid mode it hands over to gives at the
+  // same pedal and SOC at the pedal's changeover speed (the engine starts above it): the engine's
+  // pedal torque at the variogram's set point through the split, the SOCogram's battery power
+  // (the torque compensation keeps a charging power off the wheels), less the auxiliaries and
+  // the machines' losses; never negative, within what the two machines' calibrated caps give
+  // (`electric_wheel_cap_nm`).
+  const numerics::Table2D& electric_wheel_torque_nm(int electric_mode) const { return ev_torque_[electric_mode]; }
+  double electric_wheel_torque_nm(int electric_mode, double pedal, double soc, numerics::Hint2D& hint) const {
     return ev_torque_[electric_mode](std::clamp(pedal, 0.0, 1.0), soc, hint);
   }
-  // The ECMS' pedal demand in traction-motor torque of electric mode `electric_mode`: the
-  // engine's pedal torque at the variogram's set point at match_speed_kmh through the split's
-  // mechanical path (the generator reacting it, the motor idle), within the cap; no SOC in it.
-  double pedal_demand_motor_nm(int electric_mode, double pedal, numerics::SegmentHint& hint) const {
+  // The wheel torque of electric drive at the machines' calibrated caps: the traction motor's,
+  // and the generator's where it drives (`generator_drives`).
+  double electric_wheel_cap_nm(int electric_mode) const { return wheel_cap_nm_[electric_mode]; }
+  // Whether, in electric mode `electric_mode` with the engine held, the generator's motoring
+  // torque towards the wheels pushes the engine backwards onto the one-way clutch (or not at
+  // all), so that it can add wheel torque; otherwise it would turn the engine forward.
+  bool generator_drives(int electric_mode) const { return generator_drives_[electric_mode]; }
+  // The ECMS' pedal demand in wheel torque of electric mode `electric_mode`: the engine's pedal
+  // torque at the variogram's set point at match_speed_kmh through the split's mechanical path
+  // (the generator reacting it, the motor idle), within the traction motor's cap; no SOC in it.
+  double pedal_demand_wheel_nm(int electric_mode, double pedal, numerics::SegmentHint& hint) const {
     return pedal_demand_[electric_mode](std::clamp(pedal, 0.0, 1.0), hint);
   }
 
  private:
+  // Electric drive with the engine held: the generator's and the motor's torques for the wheel
+  // torque q_wheels (see electric()).
+  void electric_drive(const MachineMaps& maps, const SplitInputs& in, int electric_mode, double q_wheels,
+                      double battery_max_discharge_w, double& t_gen, double& t_tm) const;
+
   const PlantFigures& plant_;
   const ControlCalibration& cal_;
   EngineSpeedController pi_;
   std::array<numerics::Table2D, 2> ev_torque_;
   std::array<numerics::Table1D, 2> pedal_demand_;
+  std::array<double, 2> wheel_cap_nm_{};
+  std::array<bool, 2> generator_drives_{};
 };
 
 }  // namespace hevsim::control

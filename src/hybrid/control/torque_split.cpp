@@ -145,14 +145,20 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   double t_g = 0.0, t_m = 0.0;
   const int e_mode = std::min(tmode, 1);
   const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
-  double q_floor = fade > 0.0 ? fade * electric_wheel_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
-                              : 0.0;
+  // The electric drive's wheel torque within the motor's cap: in hybrid drive the generator holds
+  // the engine speed, so the motor alone gives the floors below.
+  const double motor_wheel_cap = cal_.electric.traction_motor_max_torque_nm *
+                                 std::abs(plant_.electric[e_mode].per_wheel[traction_motor]);
+  auto electric_floor = [&] {
+    return std::min(electric_wheel_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]), motor_wheel_cap);
+  };
+  double q_floor = fade > 0.0 ? fade * electric_floor() : 0.0;
   if (running_up && tmode < 2) {
     // The engine's run-up would take its kinetic energy from the wheels (the battery's set
     // point holds the machines' power): the traction stays at least the electric drive's for
     // this pedal, with the reaction of the engine's acceleration through the coupled inertia
     // (as while cranking), the battery giving the difference.
-    const double q_run_up = electric_wheel_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]) +
+    const double q_run_up = electric_floor() +
                             plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m);
     q_floor = std::max(q_floor, q_run_up);
   }

@@ -56,8 +56,9 @@ sim::RunResult run(const std::string& cycle, double soc = 0.6, int repeat = 1, b
 
 }  // namespace
 
-// With one battery string, a high SOC floor and a heavy car the battery's limits bind in many
-// steps. The limits are applied to the bus at the step's start speeds, but the machines draw
+// With one battery string, a high SOC floor and a heavy car (the gross mass: at 1900 kg the two
+// machines sharing the electric drive at their least losses leave 11 such steps) the battery's
+// limits bind in many steps. The limits are applied to the bus at the step's start speeds, but the machines draw
 // their shaft power at the step's mean speeds; a draw beyond the battery's matched load cannot
 // be delivered, and the battery's clamp leaked energy no source gave. The step is cut back and
 // taken again at the speeds it used, so the audit closes to rounding.
@@ -66,7 +67,7 @@ TEST(Simulation, AuditClosesWhereTheBatteryLimitsBind) {
   const auto limited = vehicle::load_vehicle(
       vehicle_toml, {{vehicle::role_file(vehicle_toml, "battery"), "parallel_strings", 1, std::nullopt},
                      {vehicle::role_file(vehicle_toml, "control"), "electric_propulsion.soc_min", 0.59, std::nullopt},
-                     {vehicle_toml, "body.test_mass_kg", 1900, std::nullopt}});
+                     {vehicle_toml, "body.test_mass_kg", 2000, std::nullopt}});
   const fs::path cycle_csv = fs::temp_directory_path() / "hevsim_battery_limited_cycle.csv";
   std::ofstream(cycle_csv) << "time_s,speed_kmh\n0,0\n5,0\n15,30\n35,50\n45,20\n55,0\n60,0\n";
   auto car = hybrid::HybridVehicle::build(limited);
@@ -386,7 +387,12 @@ INSTANTIATE_TEST_SUITE_P(Grades, TakeoffOnAGrade,
 TEST(Simulation, ATakeOffUpAGradeThePowertrainCannotClimbIsHeldAndRefused) {
   const auto file = fs::temp_directory_path() / "hevsim_takeoff_40.csv";
   std::ofstream(file) << "time_s,speed_kmh,grade_percent\n0,0,40\n2,0,40\n12,20,40\n20,20,40\n";
-  auto car = hybrid::HybridVehicle::build(spec());
+  // At 3000 kg: with both machines in electric drive the test mass takes off up 40 % (the
+  // largest take-off grade is 53 %), and 40 % is the steepest a cycle may have.
+  const fs::path vehicle_toml = kData / "vehicles" / "reference-hev" / "vehicle.toml";
+  auto car = hybrid::HybridVehicle::build(vehicle::load_vehicle(
+      vehicle_toml, {{vehicle_toml, "body.gross_vehicle_mass_kg", 3000, std::nullopt},
+                     {vehicle_toml, "body.test_mass_kg", 3000, std::nullopt}}));
   sim::RunOptions o;
   o.record = false;
   const auto c = cycle::load_cycle(file);

@@ -144,7 +144,12 @@ TEST(ControlUnit, NoElectricPropulsionBelowTheSocLimit) {
   const auto ev = cu.step(in, 0.01);
   EXPECT_EQ(ev.wanted_transmission_mode, 1);
   EXPECT_EQ(ev.engine_state, control::EngineState::off);
-  EXPECT_NE(ev.traction_motor_torque_nm, 0.0);
+  // The machines drive the wheels (the generator beside the motor, fig. 4.7; at rest the least
+  // electric power gives the generator all of it).
+  const auto& k = v->plant.electric[1];
+  EXPECT_GT(k.per_wheel[control::generator] * ev.generator_torque_nm +
+                k.per_wheel[control::traction_motor] * ev.traction_motor_torque_nm,
+            0.0);
 }
 
 TEST(ControlUnit, FullPedalFromStandstillLatchesMaximumPerformanceAndStartsTheEngine) {

@@ -387,12 +387,7 @@ INSTANTIATE_TEST_SUITE_P(Grades, TakeoffOnAGrade,
 TEST(Simulation, ATakeOffUpAGradeThePowertrainCannotClimbIsHeldAndRefused) {
   const auto file = fs::temp_directory_path() / "hevsim_takeoff_40.csv";
   std::ofstream(file) << "time_s,speed_kmh,grade_percent\n0,0,40\n2,0,40\n12,20,40\n20,20,40\n";
-  // At 3000 kg: with both machines in electric drive the test mass takes off up 40 % (the
-  // largest take-off grade is 53 %), and 40 % is the steepest a cycle may have.
-  const fs::path vehicle_toml = kData / "vehicles" / "reference-hev" / "vehicle.toml";
-  auto car = hybrid::HybridVehicle::build(vehicle::load_vehicle(
-      vehicle_toml, {{vehicle_toml, "body.gross_vehicle_mass_kg", 3000, std::nullopt},
-                     {vehicle_toml, "body.test_mass_kg", 3000, std::nullopt}}));
+  auto car = hybrid::HybridVehicle::build(spec());
   sim::RunOptions o;
   o.record = false;
   const auto c = cycle::load_cycle(file);

@@ -276,8 +276,7 @@ TEST(Performance, TakeoffOnAModerateGradeButNotOnAVerySteepOne) {
   const auto heavy = run_takeoff_trial(spec, definition(), conditions(spec.body.gross_vehicle_mass_kg, 0.7), 10.0);
   EXPECT_TRUE(heavy.reached);
   EXPECT_GT(heavy.time_s, ok.time_s);
-  // Not 60 % (with both machines in electric drive the largest is 53 %, was 30 % with the motor alone).
-  EXPECT_FALSE(run_takeoff_trial(spec, definition(), c, 60.0).reached);
+  EXPECT_FALSE(run_takeoff_trial(spec, definition(), c, 45.0).reached);
 }
 
 }  // namespace

@@ -75,7 +75,7 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
       brake.regen_possible ? energy_.regen_line_w(state.energy, in.soc, in.battery_max_charge_w) : 0.0;  // <= 0
   const SplitInputs split_in{w,  v,     in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
                              maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s), brake, in.auxiliary_power_w,
-                             in.acceleration_m_s2, in.soc};
+                             in.acceleration_m_s2, in.soc, in.battery_max_discharge_w};
 
   // 3. Torques.
   SplitTorques torques;

@@ -268,28 +268,53 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
     if (k.engine_coordinate) {
       // The engine-speed PI through the machines (its torque on the engine coordinate), the
       // wheels' torque the demand; the speed control has priority when a machine saturates.
-      const double u = pi_.step(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s, dt_s);
+      const double u_pi = pi_.step(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s, dt_s);
       const double a_e = k.per_engine[engine], a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
-      // The replay: the wheels' coordinate also carries the reaction of the engine's
-      // acceleration through the coupled inertia (plant.h ReducedInertia), so that the engine
-      // moving between the DP's set points does not push or hold back the car, which the DP's
-      // plant (the engine coordinate unaccelerated, the car on the trace) does not have.
-      const double q_coupling =
-          replay ? plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m) : 0.0;
-      const double re = u - a_e * te, rw = c.wheel_torque_nm + q_coupling - b_e * te;
-      const double det = a6 * b8 - a8 * b6;
-      tg = (re * b8 - a8 * rw) / det;
-      tm = (a6 * rw - b6 * re) / det;
-      if (tg < limits.generator_min_nm || tg > limits.generator_max_nm) {
-        tg = std::clamp(tg, limits.generator_min_nm, limits.generator_max_nm);
-        if (std::abs(a8) > 1e-9) tm = (re - a6 * tg) / a8;
-      }
-      if (tm < limits.traction_motor_min_nm || tm > limits.traction_motor_max_nm) {
-        tm = std::clamp(tm, limits.traction_motor_min_nm, limits.traction_motor_max_nm);
-        if (std::abs(a6) > 1e-9) tg = std::clamp((re - a8 * tm) / a6, limits.generator_min_nm, limits.generator_max_nm);
+      auto solve = [&](double u) {
+        // The replay: the wheels' coordinate also carries the reaction of the engine's
+        // acceleration through the coupled inertia (plant.h ReducedInertia), so that the engine
+        // moving between the DP's set points does not push or hold back the car, which the DP's
+        // plant (the engine coordinate unaccelerated, the car on the trace) does not have.
+        const double q_coupling =
+            replay ? plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m) : 0.0;
+        const double re = u - a_e * te, rw = c.wheel_torque_nm + q_coupling - b_e * te;
+        const double det = a6 * b8 - a8 * b6;
+        tg = (re * b8 - a8 * rw) / det;
+        tm = (a6 * rw - b6 * re) / det;
+        if (tg < limits.generator_min_nm || tg > limits.generator_max_nm) {
+          tg = std::clamp(tg, limits.generator_min_nm, limits.generator_max_nm);
+          if (std::abs(a8) > 1e-9) tm = (re - a6 * tg) / a8;
+        }
+        if (tm < limits.traction_motor_min_nm || tm > limits.traction_motor_max_nm) {
+          tm = std::clamp(tm, limits.traction_motor_min_nm, limits.traction_motor_max_nm);
+          if (std::abs(a6) > 1e-9) tg = std::clamp((re - a8 * tm) / a6, limits.generator_min_nm, limits.generator_max_nm);
+        }
+      };
+      // The battery's discharge bound: beyond it the plant cuts the motor and the generator's
+      // torque on the engine coordinate reacts at the wheels instead (the car falls off the
+      // trace while the engine is driven to its set point). The wheels' demand has priority
+      // then: the PI's torque is taken back (towards none) as far as the bound asks.
+      auto draw_w = [&] {
+        return maps.generator_electric_power_w(in.generator_rad_s, tg) +
+               maps.traction_motor_electric_power_w(in.traction_motor_rad_s, tm) + in.auxiliary_power_w;
+      };
+      double u = u_pi;
+      solve(u);
+      if (draw_w() > in.battery_max_discharge_w) {
+        solve(0.0);
+        if (draw_w() < in.battery_max_discharge_w) {
+          double lo = 0.0, hi = 1.0;
+          for (int i = 0; i < 30; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            solve(mid * u_pi);
+            (draw_w() > in.battery_max_discharge_w ? hi : lo) = mid;
+          }
+          u = lo * u_pi;
+        }
+        solve(u);
       }
       const double achieved = a_e * te + a6 * tg + a8 * tm;
-      if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.split.engine_speed, achieved);
+      if (std::abs(achieved - u_pi) > 1e-6) pi_.saturated(state.split.engine_speed, achieved);
     } else {
       const double rest = c.wheel_torque_nm - b_e * te;
       if (std::abs(b6) >= std::abs(b8)) tg = std::clamp(rest / b6, limits.generator_min_nm, limits.generator_max_nm);

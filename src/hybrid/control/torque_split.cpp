@@ -197,6 +197,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     // for this pedal, fading out by the match speed, and never a braking torque.
     const double q_wheels = b_engine * t_eng + b6 * t_g + b8 * t_m;
     if (floor_applies && q_wheels < q_floor) {
+      const double t_g0 = t_g, t_m0 = t_m;
       if (std::abs(a8) > 1e-9 && regular_pair) {
         // Both machines act on both coordinates (mode 2): the pair that gives the engine
         // coordinate rhs and the wheels the floor together.
@@ -206,6 +207,26 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
         t_m = std::clamp(t_m + (q_floor - q_wheels) * inv_b8, tm_min, tm_max);
       }
       if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
+      // The floor only as far as the battery's discharge bound delivers it: beyond it the
+      // machines would not get their power (the motor cut first), and in mode 2, where the
+      // motor acts on the engine coordinate too, the engine speed control would lose its
+      // torque. Speed control has priority: the torques move from the unfloored split towards
+      // the floor's (both give the engine coordinate rhs) as far as the bound allows.
+      auto draw_w = [&](double tg, double tm) {
+        return maps.generator_electric_power_w(w6, tg) + maps.traction_motor_electric_power_w(w8, tm) + aux;
+      };
+      const double bound_w = in.battery_max_discharge_w;
+      if (draw_w(t_g, t_m) > bound_w) {
+        double lo = 0.0, hi = 1.0;
+        if (draw_w(t_g0, t_m0) < bound_w) {
+          for (int i = 0; i < 30; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            (draw_w(t_g0 + mid * (t_g - t_g0), t_m0 + mid * (t_m - t_m0)) > bound_w ? hi : lo) = mid;
+          }
+        }
+        t_g = t_g0 + lo * (t_g - t_g0);
+        t_m = t_m0 + lo * (t_m - t_m0);
+      }
     }
     return maps.generator_loss_w(w6, t_g) + maps.traction_motor_loss_w(w8, t_m);
   };

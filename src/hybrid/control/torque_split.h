@@ -14,6 +14,7 @@
 // Sign convention: machine torque positive = motoring; battery power positive = discharge.
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "hybrid/control/brakes.h"
 #include "hybrid/control/calibration.h"
@@ -52,6 +53,8 @@ struct SplitInputs {
   double auxiliary_power_w = 0.0;
   double acceleration_m_s2 = 0.0;  // measured vehicle acceleration (the last step's)
   double soc = 0.0;  // the battery's state of charge (the electric torque matches the SOCogram's assist at it)
+  // The battery's discharge bound, W (the hybrid split's traction floors stay within it).
+  double battery_max_discharge_w = std::numeric_limits<double>::infinity();
 };
 
 struct SplitTorques {

@@ -142,12 +142,17 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   103.12, 18.10, 458.41, 13.77}, missed 4.76 -> 2.69 s; WLTC 3b 877.0744055740699 ->
 //   874.1250571264344 g (-0.34 %), SOC 0.5848983748987607 -> 0.5876095563842476, modes {0,
 //   819.91, 0, 868.98, 111.11} -> {0, 819.97, 0, 868.92, 111.11}; starts unchanged.
+// - The hybrid split's take-off and run-up floors within the battery's discharge bound (the
+//   plant cut the motor beyond it, and in mode 2 the engine-speed control with it): US06
+//   605.9699104566728 -> 606.6458870102971 g (+0.11 %), SOC 0.6220078810966657 ->
+//   0.6235955475670956, modes {6.60, 103.12, 18.10, 458.41, 13.77} -> {6.60, 103.12, 19.84,
+//   456.67, 13.77}, missed 2.69 s unchanged; NEDC, FTP-75 and WLTC 3b bit for bit.
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
         Golden{"nedc", 377.5314197631889, 0.5755703998403306, {0.00, 690.74, 0.00, 364.29, 124.97}, 5, 0.00},
         Golden{"ftp75", 603.3945622445791, 0.5177663288180346, {6.67, 935.58, 104.20, 773.38, 54.17}, 22, 0.00},
-        Golden{"us06", 605.9699104566728, 0.6220078810966657, {6.60, 103.12, 18.10, 458.41, 13.77}, 8, 2.69},
+        Golden{"us06", 606.6458870102971, 0.6235955475670956, {6.60, 103.12, 19.84, 456.67, 13.77}, 8, 2.69},
         Golden{"wltc3b", 874.1250571264344, 0.5876095563842476, {0.00, 819.97, 0.00, 868.92, 111.11}, 17, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });
 

@@ -103,6 +103,8 @@ class Machine {
     Lookup memo;
     return electric_power_w(speed_rad_s, torque_nm, memo);
   }
+  // Machine loss per map loss (k_w k_T).
+  double loss_scale() const { return loss_scale_; }
   AtSpeed at_speed(double speed_rad_s, Lookup& memo) const {
     return {speed_rad_s, p_.map_loss_w.row(std::abs(speed_rad_s) * inv_speed_scale_, memo.speed_hint)};
   }

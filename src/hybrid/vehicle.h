@@ -43,8 +43,20 @@ class ComponentMaps final : public control::MachineMaps {
   }
   double generator_loss_w(double w, double t) const override { return gen_.loss_w(w, t, gen_memo_); }
   double traction_motor_loss_w(double w, double t) const override { return tm_.loss_w(w, t, tm_memo_); }
+  control::PowerCurve generator_power_curve(double w) const override { return curve(gen_, w, gen_memo_); }
+  control::PowerCurve traction_motor_power_curve(double w) const override { return curve(tm_, w, tm_memo_); }
 
  private:
+  // The loss map's two speed rows around w (the run's row memory: the step's other lookups read
+  // the same row), with the machine's scaling and the mirroring at a negative speed.
+  static control::PowerCurve curve(const components::Machine& m, double w, components::Machine::Lookup& memo) {
+    if (!(w == memo.row.speed_rad_s)) memo.row = m.at_speed(w, memo);
+    const auto& map = m.params().map_loss_w;
+    const std::size_t n = map.y().size();
+    const double* row0 = map.values().data() + memo.row.map_row.i * n;
+    return {map.y().data(), row0,        row0 + n, n, memo.row.map_row.t, w, (w < 0 ? -1.0 : 1.0) * m.params().torque_scale,
+            m.loss_scale()};
+  }
   const components::Machine& gen_;
   const components::Machine& tm_;
   components::Machine::Lookup& gen_memo_;

@@ -73,6 +73,79 @@ double within_limits(double scale, double base, double d, double lo, double hi) 
   return scale;
 }
 
+// One machine's electric power along a line of its torques, t(x) = t0 + dt x, walked in rising
+// x from where it starts: piecewise linear in x (the power is in torque at a fixed speed), with
+// knots where t(x) passes the curve's. The end segments extend beyond the outer knots. (Walked
+// on the map's own torque axis, y = t / torque_scale, in the direction the line runs on it.)
+class PowerAlong {
+ public:
+  PowerAlong(const PowerCurve& c, double t0, double dt, double x)
+      : axis_(c.axis), row0_(c.row0), row1_(c.row1), n_(c.size), fraction_(c.row_fraction),
+        power_per_y_(c.speed_rad_s * c.torque_scale), loss_scale_(c.loss_scale), y0_(t0 / c.torque_scale),
+        dy_(dt / c.torque_scale), step_(dy_ < 0.0 ? -1 : 1) {
+    // The segment [j, j + 1] holding y(x) (the last knot at or below it, the end segments
+    // extended); the knot behind and the knot ahead on the way.
+    const double y = y0_ + dy_ * x;
+    std::size_t lo = 0, hi = n_ - 1;
+    while (hi - lo > 1) {
+      const std::size_t mid = (lo + hi) / 2;
+      (axis_[mid] <= y ? lo : hi) = mid;
+    }
+    const std::size_t behind = step_ > 0 ? lo : lo + 1;
+    ahead_ = step_ > 0 ? lo + 1 : lo;
+    ya_ = axis_[behind];
+    pa_ = knot_power(behind);
+    enter();
+  }
+  // The x of the next knot on the way (infinity: none ahead).
+  double next_knot() const { return next_x_; }
+  void pass_knot() {
+    ya_ = yb_;
+    pa_ = pb_;
+    ahead_ += static_cast<std::size_t>(step_);
+    enter();
+  }
+  // The power at x on the present segment (between the knot behind and the one ahead).
+  double power(double x) const { return pa_ + slope_ * (y0_ + dy_ * x - ya_); }
+
+ private:
+  double knot_power(std::size_t j) const {
+    return power_per_y_ * axis_[j] + loss_scale_ * (row0_[j] + fraction_ * (row1_[j] - row0_[j]));
+  }
+  void enter() {
+    yb_ = axis_[ahead_];
+    pb_ = knot_power(ahead_);
+    slope_ = (pb_ - pa_) / (yb_ - ya_);
+    // An end knot is none: the end segment extends beyond it.
+    next_x_ = ahead_ - 1 < n_ - 2 && dy_ != 0.0 ? (yb_ - y0_) / dy_ : std::numeric_limits<double>::infinity();
+  }
+  const double *axis_, *row0_, *row1_;
+  std::size_t n_, ahead_ = 0;
+  double fraction_, power_per_y_, loss_scale_, y0_, dy_;
+  int step_;
+  double ya_ = 0.0, pa_ = 0.0, yb_ = 0.0, pb_ = 0.0, slope_ = 0.0, next_x_ = 0.0;
+};
+
+// The two machines' electric power with their torques moved together from (g0, m0) by s (dg, dm):
+// the least s in [0, 1] at which it reaches `level` (0 if it does at s = 0, 1 if at none),
+// solved on the linear piece where it first does.
+double scale_to_power(const PowerCurve& generator, double g0, double dg, const PowerCurve& motor, double m0, double dm,
+                      double level) {
+  PowerAlong pg(generator, g0, dg, 0.0), pm(motor, m0, dm, 0.0);
+  double s0 = 0.0, p0 = pg.power(0.0) + pm.power(0.0);
+  if (p0 >= level) return 0.0;
+  for (;;) {
+    const double s1 = std::min({pg.next_knot(), pm.next_knot(), 1.0});
+    const double p1 = pg.power(s1) + pm.power(s1);
+    if (p1 >= level) return std::clamp(s0 + (level - p0) * (s1 - s0) / (p1 - p0), s0, s1);
+    if (s1 >= 1.0) return 1.0;
+    if (pg.next_knot() == s1) pg.pass_knot();
+    if (pm.next_knot() == s1) pm.pass_knot();
+    s0 = s1;
+    p0 = p1;
+  }
+}
+
 }  // namespace
 
 TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
@@ -277,20 +350,13 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
       // motor acts on the engine coordinate too, the engine speed control would lose its
       // torque. Speed control has priority: the torques move from the unfloored split towards
       // the floor's (both give the engine coordinate rhs) as far as the bound allows.
-      auto draw_w = [&](double tg, double tm) {
-        return maps.generator_electric_power_w(w6, tg) + maps.traction_motor_electric_power_w(w8, tm) + aux;
-      };
-      const double bound_w = in.battery_max_discharge_w;
-      if (q_bound > q_wheels && draw_w(t_g, t_m) > bound_w) {
-        double lo = 0.0, hi = 1.0;
-        if (draw_w(t_g0, t_m0) < bound_w) {
-          for (int i = 0; i < 30; ++i) {
-            const double mid = 0.5 * (lo + hi);
-            (draw_w(t_g0 + mid * (t_g - t_g0), t_m0 + mid * (t_m - t_m0)) > bound_w ? hi : lo) = mid;
-          }
-        }
-        t_g = t_g0 + lo * (t_g - t_g0);
-        t_m = t_m0 + lo * (t_m - t_m0);
+      const double bound_w = in.battery_max_discharge_w - aux;
+      if (q_bound > q_wheels &&
+          maps.generator_electric_power_w(w6, t_g) + maps.traction_motor_electric_power_w(w8, t_m) > bound_w) {
+        const double scale = scale_to_power(maps.generator_power_curve(w6), t_g0, t_g - t_g0,
+                                            maps.traction_motor_power_curve(w8), t_m0, t_m - t_m0, bound_w);
+        t_g = t_g0 + scale * (t_g - t_g0);
+        t_m = t_m0 + scale * (t_m - t_m0);
       }
     }
     return maps.generator_loss_w(w6, t_g) + maps.traction_motor_loss_w(w8, t_m);
@@ -545,65 +611,39 @@ void TorqueSplit::electric_drive(const MachineMaps& maps, const SplitInputs& in,
   double x_lo = std::max(0.0, q - x8_max), x_hi = std::min(q, x6_max);
   if (c8 > 0.0) x_lo = std::max(x_lo, c8 * q / (c8 - c6));
   x_lo = std::min(x_lo, x_hi);
-  auto power = [&](double x) {
-    return maps.generator_electric_power_w(in.generator_rad_s, x / b6) +
-           maps.traction_motor_electric_power_w(in.traction_motor_rad_s, (q - x) / b8);
-  };
-  // Golden-section search for the least electric power; the ends are candidates too (the maps
-  // are interpolated tables: the power need not be unimodal in x).
-  double x = x_lo;
-  if (x_hi - x_lo > 1e-9 * std::max(1.0, q)) {
-    constexpr double kInvPhi = 0.6180339887498949;
-    constexpr int kIterations = 20;  // the bracket shrinks to 1.5e-5 of its width
-    double lo = x_lo, hi = x_hi;
-    double c = hi - kInvPhi * (hi - lo), d = lo + kInvPhi * (hi - lo);
-    double fc = power(c), fd = power(d);
-    for (int i = 0; i < kIterations; ++i) {
-      if (fc <= fd) {
-        hi = d;
-        d = c;
-        fd = fc;
-        c = hi - kInvPhi * (hi - lo);
-        fc = power(c);
-      } else {
-        lo = c;
-        c = d;
-        fc = fd;
-        d = lo + kInvPhi * (hi - lo);
-        fd = power(d);
-      }
+  // The electric power is piecewise linear in x (each machine's is in its torque at its speed,
+  // its torque linear in x), so its least value on [x_lo, x_hi] lies at an end or at a knot of
+  // either machine's map: all of them are compared (the maps are not convex in torque: the
+  // least power need not be where the machines' marginal powers meet).
+  const PowerCurve gen = maps.generator_power_curve(in.generator_rad_s);
+  const PowerCurve motor = maps.traction_motor_power_curve(in.traction_motor_rad_s);
+  PowerAlong p6(gen, 0.0, 1.0 / b6, x_lo), p8(motor, q / b8, -1.0 / b8, x_lo);
+  double x = x_lo, least = p6.power(x_lo) + p8.power(x_lo);
+  for (;;) {
+    const double knot = std::min(p6.next_knot(), p8.next_knot());
+    if (!(knot < x_hi)) break;
+    if (p6.next_knot() == knot) p6.pass_knot();
+    if (p8.next_knot() == knot) p8.pass_knot();
+    const double xk = std::max(knot, x_lo), p = p6.power(xk) + p8.power(xk);
+    if (p < least) {
+      least = p;
+      x = xk;
     }
-    x = fc <= fd ? c : d;
-    double best = std::min(fc, fd);
-    for (double end : {x_lo, x_hi}) {
-      const double f = power(end);
-      if (f < best) {
-        best = f;
-        x = end;
-      }
-    }
+  }
+  if (const double p = p6.power(x_hi) + p8.power(x_hi); p < least) {
+    least = p;
+    x = x_hi;
   }
   t6 = x / b6;
   t8 = (q - x) / b8;
-  // The battery's discharge power: both torques scaled by one factor (bisection; the power
-  // rises with it while both motor).
+  // The battery's discharge power: both torques scaled by one factor, where the power (again
+  // piecewise linear in it) first reaches the bound, a rounding's worth inside it (beyond it,
+  // electric() would cut the motor by the map's inverse).
   const double p_max = battery_max_discharge_w - in.auxiliary_power_w;
-  auto scaled_power = [&](double s) {
-    return maps.generator_electric_power_w(in.generator_rad_s, s * t6) +
-           maps.traction_motor_electric_power_w(in.traction_motor_rad_s, s * t8);
-  };
-  if (scaled_power(1.0) > p_max) {
-    double lo = 0.0, hi = 1.0;
-    if (scaled_power(0.0) >= p_max) {
-      hi = 0.0;
-    } else {
-      for (int i = 0; i < 40; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (scaled_power(mid) > p_max ? hi : lo) = mid;
-      }
-    }
-    t6 *= lo;
-    t8 *= lo;
+  if (least > p_max) {
+    const double scale = (1.0 - 1e-12) * scale_to_power(gen, 0.0, t6, motor, 0.0, t8, p_max);
+    t6 *= scale;
+    t8 *= scale;
   }
 }
 

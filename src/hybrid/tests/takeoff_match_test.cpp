@@ -6,9 +6,11 @@
 // wheel power once the engine has settled on its set point.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <tuple>
 #include <utility>
 
@@ -272,4 +274,82 @@ TEST(ElectricDriveBothMachines, FullPedalTakeOffTractionRises) {
   std::printf("pedal 0.90: traction 2-8 km/h %.0f N, the motor's cap alone %.0f N; 0-10 km/h %.2f s, 0-15 km/h %.2f s\n",
               r.traction_2_8_kmh_n, r.motor_cap_alone_n, r.to_10_kmh_s, r.to_15_kmh_s);
   EXPECT_GT(r.traction_2_8_kmh_n, 1.35 * r.motor_cap_alone_n);
+}
+
+// The share against a brute force: at several speeds and wheel torques in both electric modes,
+// the machines' electric power (read through the maps' lookups) at the split's torques is the
+// least over a grid of 20 000 generator torques across the admissible range (each machine
+// motoring towards the wheels within its limit and cap, the one-way clutch's reaction >= 0, the
+// wheels getting the split's torque, which is the asked one unless the machines' limits at
+// speed bind), to 1e-9 of it plus 1e-6 W. Scaled to a battery bound below
+// it (and above the standby draw), both torques shrink by one factor to the bound's power.
+TEST(ElectricDriveBothMachines, ShareIsTheLeastElectricPowerOfAFineGrid) {
+  const auto car = hybrid::HybridVehicle::build(spec());
+  const auto& v = *car;
+  components::Machine::Lookup gl, tl;
+  const hybrid::ComponentMaps maps(v.generator, gl, v.traction_motor, tl);
+  const control::TorqueSplit split(v.plant, v.calibration, v.variogram, &maps);
+  const auto& cal = v.calibration.electric;
+  constexpr int kGrid = 20000;
+  constexpr double kAux = 300.0;
+  int cases = 0, generator_cheaper = 0;
+  for (int e : {0, 1}) {
+    const double b6 = v.plant.electric[e].per_wheel[control::generator];
+    const double b8 = v.plant.electric[e].per_wheel[control::traction_motor];
+    const double a6 = v.plant.hybrid[e].per_engine[control::generator];
+    const double a8 = v.plant.hybrid[e].per_engine[control::traction_motor];
+    for (double kmh : {1.0, 8.0, 20.0, 35.0, 50.0, 70.0}) {
+      for (double q : {60.0, 250.0, 700.0, 1400.0, 2500.0}) {
+        const double w = kmh / 3.6 / v.body().wheel_radius_m;
+        control::SplitInputs in;
+        in.wheel_rad_s = w;
+        in.speed_m_s = kmh / 3.6;
+        in.generator_rad_s = b6 * w;  // the engine at rest: by virtual power
+        in.traction_motor_rad_s = b8 * w;
+        in.limits = maps.torque_limits(in.generator_rad_s, in.traction_motor_rad_s);
+        in.auxiliary_power_w = kAux;
+        control::TorqueSplitState state;
+        auto run = [&](double battery_w) {
+          return split.electric(state, maps, in, e, control::EngineState::off, false, q, 0.0, battery_w, 0.01);
+        };
+        auto power = [&](double t6, double t8) {
+          return maps.generator_electric_power_w(in.generator_rad_s, t6) +
+                 maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t8);
+        };
+        const auto t = run(1e9);
+        const double t6 = t.generator_nm, t8 = t.traction_motor_nm, q_out = b6 * t6 + b8 * t8;
+        const double p = power(t6, t8);
+        // The grid over the generator's torque, motoring towards the wheels.
+        const double t6_max = std::min(cal.generator_max_torque_nm, in.limits.generator_max_nm);
+        const double t8_max = std::min(cal.traction_motor_max_torque_nm, in.limits.traction_motor_max_nm);
+        double least = std::numeric_limits<double>::infinity(), motor_alone = least;
+        for (int i = 0; i <= kGrid; ++i) {
+          const double g = (b6 > 0.0 ? 1.0 : -1.0) * t6_max * i / kGrid, m = (q_out - b6 * g) / b8;
+          if (b8 * m < -1e-9 || std::abs(m) > t8_max + 1e-9 || a6 * g + a8 * m > 1e-9) continue;
+          const double pg = power(g, m);
+          least = std::min(least, pg);
+          if (i == 0) motor_alone = pg;
+        }
+        SCOPED_TRACE(::testing::Message() << "mode " << e + 1 << ", " << kmh << " km/h, " << q << " N m (" << q_out
+                                          << " given), torques " << t6 << " / " << t8);
+        ASSERT_TRUE(std::isfinite(least));
+        EXPECT_LE(q_out, q * (1.0 + 1e-12));  // less where the machines' limits at speed bind
+        EXPECT_LE(p, least + 1e-9 * std::abs(least) + 1e-6);
+        EXPECT_GE(b6 * t6, -1e-12);
+        EXPECT_GE(b8 * t8, -1e-12);
+        EXPECT_LE(a6 * t6 + a8 * t8, 1e-9);
+        ++cases;
+        if (motor_alone > least + 1.0) ++generator_cheaper;
+        // The battery's bound at 70 % of that power (where that is above the machines' standby
+        // draw): one factor on both, to the bound.
+        if (!(0.7 * p > power(0.0, 0.0))) continue;
+        const double bound = kAux + 0.7 * p;
+        const auto s = run(bound);
+        EXPECT_NEAR(s.generator_nm * t8, s.traction_motor_nm * t6, 1e-9 * (t6 * t6 + t8 * t8));
+        EXPECT_NEAR(power(s.generator_nm, s.traction_motor_nm), bound - kAux, 1e-6 * std::abs(p) + 1e-6);
+      }
+    }
+  }
+  std::printf("%d cases, the motor alone more than 1 W dearer in %d\n", cases, generator_cheaper);
+  EXPECT_GT(generator_cheaper, cases / 2);
 }

@@ -192,13 +192,21 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   0.6260816667138595, modes {6.62, 103.11, 19.06, 456.87, 14.34}, missed 4.68 -> 2.65 s; WLTC 3b
 //   891.2106961299793 -> 887.665201251707 g, SOC 0.6021179396051384, modes {0, 820.08, 0, 868.83,
 //   111.09}.
+// - Electric drive with both machines, the least-power share at the maps' knots (the power is
+//   piecewise linear in the share: every knot and end compared, where the golden-section search
+//   stopped within its bracket or at a local minimum) and the battery's bound solved on its linear
+//   piece (instead of bisections): NEDC 388.3788356846805 -> 388.3788332003721 g, SOC
+//   0.5861287729261182 -> 0.5861287769004017; FTP-75 610.5388395077969 -> 610.5388339077772 g, SOC
+//   0.5276339309562476 -> 0.5276339374113702; US06 608.5399238875397 -> 608.5399234624351 g, SOC
+//   0.6260816667138595 -> 0.626081669948165; WLTC 3b 887.665201251707 -> 887.6651901044895 g, SOC
+//   0.6021179396051384 -> 0.6021179494040453; mode times, starts and missed seconds unchanged.
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
-        Golden{"nedc", 388.3788356846805, 0.5861287729261182, {0.00, 690.76, 0.00, 364.27, 124.97}, 5, 0.00},
-        Golden{"ftp75", 610.5388395077969, 0.5276339309562476, {50.63, 931.68, 57.31, 780.19, 54.19}, 22, 0.00},
-        Golden{"us06", 608.5399238875397, 0.6260816667138595, {6.62, 103.11, 19.06, 456.87, 14.34}, 8, 2.65},
-        Golden{"wltc3b", 887.665201251707, 0.6021179396051384, {0.00, 820.08, 0.00, 868.83, 111.09}, 17, 0.00}),
+        Golden{"nedc", 388.3788332003721, 0.5861287769004017, {0.00, 690.76, 0.00, 364.27, 124.97}, 5, 0.00},
+        Golden{"ftp75", 610.5388339077772, 0.5276339374113702, {50.63, 931.68, 57.31, 780.19, 54.19}, 22, 0.00},
+        Golden{"us06", 608.5399234624351, 0.626081669948165, {6.62, 103.11, 19.06, 456.87, 14.34}, 8, 2.65},
+        Golden{"wltc3b", 887.6651901044895, 0.6021179494040453, {0.00, 820.08, 0.00, 868.83, 111.09}, 17, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });
 
 }  // namespace

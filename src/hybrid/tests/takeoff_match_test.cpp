@@ -282,7 +282,8 @@ TEST(ElectricDriveBothMachines, FullPedalTakeOffTractionRises) {
 // motoring towards the wheels within its limit and cap, the one-way clutch's reaction >= 0, the
 // wheels getting the split's torque, which is the asked one unless the machines' limits at
 // speed bind), to 1e-9 of it plus 1e-6 W. Scaled to a battery bound below
-// it (and above the standby draw), both torques shrink by one factor to the bound's power.
+// it (and above the standby draw), both torques shrink by one factor to the bound's power. The
+// maps' power curves give the lookups' power at their knots, in rising torque.
 TEST(ElectricDriveBothMachines, ShareIsTheLeastElectricPowerOfAFineGrid) {
   const auto car = hybrid::HybridVehicle::build(spec());
   const auto& v = *car;
@@ -316,6 +317,19 @@ TEST(ElectricDriveBothMachines, ShareIsTheLeastElectricPowerOfAFineGrid) {
           return maps.generator_electric_power_w(in.generator_rad_s, t6) +
                  maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t8);
         };
+        // The maps' power curves (what the split walks) are the lookups' numbers at their knots.
+        for (const auto& [curve, speed, is_generator] :
+             {std::tuple{maps.generator_power_curve(in.generator_rad_s), in.generator_rad_s, true},
+              std::tuple{maps.traction_motor_power_curve(in.traction_motor_rad_s), in.traction_motor_rad_s, false}}) {
+          for (std::size_t n = 0; n < curve.knots(); ++n) {
+            const double lookup = is_generator ? maps.generator_electric_power_w(speed, curve.torque_nm(n))
+                                               : maps.traction_motor_electric_power_w(speed, curve.torque_nm(n));
+            EXPECT_NEAR(curve.power_w(n), lookup, 1e-9 * std::abs(lookup) + 1e-9);
+            if (n > 0) {
+              EXPECT_GT(curve.torque_nm(n), curve.torque_nm(n - 1));
+            }
+          }
+        }
         const auto t = run(1e9);
         const double t6 = t.generator_nm, t8 = t.traction_motor_nm, q_out = b6 * t6 + b8 * t8;
         const double p = power(t6, t8);

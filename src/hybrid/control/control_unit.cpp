@@ -81,9 +81,9 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
                                        energy.engine_full_load_nm, energy.battery_power_set_w);
     out.compensation_torque_nm = torques.compensation_nm;
   } else {
-    // Electric propulsion: the traction motor's torque matched to the hybrid traction.
+    // Electric propulsion: the machines' wheel torque matched to the hybrid traction.
     const int e = f.electric_mode;
-    const double drive_nm = parts_.split().electric_motor_torque_nm(e, in.pedal, in.soc, state.split.ev_torque_hints[e]);
+    const double drive_nm = parts_.split().electric_wheel_torque_nm(e, in.pedal, in.soc, state.split.ev_torque_hints[e]);
     torques = parts_.electric(state, maps, f, in, engine_state, drive_nm, dt_s, out);
   }
 

@@ -69,8 +69,8 @@ class StrategyParts {
   // 2. A decision taken (the supervisor's or another's): a fired engine starts the engine-speed
   // PI anew; the pedal, the maximum performance and the engine state recorded.
   void take(StrategyState& s, const SupervisorDecision& sup, ControlOutputs& out) const;
-  // 3. Electric propulsion (engine off, cranking or stopping), the traction motor asked for
-  // `drive_nm` (the strategy's demand in electric mode f.electric_mode) while not braking; sets
+  // 3. Electric propulsion (engine off, cranking or stopping), the machines asked for the wheel
+  // torque `drive_nm` (the strategy's demand in electric mode f.electric_mode) while not braking; sets
   // the wanted mode, the cranking target and the regenerative line in `out`.
   SplitTorques electric(StrategyState& s, const MachineMaps& maps, const StepFrame& f, const ControlInputs& in,
                         EngineState engine_state, double drive_nm, double dt_s, ControlOutputs& out) const;
@@ -133,7 +133,8 @@ inline StepFrame StrategyParts::begin(StrategyState& s, const MachineMaps& maps,
              in.acceleration_m_s2,
              in.soc,
              false,
-             in.battery_max_charge_w};
+             in.battery_max_charge_w,
+             in.battery_max_discharge_w};
   return f;
 }
 

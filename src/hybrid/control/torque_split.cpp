@@ -73,6 +73,79 @@ double within_limits(double scale, double base, double d, double lo, double hi) 
   return scale;
 }
 
+// One machine's electric power along a line of its torques, t(x) = t0 + dt x, walked in rising
+// x from where it starts: piecewise linear in x (the power is in torque at a fixed speed), with
+// knots where t(x) passes the curve's. The end segments extend beyond the outer knots. (Walked
+// on the map's own torque axis, y = t / torque_scale, in the direction the line runs on it.)
+class PowerAlong {
+ public:
+  PowerAlong(const PowerCurve& c, double t0, double dt, double x)
+      : axis_(c.axis), row0_(c.row0), row1_(c.row1), n_(c.size), fraction_(c.row_fraction),
+        power_per_y_(c.speed_rad_s * c.torque_scale), loss_scale_(c.loss_scale), y0_(t0 / c.torque_scale),
+        dy_(dt / c.torque_scale), step_(dy_ < 0.0 ? -1 : 1) {
+    // The segment [j, j + 1] holding y(x) (the last knot at or below it, the end segments
+    // extended); the knot behind and the knot ahead on the way.
+    const double y = y0_ + dy_ * x;
+    std::size_t lo = 0, hi = n_ - 1;
+    while (hi - lo > 1) {
+      const std::size_t mid = (lo + hi) / 2;
+      (axis_[mid] <= y ? lo : hi) = mid;
+    }
+    const std::size_t behind = step_ > 0 ? lo : lo + 1;
+    ahead_ = step_ > 0 ? lo + 1 : lo;
+    ya_ = axis_[behind];
+    pa_ = knot_power(behind);
+    enter();
+  }
+  // The x of the next knot on the way (infinity: none ahead).
+  double next_knot() const { return next_x_; }
+  void pass_knot() {
+    ya_ = yb_;
+    pa_ = pb_;
+    ahead_ += static_cast<std::size_t>(step_);
+    enter();
+  }
+  // The power at x on the present segment (between the knot behind and the one ahead).
+  double power(double x) const { return pa_ + slope_ * (y0_ + dy_ * x - ya_); }
+
+ private:
+  double knot_power(std::size_t j) const {
+    return power_per_y_ * axis_[j] + loss_scale_ * (row0_[j] + fraction_ * (row1_[j] - row0_[j]));
+  }
+  void enter() {
+    yb_ = axis_[ahead_];
+    pb_ = knot_power(ahead_);
+    slope_ = (pb_ - pa_) / (yb_ - ya_);
+    // An end knot is none: the end segment extends beyond it.
+    next_x_ = ahead_ - 1 < n_ - 2 && dy_ != 0.0 ? (yb_ - y0_) / dy_ : std::numeric_limits<double>::infinity();
+  }
+  const double *axis_, *row0_, *row1_;
+  std::size_t n_, ahead_ = 0;
+  double fraction_, power_per_y_, loss_scale_, y0_, dy_;
+  int step_;
+  double ya_ = 0.0, pa_ = 0.0, yb_ = 0.0, pb_ = 0.0, slope_ = 0.0, next_x_ = 0.0;
+};
+
+// The two machines' electric power with their torques moved together from (g0, m0) by s (dg, dm):
+// the least s in [0, 1] at which it reaches `level` (0 if it does at s = 0, 1 if at none),
+// solved on the linear piece where it first does.
+double scale_to_power(const PowerCurve& generator, double g0, double dg, const PowerCurve& motor, double m0, double dm,
+                      double level) {
+  PowerAlong pg(generator, g0, dg, 0.0), pm(motor, m0, dm, 0.0);
+  double s0 = 0.0, p0 = pg.power(0.0) + pm.power(0.0);
+  if (p0 >= level) return 0.0;
+  for (;;) {
+    const double s1 = std::min({pg.next_knot(), pm.next_knot(), 1.0});
+    const double p1 = pg.power(s1) + pm.power(s1);
+    if (p1 >= level) return std::clamp(s0 + (level - p0) * (s1 - s0) / (p1 - p0), s0, s1);
+    if (s1 >= 1.0) return 1.0;
+    if (pg.next_knot() == s1) pg.pass_knot();
+    if (pm.next_knot() == s1) pm.pass_knot();
+    s0 = s1;
+    p0 = p1;
+  }
+}
+
 }  // namespace
 
 TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
@@ -92,6 +165,17 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
   const std::vector<double> socs =
       merged_axis({&cal_.socogram.power_w[0].y(), &cal_.socogram.power_w[1].y()}, 0.0, 1.0);
   const double aux = plant_.auxiliary_power_w, cap = cal_.electric.traction_motor_max_torque_nm;
+  const double cap_gen = cal_.electric.generator_max_torque_nm;
+  for (int e = 0; e < 2; ++e) {
+    // With the engine held, the generator's torque reaches the wheels through its planetary set,
+    // the engine's member reacting it: it drives where its motoring torque towards the wheels
+    // loads the one-way clutch (its share of the engine coordinate's torque <= 0), never where it
+    // would turn the engine forward.
+    const double b6 = plant_.electric[e].per_wheel[generator], a6 = plant_.hybrid[e].per_engine[generator];
+    generator_drives_[e] = cap_gen > 0.0 && std::abs(b6) > 1e-12 && a6 * b6 <= 0.0;
+    wheel_cap_nm_[e] = cap * std::abs(plant_.electric[e].per_wheel[traction_motor]) +
+                       (generator_drives_[e] ? cap_gen * std::abs(b6) : 0.0);
+  }
   auto loss_w = [&](double w6, double t6, double w8, double t8) {
     return maps ? maps->generator_loss_w(w6, t6) + maps->traction_motor_loss_w(w8, t8) : 0.0;
   };
@@ -127,8 +211,7 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
           l = split(t_engine, p_mech, t6, t8);
         }
         const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t6 + k.per_wheel[traction_motor] * t8;
-        // The motor may turn backwards in an electric mode (mode 2): the sign follows the gearing.
-        torque.push_back(std::clamp(std::max(wheel, 0.0) / per, -cap, cap));
+        torque.push_back(std::min(std::max(wheel, 0.0), wheel_cap_nm_[e]));
       }
     }
     ev_torque_[e] = numerics::Table2D(pedals, socs, std::move(torque), numerics::Extrapolation::clamp,
@@ -145,7 +228,9 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
           std::min(cal_.pedal_peak_torque_fraction(p) * plant_.engine_peak_torque_nm, plant_.engine_full_load_nm(sp));
       const double t_gen = -k.per_engine[engine] * t_engine / k.per_engine[generator];
       const double wheel = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * t_gen;
-      torque.push_back(std::clamp(wheel / plant_.electric[e].per_wheel[traction_motor], -cap, cap));
+      // The motor may turn backwards in an electric mode (mode 2): the sign follows the gearing.
+      const double per = plant_.electric[e].per_wheel[traction_motor];
+      torque.push_back(per * std::clamp(wheel / per, -cap, cap));
     }
     pedal_demand_[e] = numerics::Table1D(pedals, torque, numerics::Extrapolation::clamp, "ECMS pedal demand");
   }
@@ -180,12 +265,17 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
   const double ceiling_fade = 1.0 - v / cal_.electric.ceiling_speed_m_s;
   const bool has_ceiling = ceiling_fade > 0.0 && !in.max_performance;
-  // The electric take-off's motor torque for this pedal, which the floor, the ceiling and the
-  // run-up's floor below are made of (looked up once, where one of them applies).
-  const double t_electric = fade > 0.0 || has_ceiling || (running_up && tmode < 2)
-                                ? electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
-                                : 0.0;
-  double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] * t_electric : 0.0;
+  // The electric take-off's wheel torque for this pedal, which the floor, the ceiling and the
+  // run-up's floor below are made of (looked up once, where one of them applies), within the
+  // motor's cap: in hybrid drive the generator holds the engine speed, so the motor alone gives
+  // them.
+  const double motor_wheel_cap = cal_.electric.traction_motor_max_torque_nm *
+                                 std::abs(plant_.electric[e_mode].per_wheel[traction_motor]);
+  const double q_electric =
+      fade > 0.0 || has_ceiling || (running_up && tmode < 2)
+          ? std::min(electric_wheel_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]), motor_wheel_cap)
+          : 0.0;
+  double q_floor = fade > 0.0 ? fade * q_electric : 0.0;
   // Near standstill the battery's set point, met through a motor that barely turns, asks it
   // for the power divided by its speed: the wheel torque would follow every change of the
   // engine's speed loop and of the machines' losses with that gain (step by step between the
@@ -193,8 +283,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   // most the electric take-off's torque for this pedal, divided by the fade to the ceiling
   // speed (no ceiling from it on), and the battery takes the difference; full pedal keeps the
   // hybrid's whole traction.
-  const double q_ceiling = has_ceiling ? plant_.electric[e_mode].per_wheel[traction_motor] * t_electric / ceiling_fade
-                                       : std::numeric_limits<double>::infinity();
+  const double q_ceiling = has_ceiling ? q_electric / ceiling_fade : std::numeric_limits<double>::infinity();
   // The traction felt is the machines' and the engine's wheel torque less the reaction of the
   // engine's acceleration through the coupled inertia: the floor holds for the felt traction
   // too. The speed loop brings the engine back from below its set point (in mode 2 at 0.37
@@ -207,7 +296,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     // point holds the machines' power): the traction stays at least the electric drive's for
     // this pedal, with the reaction of the engine's acceleration through the coupled inertia
     // (as while cranking), the battery giving the difference.
-    const double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] * t_electric +
+    const double q_run_up = q_electric +
                             plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m);
     q_floor = std::max(q_floor, q_run_up);
   }
@@ -246,6 +335,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     const double q_low = floor_applies ? q_floor : 0.0;
     const double q_bound = q_wheels < q_low ? q_low : std::min(q_wheels, q_ceiling);
     if (band_applies && q_bound != q_wheels) {
+      const double t_g0 = t_g, t_m0 = t_m;
       if (std::abs(a8) > 1e-9 && regular_pair) {
         // Both machines act on both coordinates (mode 2): the pair that gives the engine
         // coordinate rhs and the wheels the floor together.
@@ -255,6 +345,19 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
         t_m = std::clamp(t_m + (q_bound - q_wheels) * inv_b8, tm_min, tm_max);
       }
       if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
+      // The floor only as far as the battery's discharge bound delivers it: beyond it the
+      // machines would not get their power (the motor cut first), and in mode 2, where the
+      // motor acts on the engine coordinate too, the engine speed control would lose its
+      // torque. Speed control has priority: the torques move from the unfloored split towards
+      // the floor's (both give the engine coordinate rhs) as far as the bound allows.
+      const double bound_w = in.battery_max_discharge_w - aux;
+      if (q_bound > q_wheels &&
+          maps.generator_electric_power_w(w6, t_g) + maps.traction_motor_electric_power_w(w8, t_m) > bound_w) {
+        const double scale = scale_to_power(maps.generator_power_curve(w6), t_g0, t_g - t_g0,
+                                            maps.traction_motor_power_curve(w8), t_m0, t_m - t_m0, bound_w);
+        t_g = t_g0 + scale * (t_g - t_g0);
+        t_m = t_m0 + scale * (t_m - t_m0);
+      }
     }
     return maps.generator_loss_w(w6, t_g) + maps.traction_motor_loss_w(w8, t_m);
   };
@@ -330,17 +433,18 @@ SplitTorques TorqueSplit::lockup(TorqueSplitState& state, const MachineMaps& map
 }
 
 SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int e,
-                                   EngineState engine_state, bool engaging, double drive_nm, double regen_line_w,
+                                   EngineState engine_state, bool engaging, double drive_wheel_nm, double regen_line_w,
                                    double battery_max_discharge_w, double dt_s) const {
   SplitTorques out;
   state.memory.valid = false;
   const bool braking = in.brake.braking;
   const double gen_min = in.limits.generator_min_nm, gen_max = in.limits.generator_max_nm;
   const double tm_min = in.limits.traction_motor_min_nm, tm_max = in.limits.traction_motor_max_nm;
-  double t_gen = 0.0;
-  double t_tm = braking ? 0.0 : drive_nm;
+  double t_gen = 0.0, t_tm = 0.0;
+  const double q_drive = braking ? 0.0 : drive_wheel_nm;
   if (engaging) {
-    t_tm = 0.0;
+  } else if (engine_state == EngineState::off) {
+    if (!braking) electric_drive(maps, in, e, q_drive, battery_max_discharge_w, t_gen, t_tm);
   } else if (engine_state == EngineState::cranking || engine_state == EngineState::stopping) {
     // The generator spins the engine up (or lets it down) while the pair keeps the traction
     // of electric drive: Q_engine = u from the PI (below the stop speed none: the engine comes
@@ -374,7 +478,6 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       if (in.engine_rad_s <= 0.0) a_engine = std::max(a_engine, 0.0);
       return inertia.coupling_kgm2 * a_engine;
     };
-    const double q_drive = plant_.electric[e].per_wheel[traction_motor] * t_tm;
     const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
     const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
     const double det = a6 * b8 - a8 * b6;
@@ -477,6 +580,71 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
   out.generator_nm = t_gen;
   out.traction_motor_nm = t_tm;
   return out;
+}
+
+void TorqueSplit::electric_drive(const MachineMaps& maps, const SplitInputs& in, int e, double q, double battery_max_discharge_w,
+                                 double& t6, double& t8) const {
+  // Electric drive with the engine held (thesis 4.4.2, fig. 4.7: both machines drive): the
+  // wheel torque q shared as x (generator) + (q - x) (motor), each machine motoring towards the
+  // wheels only (no power circulating between them), within its torque limits at its speed and
+  // its calibrated cap, and the one-way clutch's reaction never negative (the machines' torque on
+  // the engine coordinate, Q_engine = a6 t6 + a8 t8 <= 0: the engine is not turned forward); the
+  // share is the one of least electric power from the machines' maps at their speeds; both are
+  // then scaled down together to the battery's discharge power less the auxiliaries.
+  const double b6 = plant_.electric[e].per_wheel[generator], b8 = plant_.electric[e].per_wheel[traction_motor];
+  t6 = 0.0;
+  t8 = q / b8;
+  if (!generator_drives_[e] || q <= 0.0) return;  // the motor alone, as limited by electric()
+  const double a6 = plant_.hybrid[e].per_engine[generator], a8 = plant_.hybrid[e].per_engine[traction_motor];
+  const double cap6 = cal_.electric.generator_max_torque_nm, cap8 = cal_.electric.traction_motor_max_torque_nm;
+  // The largest wheel torque a machine gives motoring towards the wheels.
+  auto reach = [](double b, double lo, double hi, double cap) {
+    return b > 0.0 ? b * std::max(0.0, std::min(hi, cap)) : b * std::min(0.0, std::max(lo, -cap));
+  };
+  const double x6_max = reach(b6, in.limits.generator_min_nm, in.limits.generator_max_nm, cap6);
+  const double x8_max = reach(b8, in.limits.traction_motor_min_nm, in.limits.traction_motor_max_nm, cap8);
+  // The machines' torque on the engine coordinate per unit of their wheel torque: c6 <= 0 (the
+  // generator drives only so); a motor with c8 > 0 needs the generator's share to hold it.
+  const double c6 = a6 / b6, c8 = a8 / b8;
+  const double q_max = x6_max + (c8 > 0.0 ? std::min(x8_max, -c6 * x6_max / c8) : x8_max);
+  q = std::min(q, q_max);
+  double x_lo = std::max(0.0, q - x8_max), x_hi = std::min(q, x6_max);
+  if (c8 > 0.0) x_lo = std::max(x_lo, c8 * q / (c8 - c6));
+  x_lo = std::min(x_lo, x_hi);
+  // The electric power is piecewise linear in x (each machine's is in its torque at its speed,
+  // its torque linear in x), so its least value on [x_lo, x_hi] lies at an end or at a knot of
+  // either machine's map: all of them are compared (the maps are not convex in torque: the
+  // least power need not be where the machines' marginal powers meet).
+  const PowerCurve gen = maps.generator_power_curve(in.generator_rad_s);
+  const PowerCurve motor = maps.traction_motor_power_curve(in.traction_motor_rad_s);
+  PowerAlong p6(gen, 0.0, 1.0 / b6, x_lo), p8(motor, q / b8, -1.0 / b8, x_lo);
+  double x = x_lo, least = p6.power(x_lo) + p8.power(x_lo);
+  for (;;) {
+    const double knot = std::min(p6.next_knot(), p8.next_knot());
+    if (!(knot < x_hi)) break;
+    if (p6.next_knot() == knot) p6.pass_knot();
+    if (p8.next_knot() == knot) p8.pass_knot();
+    const double xk = std::max(knot, x_lo), p = p6.power(xk) + p8.power(xk);
+    if (p < least) {
+      least = p;
+      x = xk;
+    }
+  }
+  if (const double p = p6.power(x_hi) + p8.power(x_hi); p < least) {
+    least = p;
+    x = x_hi;
+  }
+  t6 = x / b6;
+  t8 = (q - x) / b8;
+  // The battery's discharge power: both torques scaled by one factor, where the power (again
+  // piecewise linear in it) first reaches the bound, a rounding's worth inside it (beyond it,
+  // electric() would cut the motor by the map's inverse).
+  const double p_max = battery_max_discharge_w - in.auxiliary_power_w;
+  if (least > p_max) {
+    const double scale = (1.0 - 1e-12) * scale_to_power(gen, 0.0, t6, motor, 0.0, t8, p_max);
+    t6 *= scale;
+    t8 *= scale;
+  }
 }
 
 }  // namespace hevsim::control

@@ -180,13 +180,48 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   13.76}, missed 4.68 -> 5.76 s; WLTC 3b 891.2106961299793 -> 891.0680648356036 g (-0.016 %), SOC
 //   0.5999453532773125 -> 0.6000137439833476, modes {0, 820.02, 0, 868.91, 111.07} -> {0, 820.07,
 //   0, 868.85, 111.08}.
+// - Issue 18 item 6c, electric drive with both machines (fig. 4.7): the generator drives beside
+//   the traction motor with the engine held on the one-way clutch, the electric propulsion
+//   torque a wheel torque shared at the least electric power, capped by both machines' caps
+//   (the hybrid take-off and run-up floors keep the motor's cap):
+//   NEDC 378.8079814181928 -> 377.5314197631889 g (-0.34 %), SOC 0.5729252368929632 ->
+//   0.5755703998403306, modes {0, 690.71, 0, 364.32, 124.97} -> {0, 690.74, 0, 364.29, 124.97};
+//   FTP-75 610.4006889409709 -> 603.3945622445791 g (-1.15 %), SOC 0.5172654251800416 ->
+//   0.5177663288180346, modes {3.13, 931.81, 108.50, 776.39, 54.17} -> {6.67, 935.58, 104.20,
+//   773.38, 54.17}; US06 609.1180854963992 -> 605.9699104566728 g (-0.52 %), SOC
+//   0.624479448229131 -> 0.6220078810966657, modes {5.67, 102.09, 17.17, 460.78, 14.29} -> {6.60,
+//   103.12, 18.10, 458.41, 13.77}, missed 4.76 -> 2.69 s; WLTC 3b 877.0744055740699 ->
+//   874.1250571264344 g (-0.34 %), SOC 0.5848983748987607 -> 0.5876095563842476, modes {0,
+//   819.91, 0, 868.98, 111.11} -> {0, 819.97, 0, 868.92, 111.11}; starts unchanged.
+// - The hybrid split's take-off and run-up floors within the battery's discharge bound (the
+//   plant cut the motor beyond it, and in mode 2 the engine-speed control with it): US06
+//   605.9699104566728 -> 606.6458870102971 g (+0.11 %), SOC 0.6220078810966657 ->
+//   0.6235955475670956, modes {6.60, 103.12, 18.10, 458.41, 13.77} -> {6.60, 103.12, 19.84,
+//   456.67, 13.77}, missed 2.69 s unchanged; NEDC, FTP-75 and WLTC 3b bit for bit.
+// - The mode-2 SOCogram, the fuel below idle, the all-cycles fixes and electric drive with both
+//   machines together (merged): NEDC 389.89030929322547 -> 388.3788356846805 g, SOC
+//   0.5837441948391369 -> 0.5861287729261182, modes {0, 690.76, 0, 364.27, 124.97}; FTP-75
+//   615.1398001199963 -> 610.5388395077969 g, SOC 0.5276339309562476, modes {50.63, 931.68, 57.31,
+//   780.19, 54.19}, starts 23 -> 22; US06 610.8339553622027 -> 608.5399238875397 g, SOC
+//   0.6260816667138595, modes {6.62, 103.11, 19.06, 456.87, 14.34}, missed 4.68 -> 2.65 s; WLTC 3b
+//   891.2106961299793 -> 887.665201251707 g, SOC 0.6021179396051384, modes {0, 820.08, 0, 868.83,
+//   111.09}.
+// - Electric drive with both machines, the least-power share at the maps' knots (the power is
+//   piecewise linear in the share: every knot and end compared, where the golden-section search
+//   stopped within its bracket or at a local minimum) and the battery's bound solved on its linear
+//   piece (instead of bisections): NEDC 388.3788356846805 -> 388.3788332003721 g, SOC
+//   0.5861287729261182 -> 0.5861287769004017; FTP-75 610.5388395077969 -> 610.5388339077772 g, SOC
+//   0.5276339309562476 -> 0.5276339374113702; US06 608.5399238875397 -> 608.5399234624351 g, SOC
+//   0.6260816667138595 -> 0.626081669948165; WLTC 3b 887.665201251707 -> 887.6651901044895 g, SOC
+//   0.6021179396051384 -> 0.6021179494040453; mode times, starts and missed seconds unchanged.
+// - MERGED_PLACEHOLDER
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
-        Golden{"nedc", 389.3579039670196, 0.5854145554805029, {151.72, 538.53, 0.00, 364.78, 124.97}, 5, 0.00},
-        Golden{"ftp75", 609.9972543692222, 0.519432031500371, {123.17, 853.69, 78.44, 764.50, 54.20}, 23, 0.00},
-        Golden{"us06", 612.0914037912436, 0.6264371740753161, {2.00, 105.67, 15.60, 462.97, 13.76}, 8, 5.76},
-        Golden{"wltc3b", 891.0680648356036, 0.6000137439833476, {0.00, 820.07, 0.00, 868.85, 111.08}, 17, 0.00}),
+        Golden{"nedc", 388.3788332003721, 0.5861287769004017, {0.00, 690.76, 0.00, 364.27, 124.97}, 5, 0.00},
+        Golden{"ftp75", 610.5388339077772, 0.5276339374113702, {50.63, 931.68, 57.31, 780.19, 54.19}, 22, 0.00},
+        Golden{"us06", 608.5399234624351, 0.626081669948165, {6.62, 103.11, 19.06, 456.87, 14.34}, 8, 2.65},
+        Golden{"wltc3b", 887.6651901044895, 0.6021179494040453, {0.00, 820.08, 0.00, 868.83, 111.09}, 17, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });
 
 }  // namespace

@@ -50,6 +50,12 @@ void print_text(const optimal::Comparison& c) {
                            r.grid.engine_start_g > 0
                                ? fmt::format(", {:.2f} g each, {:.1f} g of the minimum", r.grid.engine_start_g, r.start_cost_g)
                                : std::string(" (free: no start cost)"));
+  std::cout << fmt::format("  engine speed    {}\n",
+                           r.grid.engine_speed_bins > 0
+                               ? fmt::format("{} bins in the state; its changes, starts and stops {:.1f} g of the minimum "
+                                             "(driveline kinetic energy through the machines at {:.2f})",
+                                             r.grid.engine_speed_bins, r.inertia_cost_g, r.grid.inertia_efficiency)
+                               : std::string("changes free (not in the state)"));
   std::cout << fmt::format("  controls        {:.0f} per stage, {:.0f} kept after pruning; {} threads, {:.2f} s\n",
                            r.mean_controls, r.mean_kept, r.threads, r.solve_s);
   std::cout << fmt::format("  physical floor  {:8.1f} g   (road load at the engine's best efficiency, lossless regeneration)\n",

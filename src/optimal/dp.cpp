@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <barrier>
 #include <chrono>
@@ -34,6 +35,9 @@ using transmission::MemberVector;
 constexpr double boundary_tolerance = 1e-9;
 // The most grid values (stages x SOC nodes) a solve keeps (8 bytes each: 1.6 GB).
 constexpr double max_grid_values = 2e8;
+// The most engine-speed bins of the DP's state (GridSettings::engine_speed_bins).
+constexpr int max_speed_bins = 31;
+constexpr int max_layers = 2 * (max_speed_bins + 1);
 
 double d(std::size_t v) { return static_cast<double>(v); }
 
@@ -50,6 +54,8 @@ nlohmann::json GridSettings::to_json() const {
           {"split_points", split_points},
           {"brake_fraction_points", brake_fraction_points},
           {"engine_start_g", engine_start_g},
+          {"engine_speed_bins", engine_speed_bins},
+          {"inertia_efficiency", inertia_efficiency},
           {"file", file.string()}};
 }
 
@@ -76,6 +82,8 @@ GridSettings read_grid(io::TomlReader r) {
   brake.finish();
   auto cost = r.table("cost");
   g.engine_start_g = cost.number("engine_start_g", io::between(0.0, 100.0));
+  g.engine_speed_bins = static_cast<int>(cost.integer("engine_speed_bins", 0, max_speed_bins));
+  g.inertia_efficiency = cost.number("inertia_efficiency", io::between(0.5, 1.0));
   cost.finish();
   r.finish();
   g.file = r.file();
@@ -376,10 +384,16 @@ void ControlSet::controls_of(const Variant& var, const Stage& s, std::vector<Con
 
 namespace {
 
+constexpr std::array<double, max_layers> filled(double x) {
+  std::array<double, max_layers> a{};
+  for (auto& v : a) v = x;
+  return a;
+}
+
 struct Boundary {
   bool on = false;
   double soc = 0;
-  double cost[4] = {inf, inf, inf, inf};  // per layer of the state (Solver::layer)
+  std::array<double, max_layers> cost = filled(inf);  // per layer of the state (Solver::layer)
   std::size_t first_node = 0;  // the first node at or above it
 };
 
@@ -400,7 +414,9 @@ class Solver {
     n_ = std::max<std::size_t>(n_, 2);
     h_ = (g.soc_max - g.soc_min) / d(n_ - 1);
     inv_h_ = 1.0 / h_;
-    if (d(n_) * d(stages_.size() + 1) * (g.engine_start_g > 0 ? 4.0 : 2.0) > max_grid_values)
+    engine_layers_ = g.engine_speed_bins > 0 ? g.engine_speed_bins + 1 : g.engine_start_g > 0 ? 2 : 1;
+    layers_ = 2 * engine_layers_;
+    if (d(n_) * d(stages_.size() + 1) * layers_ > max_grid_values)
       throw io::DataError(fmt::format("optimal: {} stages x {} SOC nodes exceed the {:g} grid values a solve may keep: "
                                       "a coarser soc.step or a shorter cycle",
                                       stages_.size(), n_, max_grid_values));
@@ -424,8 +440,27 @@ class Solver {
     sync_itot_ = v.transmission.synchronous_itot(v.mode_index[0], v.mode_index[1]);
     const auto& ep = v.engine.params();
     engine_speed_step_ = (ep.max_speed_rad_s - ep.idle_speed_rad_s) / (g.engine_speed_points - 1);
-    engine_layers_ = g.engine_start_g > 0 ? 2 : 1;
-    layers_ = 2 * engine_layers_;
+    bins_ = g.engine_speed_bins;
+    bin_w_lo_ = ep.idle_speed_rad_s;
+    bin_width_ = (ep.max_speed_rad_s - ep.idle_speed_rad_s) / std::max(1, bins_);
+    if (bins_ > 0) {
+      // The engine coordinate's reflected inertia and its coupling with the wheels' in the
+      // power-split modes of each clutch (mode 1's, mode 2's; lock-up is mode 2's clutch).
+      for (std::size_t cl = 0; cl < 2; ++cl) {
+        const std::size_t mode = v.mode_index[cl];
+        const auto M = v.transmission.reflected_inertia(mode, false);
+        const auto free = v.transmission.free_coordinates(mode, false);
+        Index cw = -1, ce = -1;
+        for (std::size_t j = 0; j < free.size(); ++j) {
+          if (free[j] == v.m_wheels) cw = static_cast<Index>(j);
+          if (free[j] == v.m_engine) ce = static_cast<Index>(j);
+        }
+        if (cw < 0 || ce < 0) throw io::DataError("optimal: cost.engine_speed_bins needs the engine and the wheels free in the power-split modes");
+        inertia_engine_[cl] = M(ce, ce);
+        inertia_coupling_[cl] = M(ce, cw);
+      }
+      g_per_j_ = 1.0 / (engine_best_point(v.engine).efficiency * ep.fuel_lhv_j_per_g);
+    }
     threads_ = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
     threads_ = static_cast<unsigned>(std::min<std::size_t>(threads_, n_));
   }
@@ -433,6 +468,7 @@ class Solver {
   Result run() {
     const auto t0 = std::chrono::steady_clock::now();
     build_controls();
+    tabulate_transitions();
     backward();
     Result res = forward();
     res.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -454,14 +490,19 @@ class Solver {
   double charge_threshold_ = 0, max_charge_ = 0, max_discharge_ = 0;
   unsigned threads_ = 1;
   double wheel_radius_m_ = 0, sync_itot_ = 0, engine_speed_step_ = 0;  // the 1-2 shift's synchronous point
-  int engine_layers_ = 1;  // engine states in the DP's state: 2 with a start cost
+  int engine_layers_ = 1;  // engine states in the DP's state: 2 with a start cost, bins + 1 with speed bins
   int layers_ = 2;         // engine states x the two mode clutches (Solver::layer)
+  int bins_ = 0;           // the engine's speed bins (GridSettings::engine_speed_bins)
+  double bin_w_lo_ = 0, bin_width_ = 1;
+  double inertia_engine_[2] = {0, 0}, inertia_coupling_[2] = {0, 0};  // per clutch, kg m2
+  double g_per_j_ = 0;     // fuel per joule at the engine's best efficiency
+  std::vector<double> trans_;  // per stage, layers x layers: the cost of the layer change, g
   std::vector<std::vector<Control>> kept_;  // per stage, sorted by battery power
   double generated_ = 0;
   std::vector<double> J_;                   // (stages + 1) x nodes
   std::vector<Boundary> bound_;
   std::vector<double> floor_;               // layers x nodes: the stage ahead's (tabulate_floor)
-  double floor_margin_[4] = {0, 0, 0, 0};
+  std::array<double, max_layers> floor_margin_ = filled(0.0);
 
   double node_soc(std::size_t i) const { return nodes_[i].soc; }
   // The layers of the state beside the SOC: layer = 2 x engine + clutch. engine: 0 the engine
@@ -495,9 +536,53 @@ class Solver {
   const double* row(std::size_t k, int e = 0) const {
     return J_.data() + (k * layers_ + static_cast<std::size_t>(e)) * n_;
   }
-  int next_layer(const Control& c) const { return 2 * (engine_layers_ == 2 && c.fuel_on ? 1 : 0) + clutch_of(c.mode); }
-  double start_cost(int e, const Control& c) const {
-    return engine_layers_ == 2 && e / 2 == 0 && c.fuel_on ? grid_.engine_start_g : 0.0;
+  // The engine's state a control leaves: with speed bins 0 at rest, 1 + its speed's bin while it
+  // turns (fuelled or dragged); else 1 fuelled with a start cost, 0 otherwise.
+  int engine_state_of(const Control& c) const {
+    if (bins_ > 0) {
+      if (!(c.engine_speed_rad_s > 0)) return 0;
+      const int b = static_cast<int>(std::floor((c.engine_speed_rad_s - bin_w_lo_) / bin_width_));
+      return 1 + std::clamp(b, 0, bins_ - 1);
+    }
+    return engine_layers_ == 2 && c.fuel_on ? 1 : 0;
+  }
+  int next_layer(const Control& c) const { return 2 * engine_state_of(c) + clutch_of(c.mode); }
+  // The kinetic energy of the engine coordinate and its coupling with the wheels' at wheel speed
+  // ww in layer e (its bin's centre speed; 0 at rest), J.
+  double kinetic_j(int e, double ww) const {
+    const int es = e / 2, c = e % 2;
+    if (es == 0) return 0.0;
+    const double w = bin_w_lo_ + (es - 0.5) * bin_width_;
+    return 0.5 * inertia_engine_[c] * w * w + inertia_coupling_[c] * ww * w;
+  }
+  // The cost of going from layer `from` to layer `to` at the start of stage k, g: the start cost
+  // from an engine at rest (or unfuelled, without bins), and with bins the kinetic energy change
+  // at the wheels' speed there through the machines, drawn / efficiency or returned x efficiency.
+  double inertia_cost_g(std::size_t k, int from, int to) const {
+    if (bins_ == 0) return 0.0;
+    const Stage& st = stages_[k];
+    const double ww = std::max(0.0, st.speed_m_s - 0.5 * st.accel_m_s2 * st.dt_s) / wheel_radius_m_;
+    const double de = kinetic_j(to, ww) - kinetic_j(from, ww);
+    const double eta = grid_.inertia_efficiency;
+    // A stop lets the engine down on its own friction: what it would give back is lost.
+    if (to / 2 == 0 && de < 0) return 0.0;
+    return (de > 0 ? de / eta : de * eta) * g_per_j_;
+  }
+  double start_part_g(int from, int to) const {
+    return engine_layers_ >= 2 && grid_.engine_start_g > 0 && from / 2 == 0 && to / 2 >= 1 ? grid_.engine_start_g : 0.0;
+  }
+  void tabulate_transitions() {
+    const auto L = static_cast<std::size_t>(layers_);
+    trans_.assign(stages_.size() * L * L, 0.0);
+    for (std::size_t k = 0; k < stages_.size(); ++k)
+      for (int a = 0; a < layers_; ++a)
+        for (int b = 0; b < layers_; ++b)
+          trans_[(k * L + static_cast<std::size_t>(a)) * L + static_cast<std::size_t>(b)] =
+              start_part_g(a, b) + inertia_cost_g(k, a, b);
+  }
+  double trans(std::size_t k, int from, int to) const {
+    const auto L = static_cast<std::size_t>(layers_);
+    return trans_[(k * L + static_cast<std::size_t>(from)) * L + static_cast<std::size_t>(to)];
   }
 
   // The SOC after a stage at terminal power p (Battery::solve, then Battery::advance's step).
@@ -550,8 +635,8 @@ class Solver {
     for (std::size_t u = 0; u < list.size(); ++u) {
       const Control& c = list[u];
       if (!feasible(b, c.battery_power_w) || !allowed(stages_[k], e, c)) continue;
-      const double cost =
-          c.fuel_g_s * dt + start_cost(e, c) + interp(k + 1, next_layer(c), next_soc(b, c.battery_power_w, dt));
+      const int next = next_layer(c);
+      const double cost = c.fuel_g_s * dt + trans(k, e, next) + interp(k + 1, next, next_soc(b, c.battery_power_w, dt));
       if (cost < best_cost) {
         best_cost = cost;
         best_i = static_cast<std::ptrdiff_t>(u);
@@ -562,12 +647,11 @@ class Solver {
 
   // One stage's controls laid out for the node loop. A control's plant cost and its next SOC do
   // not depend on the layer it is taken from; the layer only decides whether it is allowed (the
-  // clutch it needs) and whether it pays a start (the engine state before).
+  // clutch it needs) and what the change of layer costs (trans: the layer before and the next).
   struct StageTable {
     std::vector<double> power;     // battery power, W
     std::vector<double> charge_w;  // the power the SOC sees at the open-circuit voltage: x the coulombic efficiency when charging
-    std::vector<double> cost_off;  // fuel x dt + the start cost, from a layer with the engine off
-    std::vector<double> cost_on;   // fuel x dt, from a layer with the engine fuelled
+    std::vector<double> cost;      // fuel x dt
     std::vector<int> next;         // the next layer
     std::vector<int> need;         // the clutch needed before it + 1 (0: either)
   };
@@ -575,16 +659,13 @@ class Solver {
     const double dt = stages_[k].dt_s;
     t.power.clear();
     t.charge_w.clear();
-    t.cost_off.clear();
-    t.cost_on.clear();
+    t.cost.clear();
     t.next.clear();
     t.need.clear();
     for (const auto& c : list) {
       t.power.push_back(c.battery_power_w);
       t.charge_w.push_back(c.battery_power_w >= 0 ? c.battery_power_w : eta_ * c.battery_power_w);
-      // As best() sums them: fuel x dt + start cost, then the cost-to-go.
-      t.cost_off.push_back(c.fuel_g_s * dt + start_cost(0, c));
-      t.cost_on.push_back(c.fuel_g_s * dt + start_cost(layers_ - 1, c));
+      t.cost.push_back(c.fuel_g_s * dt);
       t.next.push_back(next_layer(c));
       t.need.push_back(needs_clutch(stages_[k], c) + 1);
     }
@@ -615,12 +696,52 @@ class Solver {
   // at the open-circuit voltage bounds the pack's from below when discharging, from above when
   // charging) is no lower than the least found: the minimum is the same, bit for bit. The
   // controls least at the node before (hint) are tried first.
+  // Per node: the least of fuel x dt + the cost-to-go over the controls of each next layer and
+  // needed clutch (lowest, arg: [next layer x 3 + needed clutch + 1]); a layer's value is then the
+  // least over the next layers it may reach of the change's cost plus that.
+  // threshold: per bucket, what a control must stay below to lower some layer's value (from the
+  // values the hints reach; +inf before them).
+  struct NodeScratch {
+    std::vector<double> lowest, threshold, upper;
+    std::vector<std::ptrdiff_t> arg, hint;
+    std::array<double, max_layers> either_0{}, either_1{}, most_0{}, most_1{};
+    std::array<std::size_t, max_layers> filled_next{};
+    void reset(int layers) {
+      lowest.assign(static_cast<std::size_t>(layers) * 3, inf);
+      threshold.assign(lowest.size(), inf);
+      upper.assign(static_cast<std::size_t>(layers), inf);
+      arg.assign(lowest.size(), -1);
+      if (hint.size() != lowest.size()) hint.assign(lowest.size(), -1);
+    }
+  };
+  // The layers' values from the buckets: out[e] = min over next layers n of the change's cost
+  // plus the least of the bucket needing either clutch and the one needing e's.
+  void layer_values(const double* tr, const double* lowest, double* out, NodeScratch& ns) const {
+    const auto L = static_cast<std::size_t>(layers_);
+    std::size_t m = 0;  // the next layers some control reaches, with their least per clutch before
+    for (std::size_t n = 0; n < L; ++n) {
+      const double a = std::min(lowest[n * 3], lowest[n * 3 + 1]), b = std::min(lowest[n * 3], lowest[n * 3 + 2]);
+      if (a < inf || b < inf) {
+        ns.filled_next[m] = n;
+        ns.either_0[m] = a;
+        ns.either_1[m] = b;
+        ++m;
+      }
+    }
+    for (std::size_t e = 0; e < L; ++e) {
+      const double* g = e % 2 == 0 ? ns.either_0.data() : ns.either_1.data();
+      const double* row = tr + e * L;
+      double v = inf;
+      for (std::size_t j = 0; j < m; ++j) v = std::min(v, row[ns.filled_next[j]] + g[j]);
+      out[e] = v;
+    }
+  }
   void best_all(std::size_t k, const components::BatteryState& b, const StageTable& t, double* out,
-                std::ptrdiff_t (&hint)[2][3]) const {
+                NodeScratch& ns) const {
     const double dt = stages_[k].dt_s;
-    double lowest[2][3] = {{inf, inf, inf}, {inf, inf, inf}};  // [engine state before][needed clutch + 1]
-    std::ptrdiff_t arg[2][3] = {{-1, -1, -1}, {-1, -1, -1}};
-    const bool two_engine_states = engine_layers_ == 2;
+    ns.reset(layers_);
+    double* lowest = ns.lowest.data();
+    std::ptrdiff_t* arg = ns.arg.data();
     const double soc_per_w = dt * inv_q_ / b.voc_v, x0 = (b.soc - nodes_[0].soc) * inv_h_;
     const double x_per_w = soc_per_w * inv_h_, top = d(n_ - 1);
     const std::size_t first_ahead = bound_[k + 1].on ? bound_[k + 1].first_node : 0;
@@ -647,33 +768,42 @@ class Solver {
           ahead_floor = line < F[j] ? line : F[j];  // F[j] when the line is NaN (a node at inf)
         }
       }
-      if (t.cost_off[u] + ahead_floor >= lowest[0][need] &&
-          (!two_engine_states || t.cost_on[u] + ahead_floor >= lowest[1][need]))
-        return;
-      const double ahead = interp(k + 1, t.next[u], next_soc(b, p, dt));
-      const double off = t.cost_off[u] + ahead;
-      if (off < lowest[0][need]) {
-        lowest[0][need] = off;
-        arg[0][need] = static_cast<std::ptrdiff_t>(u);
-      }
-      if (two_engine_states) {
-        const double on = t.cost_on[u] + ahead;
-        if (on < lowest[1][need]) {
-          lowest[1][need] = on;
-          arg[1][need] = static_cast<std::ptrdiff_t>(u);
-        }
+      const std::size_t bucket = next * 3 + static_cast<std::size_t>(need);
+      double& best_here = lowest[bucket];
+      const double least = t.cost[u] + ahead_floor;
+      if (least >= best_here || least >= ns.threshold[bucket]) return;
+      const double v = t.cost[u] + interp(k + 1, t.next[u], next_soc(b, p, dt));
+      if (v < best_here) {
+        best_here = v;
+        arg[bucket] = static_cast<std::ptrdiff_t>(u);
       }
     };
-    for (const auto& h : hint)
-      for (const auto u : h)
-        if (u >= 0 && static_cast<std::size_t>(u) < t.power.size()) visit(static_cast<std::size_t>(u));
-    for (std::size_t u = 0; u < t.power.size(); ++u) visit(u);
-    for (int e = 0; e < layers_; ++e) {
-      const int engine = e / 2, clutch = e % 2;
-      out[e] = std::min(lowest[engine][0], lowest[engine][1 + clutch]);
+    for (const auto u : ns.hint)
+      if (u >= 0 && static_cast<std::size_t>(u) < t.power.size()) visit(static_cast<std::size_t>(u));
+    const auto L = static_cast<std::size_t>(layers_);
+    const double* tr = trans_.data() + k * L * L;
+    if (L > 2) {
+      // A control into next layer n lowers layer e's value only below upper[e] - tr[e][n] (the
+      // value the hints reach): the bucket's threshold is the largest of that over the layers
+      // it is allowed from (needing either clutch: all; else those of its clutch).
+      layer_values(tr, lowest, ns.upper.data(), ns);
+      ns.most_0.fill(-inf);
+      ns.most_1.fill(-inf);
+      for (std::size_t e = 0; e < L; ++e) {
+        double* most = e % 2 == 0 ? ns.most_0.data() : ns.most_1.data();
+        const double* row = tr + e * L;
+        const double up = ns.upper[e];
+        for (std::size_t n = 0; n < L; ++n) most[n] = std::max(most[n], up - row[n]);
+      }
+      for (std::size_t n = 0; n < L; ++n) {
+        ns.threshold[n * 3] = std::max(ns.most_0[n], ns.most_1[n]);
+        ns.threshold[n * 3 + 1] = ns.most_0[n];
+        ns.threshold[n * 3 + 2] = ns.most_1[n];
+      }
     }
-    for (int e = 0; e < 2; ++e)
-      for (int c = 0; c < 3; ++c) hint[e][c] = arg[e][c];
+    for (std::size_t u = 0; u < t.power.size(); ++u) visit(u);
+    layer_values(tr, lowest, out, ns);
+    ns.hint.swap(ns.arg);
   }
 
   // Per stage, the controls kept: dominated ones dropped (fuel and battery power both no
@@ -693,15 +823,18 @@ class Solver {
     std::vector<Control> out;
     // A control is compared with those of the same next layer that are allowed wherever it is:
     // those allowed from either clutch, and those needing the same clutch as it.
-    double lowest_any[4] = {inf, inf, inf, inf}, lowest_needing[4][2] = {{inf, inf}, {inf, inf}, {inf, inf}, {inf, inf}};
+    std::array<double, max_layers> lowest_any = filled(inf);
+    std::array<double, 2 * max_layers> lowest_needing{};
+    lowest_needing.fill(inf);
     for (const auto i : order) {
       const Control& c = in[i];
       if (!opt_.prune) {
         out.push_back(c);
         continue;
       }
-      const int next = next_layer(c), need = needs_clutch(st, c);
-      double& lowest = need < 0 ? lowest_any[next] : lowest_needing[next][need];
+      const auto next = static_cast<std::size_t>(next_layer(c));
+      const int need = needs_clutch(st, c);
+      double& lowest = need < 0 ? lowest_any[next] : lowest_needing[2 * next + static_cast<std::size_t>(need)];
       if (-c.battery_power_w > charge_threshold_) {  // not feasible at every node: kept
         out.push_back(c);
       } else if (c.fuel_g_s < std::min(lowest, lowest_any[next])) {
@@ -821,7 +954,8 @@ class Solver {
       const std::size_t lo = n_ * t / T, hi = n_ * (t + 1) / T;
       std::vector<Control> full_list;
       StageTable kept_table, full_table;
-      double costs[4];
+      std::array<double, max_layers> costs{};
+      NodeScratch scratch;
       for (std::size_t k = N; k-- > 0;) {
         if (t == 0) {
           try {
@@ -836,7 +970,7 @@ class Solver {
         if (failed) return;
         bool have_full = false;
         tabulate(k, kept_[k], kept_table);
-        std::ptrdiff_t hint[2][3] = {{-1, -1, -1}, {-1, -1, -1}};
+        scratch.hint.assign(static_cast<std::size_t>(layers_) * 3, -1);
         for (std::size_t i = lo; i < hi; ++i) {
           if (bound_[k].on && node_soc(i) < bound_[k].soc) {
             for (int e = 0; e < layers_; ++e) row(k, e)[i] = inf;
@@ -848,7 +982,7 @@ class Solver {
             tabulate(k, full_list, full_table);
             have_full = true;
           }
-          best_all(k, b, prunable_at(b) ? kept_table : full_table, costs, hint);
+          best_all(k, b, prunable_at(b) ? kept_table : full_table, costs.data(), scratch);
           for (int e = 0; e < layers_; ++e) row(k, e)[i] = costs[e];
         }
         sync.arrive_and_wait();
@@ -879,7 +1013,7 @@ class Solver {
     if (!std::isfinite(res.cost_to_go_g))
       throw io::DataError(fmt::format("optimal: no control sequence from SOC {} ends at SOC {} within the grid [{}, {}]",
                                       soc0_, soc0_, grid_.soc_min, grid_.soc_max));
-    double s = soc0_, fuel = 0, kept = 0;
+    double s = soc0_, fuel = 0, kept = 0, inertia = 0;
     int e = 0;
     bool was_on = false;
     for (std::size_t k = 0; k < stages_.size(); ++k) {
@@ -896,13 +1030,16 @@ class Solver {
       fuel += c.fuel_g_s * stages_[k].dt_s;
       if (c.fuel_on && !was_on) ++res.engine_starts;
       was_on = c.fuel_on;
-      e = next_layer(c);
+      const int next_e = next_layer(c);
+      inertia += inertia_cost_g(k, e, next_e);
+      e = next_e;
       kept += d(kept_[k].size());
       s = next;
     }
     res.soc_end = s;
     res.start_cost_g = grid_.engine_start_g * res.engine_starts;
-    res.fuel_g = fuel + res.start_cost_g;
+    res.inertia_cost_g = inertia;
+    res.fuel_g = fuel + res.start_cost_g + res.inertia_cost_g;
     res.mean_controls = generated_ / d(stages_.size());
     res.mean_kept = kept / d(stages_.size());
     res.distance_m = cycle_.distance_m();
@@ -975,6 +1112,7 @@ nlohmann::json Result::to_json() const {
   j["floor_g"] = floor_g;
   j["engine_starts"] = engine_starts;
   j["start_cost_g"] = start_cost_g;
+  j["inertia_cost_g"] = inertia_cost_g;
   j["grid"] = grid.to_json();
   j["grid"]["soc_nodes"] = soc_nodes;
   j["grid"]["soc_step_used"] = soc_step;

@@ -6,7 +6,10 @@
 // cycles). The state is the battery's SOC on a uniform grid, the mode clutch engaged (mode 1's
 // or mode 2's: two layers of the grid) and, with a fuel cost per engine start,
 // GridSettings::engine_start_g > 0, whether the engine was fuelled in the stage before (two
-// layers more; the car starts with the engine off, in mode 1); the controls are the operating
+// layers more; the car starts with the engine off, in mode 1), or with engine_speed_bins > 0 the
+// engine's speed bin of the stage before (at rest or one of the bins: 2 x (bins + 1) layers; a
+// change of layer costs Solver's trans: the start cost and the driveline's kinetic energy change,
+// a stop giving nothing back); the controls are the operating
 // mode (electric 1 and 2: modes 1 and 2 with the one-way clutch holding the engine; hybrid 1
 // and 2: the power-split modes, engine speed free; lock-up), the engine's speed and torque
 // (fuelled, or dragged without fuel in lock-up) and, while the car decelerates, the share of
@@ -19,8 +22,10 @@
 //     reflected inertia M = T' J T per mode (J with the engine, rotors, wheels and the vehicle
 //     m r^2, as HybridVehicle adds them), and its drag torques at the member speeds; the
 //     generalised torques balance T' (tau + drag) = M qdot with qdot = (a / r, 0): the wheels'
-//     coordinate accelerates with the car, the engine's does not (engine speed changes between
-//     stages cost nothing: no rotating-inertia energy for them, no start transients);
+//     coordinate accelerates with the car, the engine's does not within a stage; between
+//     stages, with GridSettings::engine_speed_bins > 0, the engine's speed bin of the stage
+//     before is in the state and a change of it costs the driveline's kinetic energy change
+//     through the machines (a start or a stop too); otherwise the changes are free;
 //   * the machines' torques follow from that balance (two power-split modes: two equations,
 //     two machine torques; one equation and two machines, as in the electric modes, at rest or
 //     in lock-up: the generator's torque on a grid of `split_points`, the pair drawing the
@@ -94,6 +99,16 @@ struct GridSettings {
   // Fuel charged per engine start (g; 0: starts are free). Above 0 the engine's state (fuelled in
   // the stage before or not) joins the SOC in the DP's state; the car starts with it off.
   double engine_start_g = 0.0;
+  // The engine's speed in the stage before, in engine_speed_bins bins of equal width from idle
+  // to maximum speed (and at rest), joins the DP's state when above 0; a change of the engine's
+  // speed between stages, or a start or a stop, then costs the change of the driveline's
+  // kinetic energy at the wheels' speed there (the engine coordinate's reflected inertia and its
+  // coupling with the wheels', at the bins' centres), through the machines at
+  // inertia_efficiency each way (drawn / efficiency, returned x efficiency), in fuel at the
+  // engine's best efficiency; a stop's energy is lost (let down on the engine's friction).
+  // 0: speed changes, starts and stops are free.
+  int engine_speed_bins = 0;
+  double inertia_efficiency = 1.0;
   std::filesystem::path file;     // where they came from (empty: built in code, tests)
   nlohmann::json to_json() const;
 };
@@ -164,6 +179,9 @@ struct Result {
   double floor_g = 0;                  // physical floor (floor_fuel_g)
   int engine_starts = 0;               // off -> fuelled transitions of the trajectory (from off)
   double start_cost_g = 0;             // engine_start_g x starts (part of fuel_g)
+  // With engine speed bins: the engine's speed changes, starts and stops, their driveline
+  // kinetic energy through the machines as fuel at the engine's best efficiency (part of fuel_g).
+  double inertia_cost_g = 0;
   double mean_controls = 0, mean_kept = 0;  // per stage: generated, kept after pruning
   unsigned threads = 1;
   double solve_s = 0;                  // wall time of the solve

@@ -116,6 +116,8 @@ Table grid_table(const optimal::Result& dp) {
   add("generator torques (one equation, two machines)", std::to_string(g.split_points));
   add("friction-brake shares", std::to_string(g.brake_fraction_points));
   add("fuel per engine start, g", g.engine_start_g > 0 ? num(g.engine_start_g, 2) : "0 (free)");
+  add("engine speed bins in the state (its changes charged), g of the minimum",
+      g.engine_speed_bins > 0 ? fmt::format("{}, {}", g.engine_speed_bins, num(dp.inertia_cost_g, 1)) : "0 (changes free)");
   add("stages", fmt::format("{} (the cycle's samples)", dp.stages));
   add("controls per stage: generated / kept after pruning", num(dp.mean_controls, 0) + " / " + num(dp.mean_kept, 0));
   add("cost-to-go at the start SOC (backward pass), g", num(dp.cost_to_go_g, 1));

@@ -77,7 +77,7 @@ TEST(OptimalGrid, TheShippedDefaultLoadsAndBadKeysAreRefusedWithTheirPlace) {
   EXPECT_GT(g.soc_step, 0.0);
   const std::string good =
       "[soc]\nmin = 0.4\nmax = 0.8\nstep = 0.01\n[engine]\nspeed_points = 10\ntorque_points = 10\n"
-      "[machines]\nsplit_points = 5\n[brake]\nfraction_points = 2\n[cost]\nengine_start_g = 0.5\n";
+      "[machines]\nsplit_points = 5\n[brake]\nfraction_points = 2\n[cost]\nengine_start_g = 0.5\nengine_speed_bins = 0\ninertia_efficiency = 0.9\n";
   EXPECT_NO_THROW(parse_grid(good, "grid.toml"));
   auto bad = [&](const std::string& from, const std::string& to) {
     std::string t = good;
@@ -242,6 +242,56 @@ TEST(OptimalDp, AStartCostMeansFewerStartsAndIsStillExactAndThreadIndependent) {
   EXPECT_EQ(a.cost_to_go_start, b.cost_to_go_start);
   EXPECT_GE(a.soc_end, 0.6 - 1e-9);
   // Pruning within each engine state stays exact (a short cycle: the full sets are slow).
+  const auto short_cycle = accelerate_cruise_stop();
+  const auto p = solve(car(), short_cycle, 0.6, g), f = solve(car(), short_cycle, 0.6, g, all);
+  EXPECT_NEAR(p.cost_to_go_g, f.cost_to_go_g, 1e-9 * f.cost_to_go_g);
+  EXPECT_NEAR(p.fuel_g, f.fuel_g, 1e-9 * f.fuel_g);
+}
+
+// The engine's speed of the stage before in the DP's state (cost.engine_speed_bins): changing it
+// between stages, a start and a stop cost the driveline's kinetic energy through the machines.
+// On a cruise the free DP time-shares (engine on and off, or two speeds, stage by stage); with
+// the changes charged it changes the engine's speed far less often, burns more (from rest to
+// rest the driveline's kinetic energy nets to zero, so the losses remain), counts the charge in
+// its figure, and stays exact under pruning and bit for bit on 1 and 2 threads.
+TEST(OptimalDp, ChargingTheEnginesSpeedChangesStopsTheTimeSharingAndStaysExact) {
+  std::vector<double> v;  // to 60 km/h in 12 s, 120 s there, to rest in 10 s, 3 s at rest
+  for (int i = 0; i <= 12; ++i) v.push_back(5.0 * i);
+  for (int i = 0; i < 120; ++i) v.push_back(60.0);
+  for (int i = 1; i <= 10; ++i) v.push_back(60.0 - 6.0 * i);
+  for (int i = 0; i < 3; ++i) v.push_back(0.0);
+  const auto c = from_kmh("cruise", v);
+  const auto free = solve(car(), c, 0.6, coarse());
+  EXPECT_EQ(free.inertia_cost_g, 0.0);
+  auto g = coarse();
+  g.engine_speed_bins = 6;
+  g.inertia_efficiency = 0.85;
+  SolveOptions one, two, all;
+  one.threads = 1;
+  two.threads = 2;
+  all.prune = false;
+  const auto a = solve(car(), c, 0.6, g, one), b = solve(car(), c, 0.6, g, two);
+  // Stages whose engine speed differs from the stage before's by more than 300 rpm (a start or a
+  // stop included).
+  auto changes = [](const Result& r) {
+    int n = 0;
+    for (std::size_t k = 1; k < r.trajectory.size(); ++k)
+      if (std::abs(r.trajectory[k].control.engine_speed_rad_s - r.trajectory[k - 1].control.engine_speed_rad_s) > 300.0 / 9.549)
+        ++n;
+    return n;
+  };
+  EXPECT_GT(changes(free), 20);
+  EXPECT_LT(changes(a), changes(free) / 4) << changes(a) << " against " << changes(free);
+  EXPECT_GT(a.inertia_cost_g, 0.0);
+  EXPECT_GT(a.fuel_g, free.fuel_g);
+  double fuel = 0;
+  for (const auto& p : a.trajectory) fuel += p.control.fuel_g_s * p.stage.dt_s;
+  EXPECT_NEAR(a.fuel_g, fuel + a.inertia_cost_g, 1e-9 * a.fuel_g);
+  EXPECT_GE(a.soc_end, 0.6 - 1e-9);
+  EXPECT_EQ(a.fuel_g, b.fuel_g);
+  EXPECT_EQ(a.cost_to_go_start, b.cost_to_go_start);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) EXPECT_EQ(a.trajectory[k].soc_end, b.trajectory[k].soc_end) << k;
   const auto short_cycle = accelerate_cruise_stop();
   const auto p = solve(car(), short_cycle, 0.6, g), f = solve(car(), short_cycle, 0.6, g, all);
   EXPECT_NEAR(p.cost_to_go_g, f.cost_to_go_g, 1e-9 * f.cost_to_go_g);

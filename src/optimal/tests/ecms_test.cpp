@@ -148,9 +148,12 @@ TEST(Replay, TheDpKeepsItsModeClutchAndItsDecisionsBurnWithinThreePerCentOfItsFu
   // replay carries the reaction of its acceleration through the coupled inertia at the wheels,
   // as the DP's plant has the car on the trace whatever the engine does).
   EXPECT_LT(r.trace_error_max_kmh, 1.3);
-  // Corrected to the DP's end SOC, within 5.8 % of the DP's fuel (not yet the 3 %: the
-  // DP's engine-speed steps, engine stops and clutch changes at speed are free in its plant).
-  EXPECT_LT(r.corrected_error_percent, 5.8) << r.corrected_fuel_g << " g against " << r.dp_fuel_g << " g";
+  // Corrected to the DP's end SOC, within the 3 % of the DP's fuel, with a margin: the
+  // DP's plant charges the engine's speed changes, starts and stops their driveline kinetic
+  // energy (the engine's speed bin in its state), so that it no longer time-shares two engine
+  // speeds stage by stage, which the forward model pays in inertia, losses and the speed
+  // control's transients.
+  EXPECT_LT(r.corrected_error_percent, 2.0) << r.corrected_fuel_g << " g against " << r.dp_fuel_g << " g";
   EXPECT_LT(r.soc_end, r.dp_soc_end);
   EXPECT_GT(r.soc_end, r.dp_soc_end - 0.1);
 }

@@ -171,7 +171,7 @@ driver::DriverVehicleFeel HybridVehicle::driver_feel(double soc) const {
   const ComponentMaps maps(generator, generator_lookup, traction_motor, traction_motor_lookup);
   const control::TorqueSplit split(plant, calibration, variogram, &maps);
   // The table's pedal axis (every breakpoint that shapes it) and the choice's pedal.
-  std::vector<double> pedals = split.electric_motor_torque_nm(0).x();
+  std::vector<double> pedals = split.electric_wheel_torque_nm(0).x();
   const double choice = calibration.electric.mode_1_pedal_min;
   if (choice > 0.0 && choice < 1.0 && !std::binary_search(pedals.begin(), pedals.end(), choice))
     pedals.insert(std::upper_bound(pedals.begin(), pedals.end(), choice), choice);
@@ -180,8 +180,7 @@ driver::DriverVehicleFeel HybridVehicle::driver_feel(double soc) const {
   for (double p : pedals) {
     const int e = p > calibration.electric.mode_1_pedal_min ? 0 : 1;
     numerics::Hint2D hint;
-    force.push_back(std::abs(split.electric_motor_torque_nm(e, p, soc, hint) * plant.electric[e].per_wheel[control::traction_motor]) /
-                    plant.wheel_radius_m);
+    force.push_back(std::abs(split.electric_wheel_torque_nm(e, p, soc, hint)) / plant.wheel_radius_m);
   }
   driver::set_progression(feel, std::move(pedals), std::move(force));
   return feel;

@@ -42,7 +42,9 @@ Simulation::Simulation(const HybridVehicle& v, const sim::InitialState& init)
 
 double Simulation::speed_m_s() const { return run_.transmission.speed_rad_s(iw_) * v_.body().wheel_radius_m; }
 
-int Simulation::transmission_mode() const { return v_.control_mode_of(run_.transmission.mode) + 1; }
+int Simulation::transmission_mode() const {
+  return v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode) + 1;
+}
 
 sim::EnergyAudit Simulation::audit() const {
   sim::EnergyAudit a = run_.totals.audit;
@@ -78,13 +80,19 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   in.battery_max_charge_w = -v_.battery.max_charge_power_w(run_.battery);
   in.auxiliary_power_w = body.auxiliary_load_w;
   in.brake_max_torque_nm = body.friction_brake_max_torque_nm;
-  in.transmission_mode = v_.control_mode_of(run_.transmission.mode);
+  // During a shift's overlap the control runs the mode the shift left: its offgoing clutch still
+  // holds, and the mode control keeps the set point on the shift line, the overlap's own ratio.
+  in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
   in.engine_held = run_.transmission.engine_held;
   in.grade = grade;
   run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
 
   // 4. Mode shift on synchronous clutches; a shift whose clutches are not yet synchronous is
-  // made at the step's end if their slips pass through zero within the step (step 6b).
+  // made at the step's end if their slips pass through zero within the step (step 6b). The 1-2
+  // shift takes the transmission's shift time (thesis 4.4.4: the clutches move): the oncoming
+  // clutch engages while the offgoing one still holds, which at the synchronous point leaves
+  // the one ratio both modes share, and the offgoing clutch opens when the time is up. Lock-up
+  // only adds a clutch to mode 2's (and its release only opens it): nothing to overlap.
   const std::size_t wanted = v_.mode_index[static_cast<std::size_t>(run_.control_out.wanted_transmission_mode)];
   auto record_shift = [&](const transmission::ShiftResult& done) {
     ++run_.totals.mode_shifts;
@@ -93,14 +101,27 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
       run_.totals.max_shift_slip_rad_s = std::max(run_.totals.max_shift_slip_rad_s, std::abs(c.slip_rad_s));
     a.engagement_loss_j += done.kinetic_energy_loss_j;
   };
+  // With the engine held at rest the overlap would hold the wheels too (one freedom fewer):
+  // electric shifts, made at a standstill of the clutches, stay instant.
+  auto begin_shift = [&](bool crossed) {
+    const std::size_t overlap = v_.shift_overlap(run_.transmission.mode, wanted);
+    if (overlap == transmission::npos || run_.transmission.engine_held) {
+      record_shift(tx.shift(run_.transmission, wanted, crossed));
+      return;
+    }
+    const std::size_t from = run_.transmission.mode;
+    record_shift(tx.shift(run_.transmission, overlap, crossed));
+    run_.shift = {true, from, wanted, 0.0};
+  };
   transmission::ShiftResult approaching;  // the wanted shift's slips at the step's start
-  if (wanted != run_.transmission.mode) {
+  if (!run_.shift.active && wanted != run_.transmission.mode) {
     approaching = tx.synchronous_slip(run_.transmission, wanted);
     if (approaching.ok) {
-      record_shift(tx.shift(run_.transmission, wanted));
+      begin_shift(false);
       approaching = {};
     }
   }
+  const bool overlap_step = run_.shift.active;  // this step runs with both clutches closed
 
   // 5. Component limits; the battery bounds the bus.
   run_.engine_out = v_.engine.evaluate(run_.engine, w_engine, run_.control_out.engine_torque_nm, run_.control_out.fuel_on);
@@ -200,12 +221,24 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
       bool crossed = now.count == approaching.count;
       for (std::size_t k = 0; crossed && k < now.count; ++k)
         crossed = approaching.engaged[k].slip_rad_s * now.engaged[k].slip_rad_s <= 0.0;
-      if (crossed) record_shift(tx.shift(run_.transmission, wanted, true));
+      if (crossed) begin_shift(true);
     }
     run_.rest.at_rest = was_still && run_.transmission.mode == run_.rest.mode && run_.transmission.engine_held == run_.rest.engine_held &&
                (run_.transmission.speed_rad_s.array() == 0.0).all();
     run_.rest.step_s = h;
     run_.rest.brake_nm = brake_nm;
+  }
+  // 6c. The shift's time is up (resolved to the nearest step): the offgoing clutch opens at the
+  // step's end, so that the next step's control runs the new mode from its start; or the
+  // oncoming one again if the control now wants the mode the shift left. A release: the speeds
+  // stay (their projection moves them by rounding).
+  if (overlap_step) {
+    run_.shift.elapsed_s += h;
+    if (run_.shift.elapsed_s + 0.5 * h >= v_.shift_time_s()) {
+      const std::size_t to = wanted == run_.shift.from ? run_.shift.from : run_.shift.to;
+      a.engagement_loss_j += tx.shift(run_.transmission, to).kinetic_energy_loss_j;
+      run_.shift.active = false;
+    }
   }
 
   // 7. Integrate component states; energy audit at the step's mean speeds (the mid-step speeds;

@@ -58,6 +58,14 @@ struct HybridRunState {
     std::size_t mode = 0;
     double step_s = 0, brake_nm = 0;
   } rest;
+  // A 1-2 shift in progress (HybridVehicle::shift_overlap): the transmission in the mode with both
+  // modes' clutches closed, since elapsed_s; `from` the mode it left (what the control unit sees
+  // until the offgoing clutch opens), `to` the mode it goes to.
+  struct Shift {
+    bool active = false;
+    std::size_t from = 0, to = 0;
+    double elapsed_s = 0;
+  } shift;
   double takeoff_stall_s = 0;  // the hill hold's present time against full pedal
   sim::RunTotals totals;
   std::array<double, control::operating_mode_count> mode_time_s{};
@@ -86,7 +94,10 @@ class Simulation {
   // Time in each operating mode of the control unit, named as in the summary.
   std::vector<std::pair<std::string, double>> mode_time_s() const;
   const control::ControlOutputs& control_outputs() const { return run_.control_out; }
-  int transmission_mode() const;  // 1, 2, 3
+  int transmission_mode() const;  // 1, 2, 3 (during a shift's overlap, the mode it left)
+  bool shifting() const { return run_.shift.active; }  // in a shift's overlap, both clutches closed
+  // The transmission's state (mode, speeds of every member).
+  const transmission::TransmissionState& transmission_state() const { return run_.transmission; }
   // Closes the audit (kinetic energy change) up to now.
   sim::EnergyAudit audit() const;
   // The last step as a time-series sample (target speed is the caller's).

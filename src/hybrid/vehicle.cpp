@@ -127,6 +127,13 @@ HybridVehicle::HybridVehicle(vehicle::VehicleSpec spec, const vehicle::BuildOpti
   for (int m = 0; m < 3; ++m) mode_index[m] = transmission.mode_role_index(roles[m]);
   control_mode_.assign(transmission.mode_count(), 0);
   for (int m = 0; m < 3; ++m) control_mode_[mode_index[m]] = m;
+  if (shift_time_s() > 0.0) {
+    overlap_1_2_ = transmission.overlap_mode(mode_index[0], mode_index[1]);
+    if (overlap_1_2_ == transmission::npos)
+      throw io::DataError(spec_.transmission_file.string() +
+                          ": shift.shift_time_s: expected a [[mode]] engaging the clutches of modes 1 and 2 together "
+                          "(the 1-2 shift keeps both closed that long)");
+  }
 
   // Component inertias on their members; the vehicle's mass reflected at the wheels.
   const double r = spec_.body.wheel_radius_m;

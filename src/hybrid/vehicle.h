@@ -78,6 +78,14 @@ class HybridVehicle {
 
   const control::ControlUnit& control_unit() const { return *control_unit_; }
   driver::DriverVehicleFeel driver_feel() const;
+  // The mode a shift between transmission modes a and b passes through, both modes' clutches
+  // closed, for the transmission's shift_time_s (Transmission::overlap_mode); npos when that
+  // shift is instant (lock-up: its clutches are a superset of mode 2's, nothing to overlap).
+  std::size_t shift_overlap(std::size_t a, std::size_t b) const {
+    return (a == mode_index[0] && b == mode_index[1]) || (a == mode_index[1] && b == mode_index[0]) ? overlap_1_2_
+                                                                                                      : transmission::npos;
+  }
+  double shift_time_s() const { return transmission.description().shift_time_s; }
   // Transmission mode index (0, 1, 2 for modes 1, 2, 3) of a transmission mode (0 for others).
   int control_mode_of(std::size_t transmission_mode) const {
     return transmission_mode < control_mode_.size() ? control_mode_[transmission_mode] : 0;
@@ -88,6 +96,7 @@ class HybridVehicle {
   vehicle::VehicleSpec spec_;
   double mass_kg_ = 0.0;
   std::vector<int> control_mode_;  // per transmission mode (the step asks every step)
+  std::size_t overlap_1_2_ = transmission::npos;  // the 1-2 shift's mode (shift_overlap)
   std::unique_ptr<control::ControlUnit> control_unit_;
 };
 

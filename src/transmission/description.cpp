@@ -65,6 +65,7 @@ TransmissionDescription read(TomlReader& r) {
   if (auto s = r.optional_table("shift")) {
     d.sync_tolerance_rad_s = s->number("sync_tolerance_rad_s", io::between(0, 100));
     d.sync_tolerance_relative = s->number("sync_tolerance_relative", io::fraction);
+    d.shift_time_s = s->number_or("shift_time_s", 0.0, io::between(0, 2));
     s->finish();
   }
   for (auto& t : r.tables("member")) {

@@ -98,6 +98,9 @@ struct TransmissionDescription {
   // A shift may engage a clutch when |w_a - w_b| <= max(abs, relative * max(|w_a|, |w_b|)).
   double sync_tolerance_rad_s = 1.0;
   double sync_tolerance_relative = 0.002;
+  // How long a shift between two modes keeps both modes' clutches closed (the mode engaging
+  // both, see Transmission::overlap_mode) before the offgoing one opens; 0: shifts are instant.
+  double shift_time_s = 0.0;
 };
 
 // Reads a transmission file strictly. Throws io::DataError naming file:line:key.

@@ -844,6 +844,20 @@ ShiftResult Transmission::slip_report(const TransmissionState& s, std::size_t ne
   return r;
 }
 
+std::size_t Transmission::overlap_mode(std::size_t a, std::size_t b) const {
+  if (a >= mode_count() || b >= mode_count()) throw std::invalid_argument("overlap_mode: no such mode");
+  std::vector<std::size_t> both = mode_elements_[a];
+  both.insert(both.end(), mode_elements_[b].begin(), mode_elements_[b].end());
+  std::sort(both.begin(), both.end());
+  both.erase(std::unique(both.begin(), both.end()), both.end());
+  for (std::size_t m = 0; m < mode_count(); ++m) {
+    std::vector<std::size_t> own = mode_elements_[m];
+    std::sort(own.begin(), own.end());
+    if (m != a && m != b && own == both) return m;
+  }
+  return npos;
+}
+
 ShiftResult Transmission::synchronous_slip(const TransmissionState& s, std::size_t new_mode) const {
   return slip_report(s, new_mode);
 }

@@ -210,6 +210,10 @@ class Transmission final {
   // Itot at which every clutch newly engaged by from -> to is synchronous (NaN if none).
   double synchronous_itot(std::size_t from, std::size_t to) const;
   double kinetic_energy_j(const TransmissionState& s) const;
+  // The mode that engages exactly the clutches and brakes of `a` and of `b` together (npos if
+  // the description has none): the transmission during a shift between them, both dogs closed.
+  // Where the two modes share a synchronous ratio it is a fixed ratio, that ratio.
+  std::size_t overlap_mode(std::size_t a, std::size_t b) const;
 
   // The simulation step. Updates `state` in place (speeds, engine_held) and reports.
   // applied_nm: one torque per member (engine, machines, road load at the wheels ...);

@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <new>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "cycle/drive_cycle.h"
 #include "io/error.h"
@@ -258,6 +260,70 @@ TEST(Lockup, ReleasesAtTheThesisGradientsUpAndDownhillWithoutHunting) {
       EXPECT_LT(r.summary.trace_error_max_kmh, 3.0);
     }
   }
+}
+
+// Issue 18 item 6a (thesis 4.4.4: "since the mode shifts involve movement of mechanical
+// clutches, there must be a time interval in which these shifts take place"). Full pedal from
+// rest through the 1-2 shift: at the synchronous point C22 engages while C71 still holds, the
+// transmission turning at the one ratio both modes share, and C71 opens after the
+// transmission's shift_time_s. So for that time (to a step) the speeds satisfy both modes'
+// constraints, the engine turns on the shift line with its set point held there, the traction
+// carries on (no step in the wheels' acceleration beyond kAccelStep between two steps), the car
+// goes on in mode 2, and the audit closes. Before, the shift was instant: the speeds met both
+// modes' constraints in no step, the engine leaving the line the step after.
+TEST(ShiftInterval, FullPedalThroughTheOneTwoShiftHoldsTheShiftLineForTheShiftTime) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  const auto& tx = car->transmission;
+  const double shift_time = tx.description().shift_time_s;
+  constexpr double h = 0.01;
+  // m/s2 between two 0.01 s steps (10 m/s3 of jerk for a step): the engagement takes from the
+  // wheels the torque that turns the engine up the line with the car (0.088 m/s2 measured).
+  constexpr double kAccelStep = 0.1;
+  hybrid::Simulation s(*car, sim::InitialState{0.7, 90.0, 0.0});
+  const auto m1 = car->mode_index[0], m2 = car->mode_index[1];
+  const double i12 = car->plant.itot_shift_1_2;
+  const auto ie = static_cast<Eigen::Index>(car->m_engine), iw = static_cast<Eigen::Index>(car->m_wheels);
+  double held_from = -1.0, held_to = -1.0, last_accel = std::nan(""), worst_step = 0.0;
+  int held_runs = 0;
+  bool was_held = false;
+  std::vector<std::pair<double, double>> accel;  // (time, acceleration)
+  while (s.time_s() < 30.0 && s.speed_m_s() < 115.0 / 3.6) {
+    const double w_wheels_start = s.state().transmission.speed_rad_s(iw);
+    s.step({1.0, 0.0, 0.0}, 0.0, h);
+    accel.emplace_back(s.time_s(), s.acceleration_m_s2());
+    const auto& w = s.state().transmission.speed_rad_s;
+    const double ref = w.cwiseAbs().maxCoeff();
+    const bool both = ref > 1.0 && s.state().transmission.speed_rad_s(ie) > 0.0 &&
+                      (tx.constraint_matrix(m1) * w).cwiseAbs().maxCoeff() < 1e-9 * ref &&
+                      (tx.constraint_matrix(m2) * w).cwiseAbs().maxCoeff() < 1e-9 * ref;
+    if (both) {
+      if (!was_held) {
+        ++held_runs;
+        held_from = s.time_s();
+      }
+      held_to = s.time_s();
+      EXPECT_NEAR(w(iw) / w(ie), i12, 1e-9 * i12) << "at " << s.time_s();
+      EXPECT_EQ(s.control_outputs().holding_line, 1) << "at " << s.time_s();
+      EXPECT_NEAR(s.control_outputs().set_point_rad_s, w_wheels_start / i12, 1e-9 * w_wheels_start / i12) << "at " << s.time_s();
+    }
+    was_held = both;
+  }
+  EXPECT_EQ(held_runs, 1);
+  // The shift time resolved to a step; a shift begun at a step's start shows its first state at
+  // the step's end.
+  EXPECT_NEAR(held_to - held_from, shift_time, h + 1e-9);
+  EXPECT_EQ(s.transmission_mode(), 2);
+  ASSERT_GT(held_to, 0.0);
+  std::fprintf(stderr, "held from %.3f to %.3f\n", held_from, held_to);
+  // The traction across the shift: one second either side of the overlap.
+  for (const auto& [t, a] : accel) {
+    if (t < held_from - 1.0 || t > held_to + 1.0) continue;
+    if (!std::isnan(last_accel)) worst_step = std::max(worst_step, std::abs(a - last_accel));
+    last_accel = a;
+  }
+  std::fprintf(stderr, "worst acceleration step %.4f m/s2\n", worst_step);
+  EXPECT_LT(worst_step, kAccelStep);
+  EXPECT_LT(std::abs(s.audit().residual_relative()), 1e-5);
 }
 
 TEST(Simulation, TimeSeriesRecordsEveryModulesState) {

@@ -41,11 +41,11 @@ TEST(TransmissionCommand, JsonFromATempVehicle) {
   EXPECT_NEAR(j.at("tm_to_wheel_ratio_mode_1").get<double>(), 11.32, 5e-3);
   EXPECT_NEAR(100.0 * j.at("c22_slip_at_pg_standstill").get<double>(), -0.09, 5e-3);
   EXPECT_NEAR(j.at("vehicle_speed_at_shift_1_2_kmh").get<double>(), 104.0, 0.5);
-  ASSERT_EQ(j.at("modes").size(), 3u);
+  ASSERT_EQ(j.at("modes").size(), 4u);  // and mode_1_2, the 1-2 shift's overlap
   EXPECT_EQ(j["modes"][2]["name"], "mode_3");
   EXPECT_EQ(j["modes"][2]["engaged"], nlohmann::json({"B71", "C22"}));
   EXPECT_EQ(j["modes"][0]["free"], nlohmann::json({"wheels", "ice"}));
-  ASSERT_EQ(j.at("diagram").at("series").size(), 3u);
+  ASSERT_EQ(j.at("diagram").at("series").size(), 4u);
   EXPECT_GT(j["diagram"]["series"][0]["points"].size(), 100u);
 }
 

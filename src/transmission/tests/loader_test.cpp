@@ -44,9 +44,38 @@ void expect_has(const std::string& msg, const std::string& part) {
 TEST(TransmissionData, ShippedPergearLoads) {
   const auto t = Transmission::load(kPergear);
   EXPECT_EQ(t.member_count(), 9u);
-  EXPECT_EQ(t.mode_count(), 3u);
+  EXPECT_EQ(t.mode_count(), 4u);
   EXPECT_EQ(t.engine(), t.member_index("ice"));
   EXPECT_EQ(t.role_index(Role::wheels), t.member_index("wheels"));
+}
+
+// The 1-2 shift passes through C71 and C22 both closed (thesis 4.4.4: the clutches take a time
+// to move): one degree of freedom, at the very ratio where C22 is synchronous in mode 1 and
+// C71 in mode 2, so that engaging one and then opening the other moves no speed. Lock-up adds
+// B71 to mode 2's C22: no third mode to pass through.
+TEST(TransmissionData, TheOneTwoShiftsOverlapIsTheSynchronousFixedRatio) {
+  const auto t = Transmission::load(kPergear);
+  const auto m1 = t.mode_index("mode_1"), m2 = t.mode_index("mode_2"), m3 = t.mode_index("mode_3");
+  const auto both = t.overlap_mode(m1, m2);
+  ASSERT_EQ(both, t.mode_index("mode_1_2"));
+  EXPECT_EQ(t.overlap_mode(m2, m1), both);
+  EXPECT_EQ(t.overlap_mode(m2, m3), npos);
+  EXPECT_EQ(t.degrees_of_freedom(both), 1u);
+  const double sync = t.synchronous_itot(m1, m2);
+  EXPECT_NEAR(t.member_ratio(both, t.wheels(), t.engine()), sync, 1e-12 * sync);
+  // Its speeds satisfy both modes' constraints: leaving it for either is a release.
+  const auto w = t.speeds_given(both, false, {{t.engine(), 200.0}});
+  EXPECT_LT((t.constraint_matrix(m1) * w).cwiseAbs().maxCoeff(), 1e-10 * w.cwiseAbs().maxCoeff());
+  EXPECT_LT((t.constraint_matrix(m2) * w).cwiseAbs().maxCoeff(), 1e-10 * w.cwiseAbs().maxCoeff());
+  for (auto to : {m1, m2}) {
+    auto s = t.make_state(both, false, w);
+    const auto r = t.shift(s, to);
+    EXPECT_TRUE(r.ok);
+    EXPECT_EQ(r.count, 0u);
+    EXPECT_LT(std::abs(r.kinetic_energy_loss_j), 1e-9);
+    EXPECT_LT((s.speed_rad_s - w).cwiseAbs().maxCoeff(), 1e-10 * w.cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(t.description().shift_time_s, 0.0);
 }
 
 TEST(TransmissionData, UnknownKeyIsAnError) {

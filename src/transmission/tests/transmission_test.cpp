@@ -120,17 +120,19 @@ TEST(Pergear, DerivedFiguresMatchTheDesignNote) {
 TEST(Pergear, SpeedRatioDiagramHasTheAsymptotesOfFig33) {
   const auto t = make_pergear();
   const auto d = speed_ratio_diagram(t);
-  ASSERT_EQ(d.size(), 3u);
+  ASSERT_EQ(d.size(), 4u);  // and mode_1_2, the 1-2 shift's overlap: one point, its fixed ratio
   EXPECT_NEAR(d[0].asymptote_itot, 0.21776, 5e-6);  // mode 1: Ivar -> inf at w6 = 0
   EXPECT_GT(d[0].points.size(), 100u);
   EXPECT_TRUE(std::isfinite(d[0].electric_ivar));
   ASSERT_EQ(d[2].points.size(), 1u);  // mode 3: one point, TM at rest
   EXPECT_NEAR(d[2].points[0].itot, 0.43250, 5e-6);
   EXPECT_DOUBLE_EQ(d[2].points[0].ivar, 0.0);
+  ASSERT_EQ(d[3].points.size(), 1u);
+  EXPECT_NEAR(d[3].points[0].itot, t.synchronous_itot(0, 1), 1e-12);
   for (const auto& s : d)
     for (const auto& p : s.points) {
       // Each point is a consistent state: recompute Ivar from the solver.
-      if (s.mode == "mode_3") continue;
+      if (t.degrees_of_freedom(t.mode_index(s.mode)) == 1) continue;  // fixed ratios: their one point
       const auto w = t.speeds_at(t.mode_index(s.mode), p.itot, 1.0);
       EXPECT_NEAR(p.ivar, w[static_cast<Index>(t.role_index(Role::traction_motor))] /
                               w[static_cast<Index>(t.role_index(Role::generator))], 1e-9);

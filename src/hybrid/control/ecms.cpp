@@ -222,8 +222,10 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
                                {in.pedal, v, standstill, in.soc, in.engine_rad_s, in.engine_held, tmode, dt_s});
   if (sup.engine_fired) {
     state.split.engine_speed = {};
+    state.split.running_up = true;
     state.since_decision_s = std::numeric_limits<double>::infinity();
   }
+  if (sup.engine_state != EngineState::running) state.split.running_up = false;
   const EngineState engine_state = sup.engine_state;
   out.effective_pedal = sup.effective_pedal;
   out.max_performance = sup.max_performance;
@@ -268,7 +270,15 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
     if (k.engine_coordinate) {
       // The engine-speed PI through the machines (its torque on the engine coordinate), the
       // wheels' torque the demand; the speed control has priority when a machine saturates.
-      const double u = pi_.step(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s, dt_s);
+      // After firing, until the engine first reaches its set point, the rule-based strategy's
+      // run-up (TorqueSplit::hybrid): the proportional action alone, the integral not wound up
+      // over the run-up's large error.
+      if (state.split.running_up && (brake.braking || in.engine_rad_s >= state.engine_set_rad_s))
+        state.split.running_up = false;
+      const bool running_up = state.split.running_up && !replay;
+      const double u = running_up
+                           ? pi_.step_proportional(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s)
+                           : pi_.step(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s, dt_s);
       const double a_e = k.per_engine[engine], a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
       // The replay: the wheels' coordinate also carries the reaction of the engine's
       // acceleration through the coupled inertia (plant.h ReducedInertia), so that the engine
@@ -280,13 +290,26 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
       const double det = a6 * b8 - a8 * b6;
       tg = (re * b8 - a8 * rw) / det;
       tm = (a6 * rw - b6 * re) / det;
+      // A saturated machine leaves the other to hold the engine speed; during the run-up it
+      // holds the wheels' torque instead (the run-up would otherwise take the engine's kinetic
+      // energy from the wheels, as the rule-based run-up's traction floor prevents), the run-up
+      // slower.
+      const bool wheels_first = running_up;
       if (tg < limits.generator_min_nm || tg > limits.generator_max_nm) {
         tg = std::clamp(tg, limits.generator_min_nm, limits.generator_max_nm);
-        if (std::abs(a8) > 1e-9) tm = (re - a6 * tg) / a8;
+        if (wheels_first) {
+          if (std::abs(b8) > 1e-9) tm = (rw - b6 * tg) / b8;
+        } else if (std::abs(a8) > 1e-9) {
+          tm = (re - a6 * tg) / a8;
+        }
       }
       if (tm < limits.traction_motor_min_nm || tm > limits.traction_motor_max_nm) {
         tm = std::clamp(tm, limits.traction_motor_min_nm, limits.traction_motor_max_nm);
-        if (std::abs(a6) > 1e-9) tg = std::clamp((re - a8 * tm) / a6, limits.generator_min_nm, limits.generator_max_nm);
+        if (wheels_first) {
+          if (std::abs(b6) > 1e-9) tg = std::clamp((rw - b8 * tm) / b6, limits.generator_min_nm, limits.generator_max_nm);
+        } else if (std::abs(a6) > 1e-9) {
+          tg = std::clamp((re - a8 * tm) / a6, limits.generator_min_nm, limits.generator_max_nm);
+        }
       }
       const double achieved = a_e * te + a6 * tg + a8 * tm;
       if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.split.engine_speed, achieved);

@@ -110,6 +110,46 @@ TEST(Ecms, TwoThreadsOnOneVehicleGiveTheSameRunBitForBit) {
   EXPECT_EQ(a.mode_shifts, c.mode_shifts);
 }
 
+// After an engine start the ECMS runs the engine up to its set point as the rule-based strategy
+// does, on the proportional action alone: with the full PI from firing its integral wound up over
+// the run-up's error, the machines asked for more than the battery gives and the battery's cut
+// of the traction motor reversed the engine's acceleration every step (on the first ECE-15,
+// factor tuned to it, the engine swung between about 78 and 88 rad/s around idle, its speed
+// change changing sign 26 times in the 49 steps of the half second after firing). Recorded at every step: in the first half second
+// after each firing the speed change keeps its sign (a step-rate oscillation would flip it
+// every step), within a few flips at the set point.
+TEST(Ecms, AfterAnEngineStartTheEngineRunsUpWithoutAStepRateOscillation) {
+  auto ece15 = cycle::load_cycle(kData / "cycles" / "ece15x4.csv");
+  std::size_t n = 0;
+  while (n < ece15.time_s.size() && ece15.time_s[n] <= 195.0) ++n;
+  ece15.time_s.resize(n);
+  ece15.speed_m_s.resize(n);
+  if (!ece15.grade.empty()) ece15.grade.resize(n);
+  TuningSettings ts;
+  ts.max_runs = 8;
+  const auto tuned = tune_equivalence(spec(), ece15, 0.6, warm(), std::nullopt, ts);
+  const auto car = scenarios::build_hybrid(with_ecms(spec(), control::Equivalence::constant, tuned.s));
+  sim::RunOptions o;
+  o.soc_start = 0.6;
+  o.engine_temp_c = warm();
+  o.record_interval_s = o.dt_s;
+  const auto r = hybrid::run_cycle(*car, ece15, o);
+  const auto t = r.series.column("time_s");
+  const auto w = r.series.column("engine_speed_rpm");
+  const auto state = r.series.column("engine_state");
+  constexpr double running = 2.0;  // control::EngineState::running
+  int starts = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (state[i] != running || state[i - 1] == running) continue;
+    ++starts;
+    int flips = 0, steps = 0;
+    for (std::size_t j = i + 1; j + 1 < t.size() && t[j + 1] <= t[i] + 0.5 && state[j + 1] == running; ++j, ++steps)
+      if ((w[j] - w[j - 1]) * (w[j + 1] - w[j]) < 0.0) ++flips;
+    EXPECT_LE(flips, 4) << flips << " flips in " << steps << " steps after the engine start at " << t[i] << " s";
+  }
+  EXPECT_GE(starts, 1);  // the one at about 137.8 s
+}
+
 // The DP's decisions through the forward model. The DP keeps the mode clutch in its state: a
 // moving car in an electric mode (engine at rest) cannot shift between modes 1 and 2, whose
 // synchronous point then lies at zero wheel speed, and the forward model's electric modes change

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace hevsim::control {
@@ -19,6 +21,56 @@ std::vector<double> merged_axis(std::initializer_list<const std::vector<double>*
   std::sort(x.begin(), x.end());
   x.erase(std::unique(x.begin(), x.end()), x.end());
   return x;
+}
+
+// The machines' steady split: the generator and traction-motor torques (t6, t8) that give the
+// engine coordinate q_engine (a6 t6 + a8 t8) and put p_mech into the machines' shafts
+// (w6 t6 + w8 t8) at their speeds w6, w8. Where the pair is near singular (the machines' speeds
+// in nearly the proportion of their gearing on the engine), the generator alone balances the
+// engine coordinate. The hybrid split solves it in each of its passes, the electric torque table
+// at the steady split the hybrid split holds.
+class MachineSplit {
+ public:
+  // The last rounding: the hybrid split's passes run one after the other, a multiplication by
+  // the reciprocal in each rather than two divisions; the table, built once, divides (the
+  // reciprocal would move a sixth of its entries by a rounding).
+  enum class Rounding { division, reciprocal };
+
+  MachineSplit(double a6, double a8, double w6, double w8)
+      : a6_(a6), a8_(a8), w6_(w6), w8_(w8), det_(a6 * w8 - a8 * w6) {
+    regular_ = std::abs(det_) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0});
+    inv_det_ = regular_ ? 1.0 / det_ : 0.0;
+  }
+
+  template <Rounding rounding>
+  void solve(double q_engine, double p_mech, double& t6, double& t8) const {
+    if (regular_) {
+      const double n6 = q_engine * w8_ - a8_ * p_mech, n8 = a6_ * p_mech - w6_ * q_engine;
+      if constexpr (rounding == Rounding::reciprocal) {
+        t6 = n6 * inv_det_;
+        t8 = n8 * inv_det_;
+      } else {
+        t6 = n6 / det_;
+        t8 = n8 / det_;
+      }
+    } else {
+      t8 = 0.0;
+      t6 = std::abs(a6_) > 1e-12 ? q_engine / a6_ : 0.0;
+    }
+  }
+
+ private:
+  double a6_, a8_, w6_, w8_, det_;
+  bool regular_ = false;
+  double inv_det_ = 0.0;
+};
+
+// The scale (at most `scale`, not below 0) of a change d of a machine's torque from `base` that
+// keeps the torque within [lo, hi].
+double within_limits(double scale, double base, double d, double lo, double hi) {
+  if (d > 0.0 && base + scale * d > hi) return std::max(0.0, (hi - base) / d);
+  if (d < 0.0 && base + scale * d < lo) return std::max(0.0, (lo - base) / d);
+  return scale;
 }
 
 }  // namespace
@@ -56,17 +108,10 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
       const double t_full = plant_.engine_full_load_nm(sp);
       const double t_pedal = std::min(cal_.pedal_peak_torque_fraction(p) * plant_.engine_peak_torque_nm, t_full);
       const double w6 = k.speed(generator, w, sp), w8 = k.speed(traction_motor, w, sp);
-      const double det = a6 * w8 - a8 * w6;
+      const MachineSplit machines(a6, a8, w6, w8);
       // The machines' torques that balance the engine coordinate and put p_mech into their shafts.
       auto split = [&](double t_eng, double p_mech, double& t6, double& t8) {
-        const double rhs = -a_e * t_eng;
-        if (std::abs(det) > 1e-9) {
-          t6 = (rhs * w8 - a8 * p_mech) / det;
-          t8 = (a6 * p_mech - w6 * rhs) / det;
-        } else {
-          t8 = 0.0;
-          t6 = std::abs(a6) > 1e-12 ? rhs / a6 : 0.0;
-        }
+        machines.solve<MachineSplit::Rounding::division>(-a_e * t_eng, p_mech, t6, t8);
         return loss_w(w6, t6, w8, t8);
       };
       // The neutral split (no battery power): the compensation's reference.
@@ -106,6 +151,16 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
   }
 }
 
+double TorqueSplit::speed_action(TorqueSplitState& state, double sp, double engine_rad_s, bool braking,
+                                 double dt_s) const {
+  // After firing, until the engine first reaches its set point: the integral would wind up
+  // over the run-up's large error and carry the engine far past its set point; the split
+  // feeds the engine torque forward, so the proportional action alone brings it there.
+  if (state.running_up && (braking || engine_rad_s >= sp)) state.running_up = false;
+  return state.running_up ? pi_.step_proportional(state.engine_speed, sp, engine_rad_s)
+                          : pi_.step(state.engine_speed, sp, engine_rad_s, dt_s);
+}
+
 SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int tmode,
                                  double sp, double t_pedal, double t_full, double p_set, double dt_s) const {
   SplitTorques out;
@@ -118,13 +173,8 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   const double aux = in.auxiliary_power_w;
   const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
   const auto& k = plant_.hybrid[tmode];
-  // After firing, until the engine first reaches its set point: the integral would wind up
-  // over the run-up's large error and carry the engine far past its set point; the split
-  // feeds the engine torque forward, so the proportional action alone brings it there.
-  if (state.running_up && (braking || in.engine_rad_s >= sp)) state.running_up = false;
+  const double u = speed_action(state, sp, in.engine_rad_s, braking, dt_s);
   const bool running_up = state.running_up;
-  const double u = running_up ? pi_.step_proportional(state.engine_speed, sp, in.engine_rad_s)
-                              : pi_.step(state.engine_speed, sp, in.engine_rad_s, dt_s);
   const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
   const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
   // Generator and motor torques that give the engine coordinate u and put p_mech into
@@ -133,40 +183,57 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   double t_g = 0.0, t_m = 0.0;
   const int e_mode = std::min(tmode, 1);
   const double fade = std::max(0.0, 1.0 - v / cal_.electric.match_speed_m_s);
-  double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] *
-                                    electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
-                              : 0.0;
+  const double ceiling_fade = 1.0 - v / cal_.electric.ceiling_speed_m_s;
+  const bool has_ceiling = ceiling_fade > 0.0 && !in.max_performance;
+  // The electric take-off's motor torque for this pedal, which the floor, the ceiling and the
+  // run-up's floor below are made of (looked up once, where one of them applies).
+  const double t_electric = fade > 0.0 || has_ceiling || (running_up && tmode < 2)
+                                ? electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode])
+                                : 0.0;
+  double q_floor = fade > 0.0 ? fade * plant_.electric[e_mode].per_wheel[traction_motor] * t_electric : 0.0;
+  // Near standstill the battery's set point, met through a motor that barely turns, asks it
+  // for the power divided by its speed: the wheel torque would follow every change of the
+  // engine's speed loop and of the machines' losses with that gain (step by step between the
+  // motor's limits, 6 kN apart, in hybrid mode 1 at 1 ... 4 km/h). There the wheels get at
+  // most the electric take-off's torque for this pedal, divided by the fade to the ceiling
+  // speed (no ceiling from it on), and the battery takes the difference; full pedal keeps the
+  // hybrid's whole traction.
+  const double q_ceiling = has_ceiling ? plant_.electric[e_mode].per_wheel[traction_motor] * t_electric / ceiling_fade
+                                       : std::numeric_limits<double>::infinity();
+  // The traction felt is the machines' and the engine's wheel torque less the reaction of the
+  // engine's acceleration through the coupled inertia: the floor holds for the felt traction
+  // too. The speed loop brings the engine back from below its set point (in mode 2 at 0.37
+  // damping the engine undershot a lifted pedal's set point by 290 rpm at 47 km/h), and its
+  // acceleration took -0.3 kN from the wheels under the pedal; the battery gives it instead.
+  q_floor = std::max(q_floor, q_floor + plant_.free_engine_inertia[tmode].wheel_reaction_nm(
+                                            u, in.acceleration_m_s2 / plant_.wheel_radius_m));
   if (running_up && tmode < 2) {
     // The engine's run-up would take its kinetic energy from the wheels (the battery's set
     // point holds the machines' power): the traction stays at least the electric drive's for
     // this pedal, with the reaction of the engine's acceleration through the coupled inertia
     // (as while cranking), the battery giving the difference.
-    const double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] *
-                                electric_motor_torque_nm(e_mode, in.pedal, in.soc, state.ev_torque_hints[e_mode]) +
+    const double q_run_up = plant_.electric[e_mode].per_wheel[traction_motor] * t_electric +
                             plant_.free_engine_inertia[tmode].wheel_reaction_nm(u, in.acceleration_m_s2 / plant_.wheel_radius_m);
     q_floor = std::max(q_floor, q_run_up);
   }
   // The split's invariants, out of its passes.
   const double a_engine = k.per_engine[engine];
   const double b_engine = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
-  const double det = a6 * w8 - a8 * w6;
-  const bool regular = std::abs(det) > 1e-3 * (std::abs(a6) + std::abs(a8)) * std::max({std::abs(w6), std::abs(w8), 1.0});
-  // The passes run one after the other: a multiplication in each rather than two divisions.
-  const double inv_det = regular ? 1.0 / det : 0.0;
+  const MachineSplit machines(a6, a8, w6, w8);
   const bool floor_applies = !braking && std::abs(b8) > 1e-9;
+  // Braking below the regenerative speed the machines brake nothing: rolling near standstill
+  // their wheel torque is held between none and the ceiling too (the set point through the
+  // slow motor gave -5 kN for a step as the driver touched the brake at 1 km/h). At rest the
+  // friction brakes hold the car and the motor, not turning, takes no power.
+  const bool band_applies =
+      floor_applies || (!regen_possible && v > 0.0 && ceiling_fade > 0.0 && std::abs(b8) > 1e-9);
   const double inv_a6 = 1.0 / a6, inv_a8 = 1.0 / a8, inv_b8 = 1.0 / b8;  // used only where finite
   const double pair_det = a6 * b8 - a8 * b6;  // the pair's determinant on (engine, wheels)
   const bool regular_pair = std::abs(pair_det) > 1e-9;
   const double inv_pair_det = regular_pair ? 1.0 / pair_det : 0.0;
   auto split = [&](double t_eng, double p_mech) {
     const double rhs = u - a_engine * t_eng;
-    if (regular) {
-      t_g = (rhs * w8 - a8 * p_mech) * inv_det;
-      t_m = (a6 * p_mech - w6 * rhs) * inv_det;
-    } else {
-      t_m = 0.0;
-      t_g = std::abs(a6) > 1e-12 ? rhs / a6 : 0.0;
-    }
+    machines.solve<MachineSplit::Rounding::reciprocal>(rhs, p_mech, t_g, t_m);
     // Speed control has priority: a saturated machine leaves the other to hold the engine speed.
     if (t_g < gen_min || t_g > gen_max) {
       t_g = std::clamp(t_g, gen_min, gen_max);
@@ -178,16 +245,19 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
     }
     // Near standstill the motor cannot take the power the battery target asks for (its
     // speed is near zero): there it gives at least the electric take-off's wheel torque
-    // for this pedal, fading out by the match speed, and never a braking torque.
+    // for this pedal, fading out by the match speed, and never a braking torque; and at
+    // most the ceiling above.
     const double q_wheels = b_engine * t_eng + b6 * t_g + b8 * t_m;
-    if (floor_applies && q_wheels < q_floor) {
+    const double q_low = floor_applies ? q_floor : 0.0;
+    const double q_bound = q_wheels < q_low ? q_low : std::min(q_wheels, q_ceiling);
+    if (band_applies && q_bound != q_wheels) {
       if (std::abs(a8) > 1e-9 && regular_pair) {
         // Both machines act on both coordinates (mode 2): the pair that gives the engine
         // coordinate rhs and the wheels the floor together.
-        const double q_machines = q_floor - b_engine * t_eng;
+        const double q_machines = q_bound - b_engine * t_eng;
         t_m = std::clamp((a6 * q_machines - b6 * rhs) * inv_pair_det, tm_min, tm_max);
       } else {
-        t_m = std::clamp(t_m + (q_floor - q_wheels) * inv_b8, tm_min, tm_max);
+        t_m = std::clamp(t_m + (q_bound - q_wheels) * inv_b8, tm_min, tm_max);
       }
       if (std::abs(a6) > 1e-9) t_g = std::clamp((rhs - a8 * t_m) * inv_a6, gen_min, gen_max);
     }
@@ -310,10 +380,44 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       return inertia.coupling_kgm2 * a_engine;
     };
     const double q_drive = plant_.electric[e].per_wheel[traction_motor] * t_tm;
-    const double q_base = q_drive + coupling_nm(u);
     const double a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
     const double b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
     const double det = a6 * b8 - a8 * b6;
+    const double u_pi = u;
+    if (stopping && speed_loop && !braking) {
+      // Under the pedal the let-down gives way to the traction: the engine coordinate gets at
+      // most the torque with which both machines stay within their limits, and their power
+      // within the battery's charge limit, while the wheels keep the electric drive's torque
+      // (with the coupling term; all linear in it). A stop asked for at speed (the SOC margin
+      // reached while the driver accelerates in hybrid mode 1 at 1 460 rpm) otherwise charged
+      // 46 kW from the engine's let-down, beyond the battery's limit, whose cut at the slow
+      // motor gave -3.7 kN under the pedal.
+      auto machines = [&](double q_engine, double& t6u, double& t8u) {
+        const double q = q_drive + coupling_nm(q_engine);
+        t6u = (q_engine * b8 - a8 * q) / det;
+        t8u = (a6 * q - b6 * q_engine) / det;
+      };
+      double g0 = 0.0, m0 = 0.0, g1 = 0.0, m1 = 0.0;
+      machines(0.0, g0, m0);
+      machines(1.0, g1, m1);
+      double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+      auto within = [&](double f0, double f1, double f_min, double f_max) {
+        const double slope = f1 - f0;
+        if (std::abs(slope) < 1e-12) return;
+        double x = (f_min - f0) / slope, y = (f_max - f0) / slope;
+        if (x > y) std::swap(x, y);
+        lo = std::max(lo, x);
+        hi = std::min(hi, y);
+      };
+      within(g0, g1, gen_min, gen_max);
+      within(m0, m1, tm_min, tm_max);
+      // The shafts' power without the machines' losses (which charge less): a bound on the safe side.
+      const double w6 = in.generator_rad_s, w8 = in.traction_motor_rad_s;
+      within(g0 * w6 + m0 * w8, g1 * w6 + m1 * w8, in.battery_max_charge_w - in.auxiliary_power_w,
+             std::numeric_limits<double>::infinity());
+      if (lo <= hi && u < lo) u = std::min(lo, 0.0);
+    }
+    const double q_base = q_drive + coupling_nm(u);
     double t6 = (u * b8 - a8 * q_base) / det, t8 = (a6 * q_base - b6 * u) / det;
     double q_wheels = q_base;
     if (stopping && in.brake.regen_possible && in.wheel_rad_s > 0.0) {
@@ -325,13 +429,7 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       double q_regen = std::max(-in.brake.wheel_torque_nm, std::min(0.0, q_line));
       // Within the machines' limits, taken from the braking share (the let-down keeps them).
       const double d6 = -a8 * q_regen / det, d8 = a6 * q_regen / det;
-      double scale = 1.0;
-      auto bound = [&scale](double base, double d, double lo, double hi) {
-        if (d > 0.0 && base + scale * d > hi) scale = std::max(0.0, (hi - base) / d);
-        if (d < 0.0 && base + scale * d < lo) scale = std::max(0.0, (lo - base) / d);
-      };
-      bound(t6, d6, gen_min, gen_max);
-      bound(t8, d8, tm_min, tm_max);
+      const double scale = within_limits(within_limits(1.0, t6, d6, gen_min, gen_max), t8, d8, tm_min, tm_max);
       q_regen *= scale;
       t6 += scale * d6;
       t8 += scale * d8;
@@ -348,7 +446,7 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
     t_gen = t6;
     t_tm = t8;
     const double achieved = a6 * t_gen + a8 * t_tm;
-    if (speed_loop && std::abs(achieved - u) > 1e-6) pi_.saturated(state.engine_speed, achieved);
+    if (speed_loop && std::abs(achieved - u_pi) > 1e-6) pi_.saturated(state.engine_speed, achieved);
   }
   if (in.brake.regen_possible && engine_state == EngineState::off) {
     // Regenerative braking with the engine at rest: the generator and the motor share the
@@ -366,10 +464,7 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       const double p_floor = regen_line_w - in.auxiliary_power_w;
       const double p_mech = t6 * in.generator_rad_s + t8 * in.traction_motor_rad_s;
       double scale = p_mech < p_floor && p_mech < 0.0 ? p_floor / p_mech : 1.0;
-      if (t6 * scale < gen_min) scale = std::min(scale, gen_min / t6);
-      if (t6 * scale > gen_max) scale = std::min(scale, gen_max / t6);
-      if (t8 * scale < tm_min) scale = std::min(scale, tm_min / t8);
-      if (t8 * scale > tm_max) scale = std::min(scale, tm_max / t8);
+      scale = within_limits(within_limits(scale, 0.0, t6, gen_min, gen_max), 0.0, t8, tm_min, tm_max);
       scale = std::clamp(scale, 0.0, 1.0);
       t_gen = t6 * scale;
       t_tm = t8 * scale;

@@ -13,6 +13,7 @@
 // Sign convention: machine torque positive = motoring; battery power positive = discharge.
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "hybrid/control/brakes.h"
 #include "hybrid/control/calibration.h"
@@ -51,6 +52,8 @@ struct SplitInputs {
   double auxiliary_power_w = 0.0;
   double acceleration_m_s2 = 0.0;  // measured vehicle acceleration (the last step's)
   double soc = 0.0;  // the battery's state of charge (the electric torque matches the SOCogram's assist at it)
+  bool max_performance = false;  // the supervisor's maximum-performance line (full pedal): no traction ceiling
+  double battery_max_charge_w = -std::numeric_limits<double>::infinity();  // <= 0: the battery's charge limit
 };
 
 struct SplitTorques {
@@ -67,6 +70,11 @@ class TorqueSplit {
   TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
               const MachineMaps* maps = nullptr);
 
+  // The engine-speed loop's action on the engine coordinate toward the set point `sp`: while
+  // the engine runs up after firing (state.running_up, until it first reaches `sp` or the car
+  // brakes; cleared here then) the proportional action alone, otherwise the PI. Both strategies'
+  // hybrid splits use it.
+  double speed_action(TorqueSplitState& state, double sp, double engine_rad_s, bool braking, double dt_s) const;
   // Hybrid modes 1 and 2 (the engine speed a free coordinate).
   SplitTorques hybrid(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int transmission_mode,
                       double set_point_rad_s, double engine_pedal_torque_nm, double engine_full_load_nm,

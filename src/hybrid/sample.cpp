@@ -16,6 +16,7 @@ const std::vector<sim::Field<Sample>>& Sample::fields() {
         {"engine_set_point_rpm", &S::engine_set_point_rpm},
         {"engine_raw_set_point_rpm", &S::engine_raw_set_point_rpm},
         {"engine_torque_nm", &S::engine_torque_nm},
+        {"engine_operating_speed_rpm", &S::engine_operating_speed_rpm},
         {"fuel_rate_g_s", &S::fuel_rate_g_s},
         {"coolant_temp_c", &S::coolant_temp_c},
         {"cold_factor", &S::cold_factor},

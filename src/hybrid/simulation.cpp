@@ -140,6 +140,7 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
 
   // 5. Component limits; the battery bounds the bus.
   run_.engine_out = v_.engine.evaluate(run_.engine, w_engine, run_.control_out.engine_torque_nm, run_.control_out.fuel_on);
+  run_.engine_out_rad_s = w_engine;
   run_.generator_out = v_.generator.evaluate(w_gen, run_.control_out.generator_torque_nm, run_.generator);
   run_.traction_motor_out = v_.traction_motor.evaluate(w_tm, run_.control_out.traction_motor_torque_nm, run_.traction_motor);
   double bus = run_.generator_out.electric_power_w + run_.traction_motor_out.electric_power_w + body.auxiliary_load_w;
@@ -344,6 +345,7 @@ Sample Simulation::sample(double target_speed_m_s) const {
   x.engine_set_point_rpm = run_.control_out.set_point_rad_s * rad_s_to_rpm;
   x.engine_raw_set_point_rpm = run_.control_out.raw_set_point_rad_s * rad_s_to_rpm;
   x.engine_torque_nm = run_.engine_out.torque_nm;
+  x.engine_operating_speed_rpm = run_.engine_out_rad_s * rad_s_to_rpm;
   x.fuel_rate_g_s = run_.engine_out.fuel_rate_g_s;
   x.coolant_temp_c = run_.engine.coolant_temp_c;
   x.cold_factor = run_.engine_out.cold_factor;

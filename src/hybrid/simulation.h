@@ -46,6 +46,7 @@ struct HybridRunState {
   transmission::StepResult step;
   control::ControlOutputs control_out;
   components::EngineOutput engine_out;
+  double engine_out_rad_s = 0;  // the engine speed engine_out was evaluated at (the step's start)
   components::MachineOutput generator_out, traction_motor_out;
   components::BatteryOutput battery_out;
   driver::DriverCommand command;

@@ -130,7 +130,8 @@ json engine_map_traces(const components::Engine& e) {
 std::pair<std::vector<double>, std::vector<double>> engine_running_points(const sim::TimeSeries& ts) {
   std::vector<double> on_speed, on_torque;
   for (const auto& s : ts.rows<hybrid::Sample>())
-    if (s.engine_state == 2 && s.engine_torque_nm > 0) on_speed.push_back(s.engine_speed_rpm), on_torque.push_back(s.engine_torque_nm);
+    if (s.engine_state == 2 && s.engine_torque_nm > 0)
+      on_speed.push_back(s.engine_operating_speed_rpm), on_torque.push_back(s.engine_torque_nm);
   return {std::move(on_speed), std::move(on_torque)};
 }
 

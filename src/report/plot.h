@@ -96,7 +96,8 @@ inline std::vector<double> sample_dt(const sim::TimeSeries& ts) {
 // The engine's fuel map as the run plots draw it: BSFC contours (g/kWh, hot map, inside the
 // full-load line) and the full-load line, over speed in rpm and torque in N m.
 json engine_map_traces(const components::Engine& e);
-// A hybrid run's engine operating points while running and delivering torque: (rpm, N m).
+// A hybrid run's engine operating points while running and delivering torque: (rpm, N m), the
+// speed the engine model evaluated the torque at (engine_operating_speed_rpm).
 std::pair<std::vector<double>, std::vector<double>> engine_running_points(const sim::TimeSeries& ts);
 
 // Operating points of one run on a machine's envelope.

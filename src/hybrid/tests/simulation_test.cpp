@@ -16,6 +16,7 @@
 
 #include "cycle/drive_cycle.h"
 #include "io/error.h"
+#include "numerics/units.h"
 #include "hybrid/simulation.h"
 #include "testing/test_files.h"
 #include "vehicle/vehicle.h"
@@ -324,6 +325,30 @@ TEST(ShiftInterval, FullPedalThroughTheOneTwoShiftHoldsTheShiftLineForTheShiftTi
   std::fprintf(stderr, "worst acceleration step %.4f m/s2\n", worst_step);
   EXPECT_LT(worst_step, kAccelStep);
   EXPECT_LT(std::abs(s.audit().residual_relative()), 1e-5);
+}
+
+// The engine's torque and fuel are evaluated at the step's start speed (its full-load limit
+// there): the recorded operating point pairs the torque with that speed, so every point lies
+// within the full-load line. The step's end speed (engine_speed_rpm) of an engine slowing at
+// full load is lower, where the line is lower too: paired with it, points lay above the line.
+TEST(Simulation, RecordedEngineOperatingPointsLieWithinTheFullLoadLine) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = true;
+  o.record_interval_s = 0.01;
+  const auto r = run_cycle(*car, cycle::load_cycle(kData / "cycles" / "us06.csv"), o);
+  int points = 0, over_at_operating = 0, over_at_end = 0;
+  for (const auto& x : r.series.rows<hybrid::Sample>()) {
+    if (x.engine_state != 2 || x.engine_torque_nm <= 0.0) continue;
+    ++points;
+    auto over = [&](double rpm) { return x.engine_torque_nm > car->engine.max_torque_nm(rpm / units::rad_s_to_rpm) * (1 + 1e-12) + 1e-9; };
+    if (over(x.engine_operating_speed_rpm)) ++over_at_operating;
+    if (over(x.engine_speed_rpm)) ++over_at_end;
+  }
+  std::fprintf(stderr, "%d points; above the full load at the operating speed %d, at the step's end speed %d\n", points,
+               over_at_operating, over_at_end);
+  EXPECT_GT(points, 10000);
+  EXPECT_EQ(over_at_operating, 0);
 }
 
 TEST(Simulation, TimeSeriesRecordsEveryModulesState) {

@@ -11,6 +11,7 @@ const std::vector<sim::Field<Sample>>& Sample::fields() {
         {"operating_mode", &S::operating_mode},
         {"engine_state", &S::engine_state},
         {"transmission_mode", &S::transmission_mode},
+        {"shift_overlap", &S::shift_overlap},
         {"holding_line", &S::holding_line},
         {"engine_speed_rpm", &S::engine_speed_rpm},
         {"engine_set_point_rpm", &S::engine_set_point_rpm},

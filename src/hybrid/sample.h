@@ -11,6 +11,7 @@ struct Sample : sim::DrivelineSample {
   double effective_pedal = 0;
   int operating_mode = 0, engine_state = 0;  // control::OperatingMode, control::EngineState
   int transmission_mode = 0;                 // 1, 2, 3
+  int shift_overlap = 0;                     // 1: the step ran in a 1-2 shift's overlap (both clutches closed)
   int holding_line = 0;                      // 0 none, 1 the 1-2 shift line, 2 the lock-up line
   double engine_set_point_rpm = 0, engine_raw_set_point_rpm = 0;
   // The engine's operating point: engine_torque_nm and fuel_rate_g_s are evaluated (full-load

@@ -82,8 +82,15 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   in.brake_max_torque_nm = body.friction_brake_max_torque_nm;
   // During a shift's overlap the control runs the mode the shift left: its offgoing clutch still
   // holds, and the mode control keeps the set point on the shift line, the overlap's own ratio.
+  // The overlap told to the control unit: the mode it goes to, and whether its time is up at
+  // this step's end (step 6c).
+  auto tell_overlap = [&] {
+    in.overlap_oncoming_mode = run_.shift.active ? v_.control_mode_of(run_.shift.to) : -1;
+    in.overlap_ends = run_.shift.active && overlap_time_up(run_.shift.elapsed_s + h, h);
+  };
   in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
   in.engine_held = run_.transmission.engine_held;
+  tell_overlap();
   in.grade = grade;
   // The control unit's state before this cycle: a shift engaged at the step's start (step 4)
   // takes the cycle again in the engaged mode.
@@ -127,16 +134,17 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
       // mode 2's torques in mode 1 gave -0.9 kN under the pedal and the engine +36 rpm). The
       // control unit commands the shift and the new mode's torques in the same cycle. A shift
       // into its overlap keeps the mode left's control (the offgoing clutch still holds) until
-      // the offgoing clutch opens at a step's end (step 6c).
-      if (!run_.shift.active) {
-        run_.control = control_before;
-        in.transmission_mode = v_.control_mode_of(run_.transmission.mode);
-        in.engine_held = run_.transmission.engine_held;
-        run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
-      }
+      // the offgoing clutch opens at a step's end (step 6c), told of the overlap: its split is
+      // the overlap's one degree of freedom's.
+      run_.control = control_before;
+      in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
+      in.engine_held = run_.transmission.engine_held;
+      tell_overlap();
+      run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
     }
   }
   const bool overlap_step = run_.shift.active;  // this step runs with both clutches closed
+  run_.overlap_step = overlap_step;
 
   // 5. Component limits; the battery bounds the bus.
   run_.engine_out = v_.engine.evaluate(run_.engine, w_engine, run_.control_out.engine_torque_nm, run_.control_out.fuel_on);
@@ -250,7 +258,7 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   // stay (their projection moves them by rounding).
   if (overlap_step) {
     run_.shift.elapsed_s += h;
-    if (run_.shift.elapsed_s + 0.5 * h >= v_.shift_time_s()) {
+    if (overlap_time_up(run_.shift.elapsed_s, h)) {
       const std::size_t to = wanted == run_.shift.from ? run_.shift.from : run_.shift.to;
       a.engagement_loss_j += tx.shift(run_.transmission, to).kinetic_energy_loss_j;
       run_.shift.active = false;
@@ -340,6 +348,7 @@ Sample Simulation::sample(double target_speed_m_s) const {
   x.operating_mode = static_cast<int>(run_.control_out.mode);
   x.engine_state = static_cast<int>(run_.control_out.engine_state);
   x.transmission_mode = transmission_mode();
+  x.shift_overlap = run_.overlap_step ? 1 : 0;
   x.holding_line = run_.control_out.holding_line;
   x.engine_speed_rpm = run_.transmission.speed_rad_s(ie_) * rad_s_to_rpm;
   x.engine_set_point_rpm = run_.control_out.set_point_rad_s * rad_s_to_rpm;

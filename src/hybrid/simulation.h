@@ -67,6 +67,7 @@ struct HybridRunState {
     std::size_t from = 0, to = 0;
     double elapsed_s = 0;
   } shift;
+  bool overlap_step = false;  // the last step ran in a shift's overlap (the sample's shift_overlap)
   double takeoff_stall_s = 0;  // the hill hold's present time against full pedal
   sim::RunTotals totals;
   std::array<double, control::operating_mode_count> mode_time_s{};
@@ -113,6 +114,9 @@ class Simulation {
   void restore(const HybridRunState& snapshot) { run_ = snapshot; }
 
  private:
+  // A shift's overlap that has lasted `elapsed_s` at the end of a step of `h` is over (the shift
+  // time resolved to the nearest step): the clutch not wanted opens at that step's end.
+  bool overlap_time_up(double elapsed_s, double h) const { return elapsed_s + 0.5 * h >= v_.shift_time_s(); }
   // What the time series and the drivability meter read alike of the driveline.
   sim::DrivelineReading driveline(double target_speed_m_s) const;
   const HybridVehicle& v_;

@@ -71,6 +71,10 @@ control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, dou
   }
   for (int e = 0; e < 2; ++e) p.electric[e] = one_dof_kinematics(t, mode[e], true, members, wheels);
   p.itot_shift_1_2 = t.synchronous_itot(mode[0], mode[1]);
+  if (const std::size_t overlap = t.overlap_mode(mode[0], mode[1]); overlap != transmission::npos) {
+    p.overlap_1_2 = one_dof_kinematics(t, overlap, false, members, wheels);
+    p.overlap_1_2_known = true;
+  }
   p.itot_lockup = t.synchronous_itot(mode[1], mode[2]);
   if (!std::isfinite(p.itot_shift_1_2) || !std::isfinite(p.itot_lockup))
     throw io::DataError(spec.transmission_file.string() + ": modes: expected synchronous shift points 1->2 and 2->3");

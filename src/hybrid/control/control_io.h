@@ -14,7 +14,12 @@ struct ControlInputs {
   double battery_max_charge_w = 0.0;     // <= 0
   double auxiliary_power_w = 0.0;
   double brake_max_torque_nm = 0.0;  // friction brakes' maximum torque at the wheels
-  int transmission_mode = 0;         // 0 mode 1, 1 mode 2, 2 mode 3 (actual)
+  int transmission_mode = 0;         // 0 mode 1, 1 mode 2, 2 mode 3 (actual; in a shift's overlap the mode it left)
+  // In a 1-2 shift's overlap (both modes' clutches closed, the one ratio they share): the
+  // oncoming mode (0 mode 1, 1 mode 2); -1 not shifting. `overlap_ends`: the clutch of the mode
+  // not wanted opens at this step's end.
+  int overlap_oncoming_mode = -1;
+  bool overlap_ends = false;
   bool engine_held = true;           // the one-way clutch holds the engine at rest
   double grade = 0.0;                // road grade from the inclination sensor (rise over run)
 };

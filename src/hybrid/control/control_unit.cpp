@@ -72,11 +72,19 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
       energy.battery_power_set_w = std::max(energy.battery_power_set_w, 0.0);
     out.battery_power_set_w = energy.battery_power_set_w;
     const TorqueSplit& split = parts_.split();
-    torques = tmode < 2 ? split.hybrid(state.split, maps, f.split, tmode, mode.set_point_rad_s,
+    if (in.overlap_oncoming_mode >= 0 && parts_.plant().overlap_1_2_known) {
+      // A 1-2 shift's overlap: one degree of freedom at the shift's ratio. At its end the clutch
+      // of the mode the control wants stays closed (the oncoming mode's, or the mode left's again).
+      const int kept = mode.wanted_transmission_mode == tmode ? tmode : in.overlap_oncoming_mode;
+      torques = split.overlap(state.split, maps, f.split, in.overlap_ends, kept, energy.engine_pedal_torque_nm,
+                              energy.engine_full_load_nm, energy.battery_power_set_w);
+    } else {
+      torques = tmode < 2 ? split.hybrid(state.split, maps, f.split, tmode, mode.set_point_rad_s,
                                        energy.engine_pedal_torque_nm, energy.engine_full_load_nm,
                                        energy.battery_power_set_w, dt_s)
                         : split.lockup(state.split, maps, f.split, energy.engine_pedal_torque_nm,
                                        energy.engine_full_load_nm, energy.battery_power_set_w);
+    }
     out.compensation_torque_nm = torques.compensation_nm;
   } else {
     // Electric propulsion: the traction motor's torque matched to the hybrid traction.

@@ -234,7 +234,9 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
       state.since_decision_s = 0.0;
     }
     out.wanted_transmission_mode = state.wanted_mode;
-    const auto& k = plant_.hybrid[tmode];
+    // A 1-2 shift's overlap: one degree of freedom at the shift's ratio (TorqueSplit::overlap).
+    const bool overlap = in.overlap_oncoming_mode >= 0 && plant_.overlap_1_2_known;
+    const auto& k = overlap ? plant_.overlap_1_2 : plant_.hybrid[tmode];
     const double b_e = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
     const double t_full = plant_.engine_full_load_nm(std::max(in.engine_rad_s, plant_.engine_idle_rad_s),
                                                      state.energy.full_load_hint);
@@ -289,9 +291,18 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
       const double achieved = a_e * te + a6 * tg + a8 * tm;
       if (std::abs(achieved - u) > 1e-6) pi_.saturated(state.split.engine_speed, achieved);
     } else {
+      // One degree of freedom: the machine that turns faster with the wheels gives the rest of the
+      // demand (in the overlap the motor: the generator stands still).
       const double rest = c.wheel_torque_nm - b_e * te;
       if (std::abs(b6) >= std::abs(b8)) tg = std::clamp(rest / b6, limits.generator_min_nm, limits.generator_max_nm);
       else tm = std::clamp(rest / b8, limits.traction_motor_min_nm, limits.traction_motor_max_nm);
+    }
+    if (overlap) {
+      // The engine's speed follows the wheels (the speed loop starts anew after the overlap); at
+      // its end the generator takes up the reaction of the mode whose clutch stays.
+      state.split.engine_speed = {};
+      const int kept = state.wanted_mode == tmode ? tmode : in.overlap_oncoming_mode;
+      tg = in.overlap_ends ? parts_.split().overlap_reaction_nm(kept, te, tm, limits) : 0.0;
     }
     torques.engine_nm = te;
     torques.generator_nm = tg;

@@ -55,6 +55,11 @@ struct PlantFigures {
   std::array<ModeKinematics, 3> hybrid{};
   std::array<ModeKinematics, 2> electric{};
   double itot_shift_1_2 = 0.0;  // w_wheels / w_engine at the synchronous 1->2 shift
+  // The 1-2 shift's overlap (both modes' clutches closed): one degree of freedom at
+  // itot_shift_1_2, where the generator stands still (per_wheel[generator] ~ 0: its torque does
+  // no work, the clutches react it). Not known (all zero) for a transmission without that mode.
+  ModeKinematics overlap_1_2{};
+  bool overlap_1_2_known = false;
   double itot_lockup = 0.0;     // w_wheels / w_engine in mode 3
   double engine_inertia_at_engine_kgm2 = 0.0;  // reflected on the engine coordinate, mode 1
   std::array<ReducedInertia, 2> free_engine_inertia{};  // hybrid modes 1 and 2 (zero: not known)

@@ -79,6 +79,7 @@ class StrategyParts {
 
   const EnergyManagement& energy() const { return energy_; }
   const TorqueSplit& split() const { return split_; }
+  const PlantFigures& plant() const { return plant_; }
 
  private:
   const PlantFigures& plant_;

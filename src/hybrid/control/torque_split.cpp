@@ -334,6 +334,39 @@ SplitTorques TorqueSplit::lockup(TorqueSplitState& state, const MachineMaps& map
   return out;
 }
 
+SplitTorques TorqueSplit::overlap(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, bool ends,
+                                  int kept_mode, double t_pedal, double t_full, double p_set) const {
+  SplitTorques out;
+  state.memory.valid = false;
+  // The engine's speed follows the wheels: the speed loop starts anew after the overlap.
+  state.engine_speed = {};
+  const auto& k = plant_.overlap_1_2;
+  const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
+  const double gen_standby = maps.generator_electric_power_w(in.generator_rad_s, 0.0);
+  double t_tm = maps.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_set - gen_standby - in.auxiliary_power_w);
+  t_tm = std::clamp(t_tm, in.limits.traction_motor_min_nm, in.limits.traction_motor_max_nm);
+  double t_engine = t_pedal;
+  // Torque compensation while charging: the engine supplies the motor's charging torque.
+  if (!in.brake.regen_possible && p_set < 0.0)
+    t_engine = std::min(t_pedal - in.traction_motor_rad_s * t_tm / w_engine, t_full);
+  out.engine_nm = t_engine;
+  out.compensation_nm = t_engine - t_pedal;
+  out.traction_motor_nm = t_tm;
+  out.generator_nm = ends ? overlap_reaction_nm(kept_mode, t_engine, t_tm, in.limits) : 0.0;
+  if (in.brake.braking)
+    out.regen_wheel_nm = std::max(0.0, -(k.per_wheel[engine] * t_engine + k.per_wheel[traction_motor] * t_tm));
+  return out;
+}
+
+double TorqueSplit::overlap_reaction_nm(int mode, double t_engine, double t_tm,
+                                        const MachineMaps::TorqueLimits& limits) const {
+  const auto& k = plant_.hybrid[mode];
+  const double a6 = k.per_engine[generator];
+  if (std::abs(a6) < 1e-12) return 0.0;
+  const double t_gen = -(k.per_engine[engine] * t_engine + k.per_engine[traction_motor] * t_tm) / a6;
+  return std::clamp(t_gen, limits.generator_min_nm, limits.generator_max_nm);
+}
+
 SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, int e,
                                    EngineState engine_state, bool engaging, double drive_nm, double regen_line_w,
                                    double battery_max_discharge_w, double dt_s) const {

@@ -82,6 +82,20 @@ class TorqueSplit {
   // Lock-up (mode 3): the traction motor stands still, the generator charges.
   SplitTorques lockup(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in,
                       double engine_pedal_torque_nm, double engine_full_load_nm, double battery_power_set_w) const;
+  // A 1-2 shift's overlap (PlantFigures::overlap_1_2: one degree of freedom, the engine at the
+  // ratio both modes share, the generator at rest): the engine gives the pedal's torque (and
+  // supplies a charging power, as in lock-up), the traction motor takes the battery power set
+  // point, and the standing generator, whose torque would do no work, none: the closed clutches
+  // react the engine. On the overlap's last step (`ends`) the generator takes up the reaction of
+  // the mode whose clutch stays, `kept_mode` (overlap_reaction_nm), so that the clutch that opens
+  // carries no torque.
+  SplitTorques overlap(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, bool ends,
+                       int kept_mode, double engine_pedal_torque_nm, double engine_full_load_nm,
+                       double battery_power_set_w) const;
+  // The generator torque that balances hybrid mode `mode`'s engine coordinate under the engine's
+  // and the traction motor's torques (steady: the engine not accelerated), within its limits.
+  double overlap_reaction_nm(int mode, double engine_nm, double traction_motor_nm,
+                             const MachineMaps::TorqueLimits& limits) const;
   // Electric drive (engine off, cranking or stopping) in electric mode `electric_mode`, the
   // traction motor asked for `drive_nm` while not braking; `engaging`: the take-off mode is
   // being engaged at rest (no torque).

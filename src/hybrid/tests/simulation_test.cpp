@@ -327,6 +327,53 @@ TEST(ShiftInterval, FullPedalThroughTheOneTwoShiftHoldsTheShiftLineForTheShiftTi
   EXPECT_LT(std::abs(s.audit().residual_relative()), 1e-5);
 }
 
+// In a 1-2 shift's overlap the generator stands still at the synchronous point (mode 1's and
+// mode 2's generator speed both pass through zero there): its torque does no work, it only
+// turns battery power into losses, and the closed clutches can react the engine instead. The
+// control unit, told of the overlap, leaves it unloaded but on the overlap's last step, when it
+// takes up the reaction of the mode that stays so that the clutch that opens carries none. So in
+// every overlap of the US06, in all steps but the last, the generator draws no more than with no
+// torque at its speed (1 W for rounding); and in its full-pedal kick-downs (mode 2 -> 1; the two
+// take-offs and one at 32 km/h) the traction in the overlap, while the pedal stays down, is not
+// below the traction of the step before it (the power the
+// generator lost goes through the motor to the wheels). Before, the mode-2 split ran on in the
+// overlap: 137-150 N m on the standing generator, 5.5-7.5 kW of loss, the traction falling.
+TEST(ShiftInterval, TheStandingGeneratorIsUnloadedInTheOverlap) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = true;
+  o.record_interval_s = 0.01;
+  const auto r = run_cycle(*car, cycle::load_cycle(kData / "cycles" / "us06.csv"), o);
+  const auto& rows = r.series.rows<hybrid::Sample>();
+  int overlaps = 0, kickdowns = 0;
+  double worst_draw_w = -1e300;
+  for (std::size_t i = 1; i + 1 < rows.size(); ++i) {
+    if (!rows[i].shift_overlap || rows[i - 1].shift_overlap) continue;
+    ++overlaps;
+    std::size_t last = i;
+    while (last + 1 < rows.size() && rows[last + 1].shift_overlap) ++last;
+    for (std::size_t j = i; j < last; ++j) {
+      const auto& x = rows[j];
+      const double no_torque_w = car->generator.electric_power_w(x.generator_speed_rpm / units::rad_s_to_rpm, 0.0);
+      worst_draw_w = std::max(worst_draw_w, x.generator_electric_power_w - no_torque_w);
+      EXPECT_LE(x.generator_electric_power_w, no_torque_w + 1.0) << "at " << x.time_s;
+    }
+    const auto& before = rows[i - 1];
+    if (before.pedal >= 0.999 && before.transmission_mode == 2 && last + 1 < rows.size() &&
+        rows[last + 1].transmission_mode == 1) {
+      ++kickdowns;
+      for (std::size_t j = i; j <= last && rows[j].pedal >= 0.999; ++j)  // until the driver lifts
+        EXPECT_GE(rows[j].traction_force_n, before.traction_force_n) << "at " << rows[j].time_s;
+      std::fprintf(stderr, "kick-down at %.2f s: traction before %.0f N, in the overlap %.0f ... %.0f N\n", before.time_s,
+                   before.traction_force_n, rows[i].traction_force_n, rows[last].traction_force_n);
+    }
+  }
+  std::fprintf(stderr, "%d overlaps, %d full-pedal kick-downs; the generator's worst draw above no torque %.1f W\n",
+               overlaps, kickdowns, worst_draw_w);
+  EXPECT_GE(overlaps, 2);
+  EXPECT_GE(kickdowns, 2);
+}
+
 // The engine's torque and fuel are evaluated at the step's start speed (its full-load limit
 // there): the recorded operating point pairs the torque with that speed, so every point lies
 // within the full-load line. The step's end speed (engine_speed_rpm) of an engine slowing at

@@ -42,7 +42,9 @@ Simulation::Simulation(const HybridVehicle& v, const sim::InitialState& init)
 
 double Simulation::speed_m_s() const { return run_.transmission.speed_rad_s(iw_) * v_.body().wheel_radius_m; }
 
-int Simulation::transmission_mode() const { return v_.control_mode_of(run_.transmission.mode) + 1; }
+int Simulation::transmission_mode() const {
+  return v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode) + 1;
+}
 
 sim::EnergyAudit Simulation::audit() const {
   sim::EnergyAudit a = run_.totals.audit;
@@ -78,8 +80,17 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   in.battery_max_charge_w = -v_.battery.max_charge_power_w(run_.battery);
   in.auxiliary_power_w = body.auxiliary_load_w;
   in.brake_max_torque_nm = body.friction_brake_max_torque_nm;
-  in.transmission_mode = v_.control_mode_of(run_.transmission.mode);
+  // During a shift's overlap the control runs the mode the shift left: its offgoing clutch still
+  // holds, and the mode control keeps the set point on the shift line, the overlap's own ratio.
+  // The overlap told to the control unit: the mode it goes to, and whether its time is up at
+  // this step's end (step 6c).
+  auto tell_overlap = [&] {
+    in.overlap_oncoming_mode = run_.shift.active ? v_.control_mode_of(run_.shift.to) : -1;
+    in.overlap_ends = run_.shift.active && overlap_time_up(run_.shift.elapsed_s + h, h);
+  };
+  in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
   in.engine_held = run_.transmission.engine_held;
+  tell_overlap();
   in.grade = grade;
   // The control unit's state before this cycle: a shift engaged at the step's start (step 4)
   // takes the cycle again in the engaged mode.
@@ -87,7 +98,11 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
 
   // 4. Mode shift on synchronous clutches; a shift whose clutches are not yet synchronous is
-  // made at the step's end if their slips pass through zero within the step (step 6b).
+  // made at the step's end if their slips pass through zero within the step (step 6b). The 1-2
+  // shift takes the transmission's shift time (thesis 4.4.4: the clutches move): the oncoming
+  // clutch engages while the offgoing one still holds, which at the synchronous point leaves
+  // the one ratio both modes share, and the offgoing clutch opens when the time is up. Lock-up
+  // only adds a clutch to mode 2's (and its release only opens it): nothing to overlap.
   const std::size_t wanted = v_.mode_index[static_cast<std::size_t>(run_.control_out.wanted_transmission_mode)];
   auto record_shift = [&](const transmission::ShiftResult& done) {
     ++run_.totals.mode_shifts;
@@ -96,25 +111,44 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
       run_.totals.max_shift_slip_rad_s = std::max(run_.totals.max_shift_slip_rad_s, std::abs(c.slip_rad_s));
     a.engagement_loss_j += done.kinetic_energy_loss_j;
   };
+  // With the engine held at rest the overlap would hold the wheels too (one freedom fewer):
+  // electric shifts, made at a standstill of the clutches, stay instant.
+  auto begin_shift = [&](bool crossed) {
+    const std::size_t overlap = v_.shift_overlap(run_.transmission.mode, wanted);
+    if (overlap == transmission::npos || run_.transmission.engine_held) {
+      record_shift(tx.shift(run_.transmission, wanted, crossed));
+      return;
+    }
+    const std::size_t from = run_.transmission.mode;
+    record_shift(tx.shift(run_.transmission, overlap, crossed));
+    run_.shift = {true, from, wanted, 0.0};
+  };
   transmission::ShiftResult approaching;  // the wanted shift's slips at the step's start
-  if (wanted != run_.transmission.mode) {
+  if (!run_.shift.active && wanted != run_.transmission.mode) {
     approaching = tx.synchronous_slip(run_.transmission, wanted);
     if (approaching.ok) {
-      record_shift(tx.shift(run_.transmission, wanted));
+      begin_shift(false);
       approaching = {};
       // The torques were split for the mode left: in the engaged mode's kinematics they act
       // otherwise (on the 2-1 shift the generator's torque changes sign, and one step of
       // mode 2's torques in mode 1 gave -0.9 kN under the pedal and the engine +36 rpm). The
-      // control unit commands the shift and the new mode's torques in the same cycle.
+      // control unit commands the shift and the new mode's torques in the same cycle. A shift
+      // into its overlap keeps the mode left's control (the offgoing clutch still holds) until
+      // the offgoing clutch opens at a step's end (step 6c), told of the overlap: its split is
+      // the overlap's one degree of freedom's.
       run_.control = control_before;
-      in.transmission_mode = v_.control_mode_of(run_.transmission.mode);
+      in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
       in.engine_held = run_.transmission.engine_held;
+      tell_overlap();
       run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
     }
   }
+  const bool overlap_step = run_.shift.active;  // this step runs with both clutches closed
+  run_.overlap_step = overlap_step;
 
   // 5. Component limits; the battery bounds the bus.
   run_.engine_out = v_.engine.evaluate(run_.engine, w_engine, run_.control_out.engine_torque_nm, run_.control_out.fuel_on);
+  run_.engine_out_rad_s = w_engine;
   run_.generator_out = v_.generator.evaluate(w_gen, run_.control_out.generator_torque_nm, run_.generator);
   run_.traction_motor_out = v_.traction_motor.evaluate(w_tm, run_.control_out.traction_motor_torque_nm, run_.traction_motor);
   double bus = run_.generator_out.electric_power_w + run_.traction_motor_out.electric_power_w + body.auxiliary_load_w;
@@ -211,12 +245,24 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
       bool crossed = now.count == approaching.count;
       for (std::size_t k = 0; crossed && k < now.count; ++k)
         crossed = approaching.engaged[k].slip_rad_s * now.engaged[k].slip_rad_s <= 0.0;
-      if (crossed) record_shift(tx.shift(run_.transmission, wanted, true));
+      if (crossed) begin_shift(true);
     }
     run_.rest.at_rest = was_still && run_.transmission.mode == run_.rest.mode && run_.transmission.engine_held == run_.rest.engine_held &&
                (run_.transmission.speed_rad_s.array() == 0.0).all();
     run_.rest.step_s = h;
     run_.rest.brake_nm = brake_nm;
+  }
+  // 6c. The shift's time is up (resolved to the nearest step): the offgoing clutch opens at the
+  // step's end, so that the next step's control runs the new mode from its start; or the
+  // oncoming one again if the control now wants the mode the shift left. A release: the speeds
+  // stay (their projection moves them by rounding).
+  if (overlap_step) {
+    run_.shift.elapsed_s += h;
+    if (overlap_time_up(run_.shift.elapsed_s, h)) {
+      const std::size_t to = wanted == run_.shift.from ? run_.shift.from : run_.shift.to;
+      a.engagement_loss_j += tx.shift(run_.transmission, to).kinetic_energy_loss_j;
+      run_.shift.active = false;
+    }
   }
 
   // 7. Integrate component states; energy audit at the step's mean speeds (the mid-step speeds;
@@ -302,11 +348,13 @@ Sample Simulation::sample(double target_speed_m_s) const {
   x.operating_mode = static_cast<int>(run_.control_out.mode);
   x.engine_state = static_cast<int>(run_.control_out.engine_state);
   x.transmission_mode = transmission_mode();
+  x.shift_overlap = run_.overlap_step ? 1 : 0;
   x.holding_line = run_.control_out.holding_line;
   x.engine_speed_rpm = run_.transmission.speed_rad_s(ie_) * rad_s_to_rpm;
   x.engine_set_point_rpm = run_.control_out.set_point_rad_s * rad_s_to_rpm;
   x.engine_raw_set_point_rpm = run_.control_out.raw_set_point_rad_s * rad_s_to_rpm;
   x.engine_torque_nm = run_.engine_out.torque_nm;
+  x.engine_operating_speed_rpm = run_.engine_out_rad_s * rad_s_to_rpm;
   x.fuel_rate_g_s = run_.engine_out.fuel_rate_g_s;
   x.coolant_temp_c = run_.engine.coolant_temp_c;
   x.cold_factor = run_.engine_out.cold_factor;

@@ -73,6 +73,10 @@ control::PlantFigures derive_plant_figures(const vehicle::VehicleSpec& spec, dou
   }
   for (int e = 0; e < 2; ++e) p.electric[e] = one_dof_kinematics(t, mode[e], true, members, wheels);
   p.itot_shift_1_2 = t.synchronous_itot(mode[0], mode[1]);
+  if (const std::size_t overlap = t.overlap_mode(mode[0], mode[1]); overlap != transmission::npos) {
+    p.overlap_1_2 = one_dof_kinematics(t, overlap, false, members, wheels);
+    p.overlap_1_2_known = true;
+  }
   p.itot_lockup = t.synchronous_itot(mode[1], mode[2]);
   if (!std::isfinite(p.itot_shift_1_2) || !std::isfinite(p.itot_lockup))
     throw io::DataError(spec.transmission_file.string() + ": modes: expected synchronous shift points 1->2 and 2->3");
@@ -129,6 +133,13 @@ HybridVehicle::HybridVehicle(vehicle::VehicleSpec spec, const vehicle::BuildOpti
   for (int m = 0; m < 3; ++m) mode_index[m] = transmission.mode_role_index(roles[m]);
   control_mode_.assign(transmission.mode_count(), 0);
   for (int m = 0; m < 3; ++m) control_mode_[mode_index[m]] = m;
+  if (shift_time_s() > 0.0) {
+    overlap_1_2_ = transmission.overlap_mode(mode_index[0], mode_index[1]);
+    if (overlap_1_2_ == transmission::npos)
+      throw io::DataError(spec_.transmission_file.string() +
+                          ": shift.shift_time_s: expected a [[mode]] engaging the clutches of modes 1 and 2 together "
+                          "(the 1-2 shift keeps both closed that long)");
+  }
 
   // Component inertias on their members; the vehicle's mass reflected at the wheels.
   const double r = spec_.body.wheel_radius_m;

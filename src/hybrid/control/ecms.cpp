@@ -234,7 +234,9 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
       state.since_decision_s = 0.0;
     }
     out.wanted_transmission_mode = state.wanted_mode;
-    const auto& k = plant_.hybrid[tmode];
+    // A 1-2 shift's overlap: one degree of freedom at the shift's ratio (TorqueSplit::overlap).
+    const bool overlap = in.overlap_oncoming_mode >= 0 && plant_.overlap_1_2_known;
+    const auto& k = overlap ? plant_.overlap_1_2 : plant_.hybrid[tmode];
     const double b_e = k.per_wheel[engine], b6 = k.per_wheel[generator], b8 = k.per_wheel[traction_motor];
     const double t_full = plant_.engine_full_load_nm(std::max(in.engine_rad_s, plant_.engine_idle_rad_s),
                                                      state.energy.full_load_hint);
@@ -247,7 +249,17 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
     if (k.engine_coordinate) {
       // The engine-speed PI through the machines (its torque on the engine coordinate), the
       // wheels' torque the demand; the speed control has priority when a machine saturates.
-      const double u_pi = pi_.step(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s, dt_s);
+      // After firing, until the engine first reaches its set point, the rule-based strategy's
+      // run-up (TorqueSplit::speed_action): the proportional action alone, the integral not
+      // wound up over the run-up's large error. The replay follows the DP's schedule with the PI.
+      const double u_pi =
+          replay ? pi_.step(state.split.engine_speed, state.engine_set_rad_s, in.engine_rad_s, dt_s)
+                 : parts_.split().speed_action(state.split, state.engine_set_rad_s, in.engine_rad_s, brake.braking, dt_s);
+      // A saturated machine leaves the other to hold the engine speed; during the run-up it
+      // holds the wheels' torque instead (the run-up would otherwise take the engine's kinetic
+      // energy from the wheels, as the rule-based run-up's traction floor prevents), the run-up
+      // slower.
+      const bool wheels_first = !replay && state.split.running_up;
       const double a_e = k.per_engine[engine], a6 = k.per_engine[generator], a8 = k.per_engine[traction_motor];
       auto solve = [&](double u) {
         // The replay: the wheels' coordinate also carries the reaction of the engine's
@@ -262,11 +274,19 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
         tm = (a6 * rw - b6 * re) / det;
         if (tg < limits.generator_min_nm || tg > limits.generator_max_nm) {
           tg = std::clamp(tg, limits.generator_min_nm, limits.generator_max_nm);
-          if (std::abs(a8) > 1e-9) tm = (re - a6 * tg) / a8;
+          if (wheels_first) {
+            if (std::abs(b8) > 1e-9) tm = (rw - b6 * tg) / b8;
+          } else if (std::abs(a8) > 1e-9) {
+            tm = (re - a6 * tg) / a8;
+          }
         }
         if (tm < limits.traction_motor_min_nm || tm > limits.traction_motor_max_nm) {
           tm = std::clamp(tm, limits.traction_motor_min_nm, limits.traction_motor_max_nm);
-          if (std::abs(a6) > 1e-9) tg = std::clamp((re - a8 * tm) / a6, limits.generator_min_nm, limits.generator_max_nm);
+          if (wheels_first) {
+            if (std::abs(b6) > 1e-9) tg = std::clamp((rw - b8 * tm) / b6, limits.generator_min_nm, limits.generator_max_nm);
+          } else if (std::abs(a6) > 1e-9) {
+            tg = std::clamp((re - a8 * tm) / a6, limits.generator_min_nm, limits.generator_max_nm);
+          }
         }
       };
       // The battery's discharge bound: beyond it the plant cuts the motor and the generator's
@@ -295,9 +315,18 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
       const double achieved = a_e * te + a6 * tg + a8 * tm;
       if (std::abs(achieved - u_pi) > 1e-6) pi_.saturated(state.split.engine_speed, achieved);
     } else {
+      // One degree of freedom: the machine that turns faster with the wheels gives the rest of the
+      // demand (in the overlap the motor: the generator stands still).
       const double rest = c.wheel_torque_nm - b_e * te;
       if (std::abs(b6) >= std::abs(b8)) tg = std::clamp(rest / b6, limits.generator_min_nm, limits.generator_max_nm);
       else tm = std::clamp(rest / b8, limits.traction_motor_min_nm, limits.traction_motor_max_nm);
+    }
+    if (overlap) {
+      // The engine's speed follows the wheels (the speed loop starts anew after the overlap); at
+      // its end the generator takes up the reaction of the mode whose clutch stays.
+      state.split.engine_speed = {};
+      const int kept = state.wanted_mode == tmode ? tmode : in.overlap_oncoming_mode;
+      tg = in.overlap_ends ? parts_.split().overlap_reaction_nm(kept, te, tm, limits) : 0.0;
     }
     torques.engine_nm = te;
     torques.generator_nm = tg;

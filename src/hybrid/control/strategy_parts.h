@@ -4,8 +4,8 @@
 //   1. the step's frame: the wheels' speed, standstill, a mode change (the engine-speed PI
 //      starts anew), the driver's brake demand, the regenerative line where braking
 //      regeneratively is possible, the machines' limits;
-//   2. the supervisor's decision taken: a fired engine starts the PI anew, the pedal and the
-//      engine state recorded;
+//   2. the supervisor's decision taken: a fired engine starts the PI anew and runs up
+//      (TorqueSplit::speed_action), the pedal and the engine state recorded;
 //   3. with the engine not running, the electric drive (torque_split.h): the take-off mode
 //      engaged at rest first, cranking, letting down, regenerative braking;
 //   4. the friction brakes for what the regenerative braking leaves, the hill hold (the drive's
@@ -67,7 +67,8 @@ class StrategyParts {
   // 2. The supervisor's decision (its start/stop rules).
   SupervisorDecision supervise(StrategyState& s, const StepFrame& f, const ControlInputs& in, double dt_s) const;
   // 2. A decision taken (the supervisor's or another's): a fired engine starts the engine-speed
-  // PI anew; the pedal, the maximum performance and the engine state recorded.
+  // PI anew and its run-up (split.running_up, cleared with the engine not running); the pedal,
+  // the maximum performance and the engine state recorded.
   void take(StrategyState& s, const SupervisorDecision& sup, ControlOutputs& out) const;
   // 3. Electric propulsion (engine off, cranking or stopping), the machines asked for the wheel
   // torque `drive_nm` (the strategy's demand in electric mode f.electric_mode) while not braking; sets
@@ -81,6 +82,7 @@ class StrategyParts {
 
   const EnergyManagement& energy() const { return energy_; }
   const TorqueSplit& split() const { return split_; }
+  const PlantFigures& plant() const { return plant_; }
 
  private:
   const PlantFigures& plant_;
@@ -145,7 +147,11 @@ inline SupervisorDecision StrategyParts::supervise(StrategyState& s, const StepF
 }
 
 inline void StrategyParts::take(StrategyState& s, const SupervisorDecision& sup, ControlOutputs& out) const {
-  if (sup.engine_fired) s.split.engine_speed = {};
+  if (sup.engine_fired) {
+    s.split.engine_speed = {};
+    s.split.running_up = true;
+  }
+  if (sup.engine_state != EngineState::running) s.split.running_up = false;
   out.effective_pedal = sup.effective_pedal;
   out.max_performance = sup.max_performance;
   out.engine_state = sup.engine_state;

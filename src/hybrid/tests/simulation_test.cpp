@@ -5,15 +5,18 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <new>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "cycle/drive_cycle.h"
 #include "io/error.h"
+#include "numerics/units.h"
 #include "hybrid/simulation.h"
 #include "testing/test_files.h"
 #include "vehicle/vehicle.h"
@@ -261,6 +264,141 @@ TEST(Lockup, ReleasesAtTheThesisGradientsUpAndDownhillWithoutHunting) {
       EXPECT_LT(r.summary.trace_error_max_kmh, 3.0);
     }
   }
+}
+
+// Issue 18 item 6a (thesis 4.4.4: "since the mode shifts involve movement of mechanical
+// clutches, there must be a time interval in which these shifts take place"). Full pedal from
+// rest through the 1-2 shift: at the synchronous point C22 engages while C71 still holds, the
+// transmission turning at the one ratio both modes share, and C71 opens after the
+// transmission's shift_time_s. So for that time (to a step) the speeds satisfy both modes'
+// constraints, the engine turns on the shift line with its set point held there, the traction
+// carries on (no step in the wheels' acceleration beyond kAccelStep between two steps), the car
+// goes on in mode 2, and the audit closes. Before, the shift was instant: the speeds met both
+// modes' constraints in no step, the engine leaving the line the step after.
+TEST(ShiftInterval, FullPedalThroughTheOneTwoShiftHoldsTheShiftLineForTheShiftTime) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  const auto& tx = car->transmission;
+  const double shift_time = tx.description().shift_time_s;
+  constexpr double h = 0.01;
+  // m/s2 between two 0.01 s steps (10 m/s3 of jerk for a step): the engagement takes from the
+  // wheels the torque that turns the engine up the line with the car (0.088 m/s2 measured).
+  constexpr double kAccelStep = 0.1;
+  hybrid::Simulation s(*car, sim::InitialState{0.7, 90.0, 0.0});
+  const auto m1 = car->mode_index[0], m2 = car->mode_index[1];
+  const double i12 = car->plant.itot_shift_1_2;
+  const auto ie = static_cast<Eigen::Index>(car->m_engine), iw = static_cast<Eigen::Index>(car->m_wheels);
+  double held_from = -1.0, held_to = -1.0, last_accel = std::nan(""), worst_step = 0.0;
+  int held_runs = 0;
+  bool was_held = false;
+  std::vector<std::pair<double, double>> accel;  // (time, acceleration)
+  while (s.time_s() < 30.0 && s.speed_m_s() < 115.0 / 3.6) {
+    const double w_wheels_start = s.state().transmission.speed_rad_s(iw);
+    s.step({1.0, 0.0, 0.0}, 0.0, h);
+    accel.emplace_back(s.time_s(), s.acceleration_m_s2());
+    const auto& w = s.state().transmission.speed_rad_s;
+    const double ref = w.cwiseAbs().maxCoeff();
+    const bool both = ref > 1.0 && s.state().transmission.speed_rad_s(ie) > 0.0 &&
+                      (tx.constraint_matrix(m1) * w).cwiseAbs().maxCoeff() < 1e-9 * ref &&
+                      (tx.constraint_matrix(m2) * w).cwiseAbs().maxCoeff() < 1e-9 * ref;
+    if (both) {
+      if (!was_held) {
+        ++held_runs;
+        held_from = s.time_s();
+      }
+      held_to = s.time_s();
+      EXPECT_NEAR(w(iw) / w(ie), i12, 1e-9 * i12) << "at " << s.time_s();
+      EXPECT_EQ(s.control_outputs().holding_line, 1) << "at " << s.time_s();
+      EXPECT_NEAR(s.control_outputs().set_point_rad_s, w_wheels_start / i12, 1e-9 * w_wheels_start / i12) << "at " << s.time_s();
+    }
+    was_held = both;
+  }
+  EXPECT_EQ(held_runs, 1);
+  // The shift time resolved to a step; a shift begun at a step's start shows its first state at
+  // the step's end.
+  EXPECT_NEAR(held_to - held_from, shift_time, h + 1e-9);
+  EXPECT_EQ(s.transmission_mode(), 2);
+  ASSERT_GT(held_to, 0.0);
+  std::fprintf(stderr, "held from %.3f to %.3f\n", held_from, held_to);
+  // The traction across the shift: one second either side of the overlap.
+  for (const auto& [t, a] : accel) {
+    if (t < held_from - 1.0 || t > held_to + 1.0) continue;
+    if (!std::isnan(last_accel)) worst_step = std::max(worst_step, std::abs(a - last_accel));
+    last_accel = a;
+  }
+  std::fprintf(stderr, "worst acceleration step %.4f m/s2\n", worst_step);
+  EXPECT_LT(worst_step, kAccelStep);
+  EXPECT_LT(std::abs(s.audit().residual_relative()), 1e-5);
+}
+
+// In a 1-2 shift's overlap the generator stands still at the synchronous point (mode 1's and
+// mode 2's generator speed both pass through zero there): its torque does no work, it only
+// turns battery power into losses, and the closed clutches can react the engine instead. The
+// control unit, told of the overlap, leaves it unloaded but on the overlap's last step, when it
+// takes up the reaction of the mode that stays so that the clutch that opens carries none. So in
+// every overlap of the US06, in all steps but the last, the generator draws no more than with no
+// torque at its speed (1 W for rounding); and in its full-pedal kick-downs (mode 2 -> 1; the two
+// take-offs and one at 32 km/h) the traction in the overlap, while the pedal stays down, is not
+// below the traction of the step before it (the power the
+// generator lost goes through the motor to the wheels). Before, the mode-2 split ran on in the
+// overlap: 137-150 N m on the standing generator, 5.5-7.5 kW of loss, the traction falling.
+TEST(ShiftInterval, TheStandingGeneratorIsUnloadedInTheOverlap) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = true;
+  o.record_interval_s = 0.01;
+  const auto r = run_cycle(*car, cycle::load_cycle(kData / "cycles" / "us06.csv"), o);
+  const auto& rows = r.series.rows<hybrid::Sample>();
+  int overlaps = 0, kickdowns = 0;
+  double worst_draw_w = -1e300;
+  for (std::size_t i = 1; i + 1 < rows.size(); ++i) {
+    if (!rows[i].shift_overlap || rows[i - 1].shift_overlap) continue;
+    ++overlaps;
+    std::size_t last = i;
+    while (last + 1 < rows.size() && rows[last + 1].shift_overlap) ++last;
+    for (std::size_t j = i; j < last; ++j) {
+      const auto& x = rows[j];
+      const double no_torque_w = car->generator.electric_power_w(x.generator_speed_rpm / units::rad_s_to_rpm, 0.0);
+      worst_draw_w = std::max(worst_draw_w, x.generator_electric_power_w - no_torque_w);
+      EXPECT_LE(x.generator_electric_power_w, no_torque_w + 1.0) << "at " << x.time_s;
+    }
+    const auto& before = rows[i - 1];
+    if (before.pedal >= 0.999 && before.transmission_mode == 2 && last + 1 < rows.size() &&
+        rows[last + 1].transmission_mode == 1) {
+      ++kickdowns;
+      for (std::size_t j = i; j <= last && rows[j].pedal >= 0.999; ++j)  // until the driver lifts
+        EXPECT_GE(rows[j].traction_force_n, before.traction_force_n) << "at " << rows[j].time_s;
+      std::fprintf(stderr, "kick-down at %.2f s: traction before %.0f N, in the overlap %.0f ... %.0f N\n", before.time_s,
+                   before.traction_force_n, rows[i].traction_force_n, rows[last].traction_force_n);
+    }
+  }
+  std::fprintf(stderr, "%d overlaps, %d full-pedal kick-downs; the generator's worst draw above no torque %.1f W\n",
+               overlaps, kickdowns, worst_draw_w);
+  EXPECT_GE(overlaps, 2);
+  EXPECT_GE(kickdowns, 2);
+}
+
+// The engine's torque and fuel are evaluated at the step's start speed (its full-load limit
+// there): the recorded operating point pairs the torque with that speed, so every point lies
+// within the full-load line. The step's end speed (engine_speed_rpm) of an engine slowing at
+// full load is lower, where the line is lower too: paired with it, points lay above the line.
+TEST(Simulation, RecordedEngineOperatingPointsLieWithinTheFullLoadLine) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = true;
+  o.record_interval_s = 0.01;
+  const auto r = run_cycle(*car, cycle::load_cycle(kData / "cycles" / "us06.csv"), o);
+  int points = 0, over_at_operating = 0, over_at_end = 0;
+  for (const auto& x : r.series.rows<hybrid::Sample>()) {
+    if (x.engine_state != 2 || x.engine_torque_nm <= 0.0) continue;
+    ++points;
+    auto over = [&](double rpm) { return x.engine_torque_nm > car->engine.max_torque_nm(rpm / units::rad_s_to_rpm) * (1 + 1e-12) + 1e-9; };
+    if (over(x.engine_operating_speed_rpm)) ++over_at_operating;
+    if (over(x.engine_speed_rpm)) ++over_at_end;
+  }
+  std::fprintf(stderr, "%d points; above the full load at the operating speed %d, at the step's end speed %d\n", points,
+               over_at_operating, over_at_end);
+  EXPECT_GT(points, 10000);
+  EXPECT_EQ(over_at_operating, 0);
 }
 
 TEST(Simulation, TimeSeriesRecordsEveryModulesState) {

@@ -221,6 +221,26 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   54.20}, starts 23; US06 606.6059073642059 g, SOC 0.623765009855216, modes {3.09, 109.03,
 //   18.36, 455.19, 14.33}, missed 2.01 s; WLTC 3b 887.5506545523704 g, SOC 0.6021928108365023,
 //   modes {0, 820.11, 0, 868.79, 111.10}.
+// - Issue 18 item 6a, the 1-2 shift takes the transmission's shift_time_s (0.3 s) with both its
+//   clutches closed (mode_1_2, the synchronous fixed ratio) before the offgoing one opens; it was
+//   instant. Measured on 6db45a2: NEDC and WLTC 3b unchanged (no hybrid 1-2 shift); FTP-75
+//   610.4006889409709 -> 614.0266158708853 g, US06 609.1180854963992 -> 608.9474124800547 g,
+//   missed 4.76 -> 6.00 s. Merged onto main e0d4f20 (the goldens above before it): NEDC, WLTC 3b
+//   bit for bit; FTP-75 615.1398001199963 -> 615.6447714216561 g (+0.082 %), SOC
+//   0.5235272781830536 -> 0.5238708694399871, modes {25.26, 945.92, 69.31, 779.30, 54.21} ->
+//   {25.02, 944.54, 71.46, 778.77, 54.21}, starts 23, mode shifts 148 -> 59; US06
+//   610.8339553622027 -> 610.6462342451031 g (-0.031 %), SOC 0.6267209524240163 ->
+//   0.6261842113416456, modes {5.69, 102.07, 17.85, 460.67, 13.72} -> {5.69, 102.07, 19.32,
+//   459.23, 13.69}, missed 4.68 -> 6.00 s.
+// - Issue 18 item 6a, the control unit told of the overlap (ControlInputs::overlap_oncoming_mode):
+//   its one degree of freedom's split (TorqueSplit::overlap), the standing generator unloaded,
+//   where the mode-2 split ran on: NEDC, WLTC 3b bit for bit; FTP-75 615.6447714216561 ->
+//   615.1220225093757 g (-0.085 %), SOC 0.5238708694399871 -> 0.5234642024609027, modes {25.02,
+//   944.54, 71.46, 778.77, 54.21} -> {25.45, 946.31, 69.89, 778.14, 54.21}, mode shifts 59 -> 57;
+//   US06 610.6462342451031 -> 610.0930214684468 g (-0.091 %), SOC 0.6261842113416456 ->
+//   0.6261350203852862, modes {5.69, 102.07, 19.32, 459.23, 13.69} -> {5.69, 102.07, 19.25,
+//   459.30, 13.69}, missed 6.00 -> 5.72 s.
+// - MERGED_PLACEHOLDER
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(

@@ -99,6 +99,17 @@ TEST(Driver, BadDriverFileIsRefusedWithTheKey) {
   EXPECT_NE(msg.find("driver.toml:2: kp_n_per_m_s: expected a number in [0, 1e+06], found the integer -1"), std::string::npos) << msg;
 }
 
+// The take-off feel must hand over to the linear one at a higher speed: the file's line of the
+// later key is named.
+TEST(Driver, ALinearFeelSpeedNotAboveTheTakeoffFeelsIsRefusedWithItsLine) {
+  const auto p = hevsim::testing::write("driver.toml",
+                                        "look_ahead_s = 0.5\nkp_n_per_m_s = 1\nki_n_per_m = 1\nfull_pedal_force_n = 1\n"
+                                        "full_pedal_power_kw = 1\ncoast_force_n = -1\nstandstill_brake = 0.3\npedal_rate_per_s = 5\n"
+                                        "takeoff_feel_speed_kmh = 15\nlinear_feel_speed_kmh = 15\n");
+  const auto msg = hevsim::testing::error_of([&] { load_driver(p); });
+  EXPECT_NE(msg.find("driver.toml:10: linear_feel_speed_kmh: must be above takeoff_feel_speed_kmh"), std::string::npos) << msg;
+}
+
 // A car with a progressive pedal (a quarter of its take-off traction at half pedal): the driver
 // presses, at rest, the pedal whose take-off traction is the force the trace asks for, and at
 // speed the progression scaled to the power. A linear feel would press 0.33 for the 1 963 N

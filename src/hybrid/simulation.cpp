@@ -87,6 +87,7 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   auto tell_overlap = [&] {
     in.overlap_oncoming_mode = run_.shift.active ? v_.control_mode_of(run_.shift.to) : -1;
     in.overlap_ends = run_.shift.active && overlap_time_up(run_.shift.elapsed_s + h, h);
+    in.overlap_step_fraction = run_.shift.active ? std::min(1.0, h / v_.shift_time_s()) : 0.0;
   };
   in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
   in.engine_held = run_.transmission.engine_held;

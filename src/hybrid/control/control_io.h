@@ -20,6 +20,9 @@ struct ControlInputs {
   // not wanted opens at this step's end.
   int overlap_oncoming_mode = -1;
   bool overlap_ends = false;
+  // The part of the overlap's time one step takes (step / shift time): the rate of the torque
+  // phase's ramp (TorqueSplit::overlap).
+  double overlap_step_fraction = 0.0;
   bool engine_held = true;           // the one-way clutch holds the engine at rest
   double grade = 0.0;                // road grade from the inclination sensor (rise over run)
 };

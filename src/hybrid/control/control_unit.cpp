@@ -61,23 +61,53 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
     out.raw_set_point_rad_s = mode.raw_set_point_rad_s;
     out.set_point_rad_s = mode.set_point_rad_s;
     out.holding_line = mode.holding_line;
-    HybridEnergyRequest energy = parts_.energy().hybrid_request(
-        state.energy, sup.effective_pedal, in.engine_rad_s, tmode, in.soc, brake.braking, brake.regen_possible,
-        f.regen_line_w, in.battery_max_charge_w, in.battery_max_discharge_w);
-    // Fired but not yet at idle: the engine runs itself up (the PI through the generator helps)
-    // before the machines charge from it. Charging at once, with the compensation's torque
-    // asked of an engine near its firing speed, drags it back below the firing speed (a stall
-    // and a start again, in a loop). The battery's assist stays.
-    if (sup.running_up && !brake.regen_possible)
-      energy.battery_power_set_w = std::max(energy.battery_power_set_w, 0.0);
+    auto energy_request = [&](EnergyManagementState& energy_state, int request_mode) {
+      HybridEnergyRequest r = parts_.energy().hybrid_request(
+          energy_state, sup.effective_pedal, in.engine_rad_s, request_mode, in.soc, brake.braking, brake.regen_possible,
+          f.regen_line_w, in.battery_max_charge_w, in.battery_max_discharge_w);
+      // Fired but not yet at idle: the engine runs itself up (the PI through the generator helps)
+      // before the machines charge from it. Charging at once, with the compensation's torque
+      // asked of an engine near its firing speed, drags it back below the firing speed (a stall
+      // and a start again, in a loop). The battery's assist stays.
+      if (sup.running_up && !brake.regen_possible) r.battery_power_set_w = std::max(r.battery_power_set_w, 0.0);
+      return r;
+    };
+    const HybridEnergyRequest energy = energy_request(state.energy, tmode);
     out.battery_power_set_w = energy.battery_power_set_w;
     const TorqueSplit& split = parts_.split();
     if (in.overlap_oncoming_mode >= 0 && parts_.plant().overlap_1_2_known) {
       // A 1-2 shift's overlap: one degree of freedom at the shift's ratio. At its end the clutch
       // of the mode the control wants stays closed (the oncoming mode's, or the mode left's again).
-      const int kept = mode.wanted_transmission_mode == tmode ? tmode : in.overlap_oncoming_mode;
-      torques = split.overlap(state.split, maps, f.split, in.overlap_ends, kept, energy.engine_pedal_torque_nm,
-                              energy.engine_full_load_nm, energy.battery_power_set_w);
+      // The torques ramp from the mode left's split, which runs on in the control's state as
+      // before the overlap, to the oncoming mode's split as that mode's first step after the
+      // overlap will run it: on copies of the states, its engine-speed loop started anew (a mode
+      // change starts it), its set point its own mode control's (after a 1-2 shift the engine
+      // leaves the shift line for the pedal's set point) and its battery power its own mode's
+      // SOCogram's. The ramp runs over the shift time towards the mode wanted: back again if the
+      // control comes to want the mode left.
+      const int oncoming_mode = in.overlap_oncoming_mode;
+      const bool keep_oncoming = mode.wanted_transmission_mode != tmode;
+      TorqueSplitState oncoming_split = state.split;
+      const SplitTorques offgoing =
+          split.hybrid(state.split, maps, f.split, tmode, mode.set_point_rad_s, energy.engine_pedal_torque_nm,
+                       energy.engine_full_load_nm, energy.battery_power_set_w, dt_s);
+      SplitTorques oncoming = offgoing;
+      if (oncoming_mode != tmode) {
+        ModeControlState oncoming_mode_control = state.mode_control;
+        oncoming_mode_control.steady_time_s = oncoming_mode_control.downshift_time_s = 0.0;
+        const ModeDecision oncoming_decision = mode_control_.step(oncoming_mode_control, sup.effective_pedal, w, oncoming_mode,
+                                                                  in.acceleration_m_s2, brake.braking, in.grade, dt_s);
+        EnergyManagementState oncoming_energy_state = state.energy;
+        const HybridEnergyRequest oncoming_energy = energy_request(oncoming_energy_state, oncoming_mode);
+        oncoming_split.engine_speed = {};
+        oncoming = split.hybrid(oncoming_split, maps, f.split, oncoming_mode, oncoming_decision.set_point_rad_s,
+                                oncoming_energy.engine_pedal_torque_nm, oncoming_energy.engine_full_load_nm,
+                                oncoming_energy.battery_power_set_w, dt_s);
+      }
+      double& blend = state.split.overlap_blend;
+      blend = in.overlap_ends ? (keep_oncoming ? 1.0 : 0.0)
+                              : std::clamp(blend + (keep_oncoming ? 1.0 : -1.0) * in.overlap_step_fraction, 0.0, 1.0);
+      torques = split.overlap(offgoing, tmode, oncoming, oncoming_mode, blend, in.overlap_ends, brake.braking, f.split);
     } else {
       torques = tmode < 2 ? split.hybrid(state.split, maps, f.split, tmode, mode.set_point_rad_s,
                                        energy.engine_pedal_torque_nm, energy.engine_full_load_nm,
@@ -92,6 +122,9 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
     const double drive_nm = parts_.split().electric_wheel_torque_nm(e, in.pedal, in.soc, state.split.ev_torque_hints[e]);
     torques = parts_.electric(state, maps, f, in, engine_state, drive_nm, dt_s, out);
   }
+
+  // A shift's next overlap starts its ramp from the mode it leaves.
+  if (in.overlap_oncoming_mode < 0 || in.overlap_ends) state.split.overlap_blend = 0.0;
 
   // 4. Friction brakes, the hill hold and the outputs.
   parts_.finish(state, f, in, engine_state, torques, false, out);

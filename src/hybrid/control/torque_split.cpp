@@ -437,27 +437,41 @@ SplitTorques TorqueSplit::lockup(TorqueSplitState& state, const MachineMaps& map
   return out;
 }
 
-SplitTorques TorqueSplit::overlap(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, bool ends,
-                                  int kept_mode, double t_pedal, double t_full, double p_set) const {
+SplitTorques TorqueSplit::overlap(const SplitTorques& offgoing, int offgoing_mode, const SplitTorques& oncoming,
+                                  int oncoming_mode, double blend, bool ends, bool braking, const SplitInputs& in) const {
   SplitTorques out;
-  state.memory.valid = false;
-  // The engine's speed follows the wheels: the speed loop starts anew after the overlap.
-  state.engine_speed = {};
   const auto& k = plant_.overlap_1_2;
-  const double w_engine = std::max(in.engine_rad_s, plant_.engine_idle_rad_s);
-  const double gen_standby = maps.generator_electric_power_w(in.generator_rad_s, 0.0);
-  double t_tm = maps.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_set - gen_standby - in.auxiliary_power_w);
-  t_tm = std::clamp(t_tm, in.limits.traction_motor_min_nm, in.limits.traction_motor_max_nm);
-  double t_engine = t_pedal;
-  // Torque compensation while charging: the engine supplies the motor's charging torque.
-  if (!in.brake.regen_possible && p_set < 0.0)
-    t_engine = std::min(t_pedal - in.traction_motor_rad_s * t_tm / w_engine, t_full);
-  out.engine_nm = t_engine;
-  out.compensation_nm = t_engine - t_pedal;
-  out.traction_motor_nm = t_tm;
-  out.generator_nm = ends ? overlap_reaction_nm(kept_mode, t_engine, t_tm, in.limits) : 0.0;
-  if (in.brake.braking)
-    out.regen_wheel_nm = std::max(0.0, -(k.per_wheel[engine] * t_engine + k.per_wheel[traction_motor] * t_tm));
+  const double f = std::clamp(blend, 0.0, 1.0);
+  auto ramp = [f](double from, double to) { return from + f * (to - from); };
+  const double a_wheels = in.acceleration_m_s2 / plant_.wheel_radius_m;
+  const double r = 1.0 / plant_.itot_shift_1_2;  // w_engine / w_wheels in the overlap
+  // The generalized torque on the overlap's one coordinate (the wheels') that accelerates the
+  // car as split `t` does in hybrid mode `m`: there the wheels feel their torque less the
+  // reaction of the engine's acceleration through the coupled inertia (ReducedInertia); in the
+  // overlap the engine moves with the wheels, its inertia and the coupling's reduced onto them.
+  auto overlap_wheel_nm = [&](int m, const SplitTorques& t) {
+    const auto& km = plant_.hybrid[m];
+    const auto& inertia = plant_.free_engine_inertia[m];
+    const double q_wheels = km.per_wheel[engine] * t.engine_nm + km.per_wheel[generator] * t.generator_nm +
+                            km.per_wheel[traction_motor] * t.traction_motor_nm;
+    const double q_engine = km.per_engine[engine] * t.engine_nm + km.per_engine[generator] * t.generator_nm +
+                            km.per_engine[traction_motor] * t.traction_motor_nm;
+    return q_wheels - inertia.wheel_reaction_nm(q_engine, a_wheels) +
+           (2.0 * r * inertia.coupling_kgm2 + r * r * inertia.engine_kgm2) * a_wheels;
+  };
+  out.engine_nm = ramp(offgoing.engine_nm, oncoming.engine_nm);
+  out.compensation_nm = ramp(offgoing.compensation_nm, oncoming.compensation_nm);
+  out.traction_motor_nm = ramp(offgoing.traction_motor_nm, oncoming.traction_motor_nm);
+  const double b8 = k.per_wheel[traction_motor];
+  if (std::abs(b8) > 1e-9) {
+    // The traction motor, the one machine that turns, gives what the engine leaves of it.
+    const double q = ramp(overlap_wheel_nm(offgoing_mode, offgoing), overlap_wheel_nm(oncoming_mode, oncoming));
+    out.traction_motor_nm = std::clamp((q - k.per_wheel[engine] * out.engine_nm) / b8, in.limits.traction_motor_min_nm,
+                                       in.limits.traction_motor_max_nm);
+  }
+  out.generator_nm = !ends ? 0.0 : f >= 1.0 ? oncoming.generator_nm : offgoing.generator_nm;
+  if (braking)
+    out.regen_wheel_nm = std::max(0.0, -(k.per_wheel[engine] * out.engine_nm + k.per_wheel[traction_motor] * out.traction_motor_nm));
   return out;
 }
 

@@ -41,6 +41,9 @@ struct TorqueSplitState {
   } memory;
   std::array<numerics::Hint2D, 2> ev_torque_hints;
   std::array<numerics::SegmentHint, 2> pedal_demand_hints;
+  // A 1-2 shift's overlap: how far its torque phase has gone from the mode left's split (0) to
+  // the oncoming mode's (1); 0 outside an overlap.
+  double overlap_blend = 0.0;
 };
 
 // What every split reads: the measured speeds and the machines' limits.
@@ -86,15 +89,23 @@ class TorqueSplit {
   SplitTorques lockup(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in,
                       double engine_pedal_torque_nm, double engine_full_load_nm, double battery_power_set_w) const;
   // A 1-2 shift's overlap (PlantFigures::overlap_1_2: one degree of freedom, the engine at the
-  // ratio both modes share, the generator at rest): the engine gives the pedal's torque (and
-  // supplies a charging power, as in lock-up), the traction motor takes the battery power set
-  // point, and the standing generator, whose torque would do no work, none: the closed clutches
-  // react the engine. On the overlap's last step (`ends`) the generator takes up the reaction of
-  // the mode whose clutch stays, `kept_mode` (overlap_reaction_nm), so that the clutch that opens
-  // carries no torque.
-  SplitTorques overlap(TorqueSplitState& state, const MachineMaps& maps, const SplitInputs& in, bool ends,
-                       int kept_mode, double engine_pedal_torque_nm, double engine_full_load_nm,
-                       double battery_power_set_w) const;
+  // ratio both modes share, the generator at rest), the torque phase of a clutch-to-clutch
+  // handover: the engine's torque and the traction felt ramp linearly from the offgoing mode's
+  // split (`offgoing`, its hybrid split at the overlap's speeds, in hybrid mode `offgoing_mode`) to
+  // the oncoming one's (`oncoming`, the split the oncoming mode `oncoming_mode` would run after the
+  // overlap), `blend` the ramp's position (TorqueSplitState::overlap_blend: 0 the one, 1 the
+  // other); the traction motor, the one machine that turns, gives what the engine leaves of the
+  // wheels' torque, within its limits. The traction felt in a hybrid mode is its wheels' torque
+  // less the reaction of the engine's acceleration through the coupled inertia (ReducedInertia);
+  // in the overlap the engine moves with the wheels. So the traction moves from the one split's to
+  // the other's with no step at the overlap's start or end (by virtual power the machines' own
+  // torques would give the same wheel torque in both only with the engine's acceleration matching
+  // the wheels'). The standing generator, whose torque would do no work and only turn battery
+  // power into losses, gives none: the closed clutches react the engine. On the overlap's last
+  // step (`ends`) it takes up the torque of the split whose mode stays (the oncoming one's at
+  // blend 1, else the mode left's), so that the clutch that opens carries none.
+  SplitTorques overlap(const SplitTorques& offgoing, int offgoing_mode, const SplitTorques& oncoming, int oncoming_mode,
+                       double blend, bool ends, bool braking, const SplitInputs& in) const;
   // The generator torque that balances hybrid mode `mode`'s engine coordinate under the engine's
   // and the traction motor's torques (steady: the engine not accelerated), within its limits.
   double overlap_reaction_nm(int mode, double engine_nm, double traction_motor_nm,

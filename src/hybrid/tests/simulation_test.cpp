@@ -337,10 +337,10 @@ TEST(ShiftInterval, FullPedalThroughTheOneTwoShiftHoldsTheShiftLineForTheShiftTi
 // takes up the reaction of the mode that stays so that the clutch that opens carries none. So in
 // every overlap of the US06, in all steps but the last, the generator draws no more than with no
 // torque at its speed (1 W for rounding); and in its full-pedal kick-downs (mode 2 -> 1; the two
-// take-offs and one at 32 km/h) the traction in the overlap, while the pedal stays down, is not
-// below the traction of the step before it (the power the
-// generator lost goes through the motor to the wheels). Before, the mode-2 split ran on in the
-// overlap: 137-150 N m on the standing generator, 5.5-7.5 kW of loss, the traction falling.
+// take-offs and one at 32 km/h) the traction at the overlap's first step is not more than 100 N
+// below the traction of the step before it (the motor, not the generator, gives the wheels
+// their torque). Before, the mode-2 split ran on in the overlap: 137-150 N m on the standing
+// generator, 5.5-7.5 kW of loss, the traction falling.
 TEST(ShiftInterval, TheStandingGeneratorIsUnloadedInTheOverlap) {
   auto car = hybrid::HybridVehicle::build(spec());
   sim::RunOptions o;
@@ -365,8 +365,9 @@ TEST(ShiftInterval, TheStandingGeneratorIsUnloadedInTheOverlap) {
     if (before.pedal >= 0.999 && before.transmission_mode == 2 && last + 1 < rows.size() &&
         rows[last + 1].transmission_mode == 1) {
       ++kickdowns;
-      for (std::size_t j = i; j <= last && rows[j].pedal >= 0.999; ++j)  // until the driver lifts
-        EXPECT_GE(rows[j].traction_force_n, before.traction_force_n) << "at " << rows[j].time_s;
+      // The torque phase starts from the mode left's split: no step in the traction (the band of
+      // TheTractionRampsThroughTheOverlapWithTheDriversDemand, the pedal held).
+      EXPECT_GE(rows[i].traction_force_n, before.traction_force_n - 100.0) << "at " << rows[i].time_s;
       std::fprintf(stderr, "kick-down at %.2f s: traction before %.0f N, in the overlap %.0f ... %.0f N\n", before.time_s,
                    before.traction_force_n, rows[i].traction_force_n, rows[last].traction_force_n);
     }
@@ -375,6 +376,55 @@ TEST(ShiftInterval, TheStandingGeneratorIsUnloadedInTheOverlap) {
                overlaps, kickdowns, worst_draw_w);
   EXPECT_GE(overlaps, 2);
   EXPECT_GE(kickdowns, 2);
+}
+
+// A 1-2 shift's overlap is a clutch-to-clutch handover's torque phase: the engine's and the
+// traction motor's torques ramp from the mode left's split to the oncoming mode's, so what the
+// wheels feel moves with the driver's demand and does not step at the overlap's start or within
+// it. The band, per 0.01 s step: 100 N (5.9 m/s3 of jerk at the 1700 kg test mass, below the
+// 10 m/s3 usually taken as a shift's noticeable jerk) plus what the driver's own change in that
+// step may ask (the pedal's: 6 kN, about the hybrid's traction at full pedal near the shift speed,
+// per unit; the brake's: the friction brakes' force per unit; a step in which the driver touches
+// or releases the brake is the driver's: the engine's fuel cut ends or begins). Every overlap of the FTP-75, each
+// with a pedal (or brake) moving less than 0.2 a step, 1-2 and 2-1 shifts, under the pedal and
+// braking. Before, the overlap's own split (the pedal's engine torque, the motor on the battery's
+// set point) stepped the traction at the start: +130 N at pedal 0.38 (charging), -3.0 and -5.2 kN
+// in two 2-1 shifts while braking lightly (the motor at its limit on the regenerative line, past
+// the driver's demand). The engine's speed follows the wheels (both constraints hold) and the
+// audit closes.
+TEST(ShiftInterval, TheTractionRampsThroughTheOverlapWithTheDriversDemand) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record = true;
+  o.record_interval_s = 0.01;
+  const auto r = run_cycle(*car, cycle::load_cycle(kData / "cycles" / "ftp75.csv"), o);
+  const auto& rows = r.series.rows<hybrid::Sample>();
+  constexpr double kBaseN = 100.0, kPedalN = 6000.0;
+  const double brake_n = car->body().friction_brake_max_torque_nm / car->body().wheel_radius_m;
+  int up = 0, down = 0;
+  double worst_excess_n = -1e300;
+  for (std::size_t i = 1; i + 1 < rows.size(); ++i) {
+    if (!rows[i].shift_overlap || rows[i - 1].shift_overlap) continue;
+    std::size_t last = i;
+    while (last + 1 < rows.size() && rows[last + 1].shift_overlap) ++last;
+    const int from = rows[i - 1].transmission_mode, to = rows[last + 1].transmission_mode;
+    up += from == 1 && to == 2;
+    down += from == 2 && to == 1;
+    for (std::size_t j = i; j <= last; ++j) {
+      const auto& x = rows[j];
+      const auto& p = rows[j - 1];
+      if ((x.brake > 0.0) != (p.brake > 0.0)) continue;  // the driver touches or releases the brake
+      const double band = kBaseN + kPedalN * std::abs(x.pedal - p.pedal) + brake_n * std::abs(x.brake - p.brake);
+      const double step = std::abs(x.traction_force_n - p.traction_force_n);
+      worst_excess_n = std::max(worst_excess_n, step - band);
+      EXPECT_LE(step, band) << "at " << x.time_s << " (" << from << " -> " << to << ", overlap from " << rows[i].time_s << ")";
+    }
+  }
+  std::fprintf(stderr, "%d 1-2 and %d 2-1 shifts through the overlap; worst traction step less its band %.0f N\n", up,
+               down, worst_excess_n);
+  EXPECT_GE(up, 5);
+  EXPECT_GE(down, 2);
+  EXPECT_LT(std::abs(r.summary.audit.residual_relative()), 1e-9);
 }
 
 // The engine's torque and fuel are evaluated at the step's start speed (its full-load limit
@@ -745,3 +795,5 @@ TEST(LimitCycle, Ece35KmhHoldsDoNotOscillate) {
     }
   }
 }
+
+

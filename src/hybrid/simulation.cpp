@@ -113,10 +113,13 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
     a.engagement_loss_j += done.kinetic_energy_loss_j;
   };
   // With the engine held at rest the overlap would hold the wheels too (one freedom fewer):
-  // electric shifts, made at a standstill of the clutches, stay instant.
+  // electric shifts, made at a standstill of the clutches, stay instant; so do shifts while the
+  // engine is cranked or let down (the control holds the engine coordinate then, which the
+  // overlap ties to the wheels).
   auto begin_shift = [&](bool crossed) {
     const std::size_t overlap = v_.shift_overlap(run_.transmission.mode, wanted);
-    if (overlap == transmission::npos || run_.transmission.engine_held) {
+    if (overlap == transmission::npos || run_.transmission.engine_held ||
+        run_.control_out.engine_state != control::EngineState::running) {
       record_shift(tx.shift(run_.transmission, wanted, crossed));
       return;
     }
@@ -143,6 +146,15 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
       tell_overlap();
       run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
     }
+  }
+  // The engine stops (is let down) in an overlap: the control ran the mode left, whose clutch
+  // still holds, and its letting-down needs the engine coordinate free: the oncoming clutch
+  // opens again at the step's start (a release: the speeds stay), and the shift is made again,
+  // instantly, when the control wants it (the WLTC 3b at SOC 0.4: the letting-down's torques in
+  // the overlap gave -2.0 kN under the pedal for 0.2 s, then +0.35 kN as the overlap ended).
+  if (run_.shift.active && run_.control_out.engine_state != control::EngineState::running) {
+    a.engagement_loss_j += tx.shift(run_.transmission, run_.shift.from).kinetic_energy_loss_j;
+    run_.shift.active = false;
   }
   const bool overlap_step = run_.shift.active;  // this step runs with both clutches closed
   run_.overlap_step = overlap_step;

@@ -378,20 +378,20 @@ TEST(ShiftInterval, TheStandingGeneratorIsUnloadedInTheOverlap) {
   EXPECT_GE(kickdowns, 2);
 }
 
-// A 1-2 shift's overlap is a clutch-to-clutch handover's torque phase: the engine's and the
-// traction motor's torques ramp from the mode left's split to the oncoming mode's, so what the
-// wheels feel moves with the driver's demand and does not step at the overlap's start or within
-// it. The band, per 0.01 s step: 100 N (5.9 m/s3 of jerk at the 1700 kg test mass, below the
+// A 1-2 shift's overlap is a clutch-to-clutch handover's torque phase: the engine's torque and
+// the traction felt ramp from the mode left's split to the oncoming mode's, so what the wheels
+// feel moves with the driver's demand and does not step at the overlap's start, within it
+// or at its end (the oncoming split is run as the mode's first step after the overlap runs it).
+// The band, per 0.01 s step: 100 N (5.9 m/s3 of jerk at the 1700 kg test mass, below the
 // 10 m/s3 usually taken as a shift's noticeable jerk) plus what the driver's own change in that
 // step may ask (the pedal's: 6 kN, about the hybrid's traction at full pedal near the shift speed,
 // per unit; the brake's: the friction brakes' force per unit; a step in which the driver touches
-// or releases the brake is the driver's: the engine's fuel cut ends or begins). Every overlap of the FTP-75, each
-// with a pedal (or brake) moving less than 0.2 a step, 1-2 and 2-1 shifts, under the pedal and
-// braking. Before, the overlap's own split (the pedal's engine torque, the motor on the battery's
+// or releases the brake is the driver's: the engine's fuel cut ends or begins). Every overlap of
+// the FTP-75, each with a pedal (or brake) moving less than 0.2 a step, 1-2 and 2-1 shifts, under
+// the pedal and braking. Before, the overlap's own split (the pedal's engine torque, the motor on the battery's
 // set point) stepped the traction at the start: +130 N at pedal 0.38 (charging), -3.0 and -5.2 kN
 // in two 2-1 shifts while braking lightly (the motor at its limit on the regenerative line, past
-// the driver's demand). The engine's speed follows the wheels (both constraints hold) and the
-// audit closes.
+// the driver's demand), up to +0.7 kN at a 1-2 shift's end. The audit closes.
 TEST(ShiftInterval, TheTractionRampsThroughTheOverlapWithTheDriversDemand) {
   auto car = hybrid::HybridVehicle::build(spec());
   sim::RunOptions o;
@@ -410,7 +410,7 @@ TEST(ShiftInterval, TheTractionRampsThroughTheOverlapWithTheDriversDemand) {
     const int from = rows[i - 1].transmission_mode, to = rows[last + 1].transmission_mode;
     up += from == 1 && to == 2;
     down += from == 2 && to == 1;
-    for (std::size_t j = i; j <= last; ++j) {
+    for (std::size_t j = i; j <= last + 1; ++j) {  // the step into the overlap to the first after it
       const auto& x = rows[j];
       const auto& p = rows[j - 1];
       if ((x.brake > 0.0) != (p.brake > 0.0)) continue;  // the driver touches or releases the brake

@@ -46,7 +46,12 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
   const BrakeDemand& brake = f.brake;
 
   // 1. Supervisor.
-  const SupervisorDecision sup = parts_.supervise(state, f, in, dt_s);
+  const int e_now = f.electric_mode;
+  const double electric_demand_nm =
+      StrategyParts::reads_electric_demand(state, in)
+          ? parts_.split().electric_wheel_torque_nm(e_now, in.pedal, in.soc, state.split.ev_torque_hints[e_now])
+          : 0.0;
+  const SupervisorDecision sup = parts_.supervise(state, f, in, dt_s, electric_demand_nm);
   parts_.take(state, sup, out);
   if (sup.engine_fired) state.split.running_up = true;
   if (sup.engine_state != EngineState::running) state.split.running_up = false;

@@ -209,8 +209,13 @@ ControlOutputs EcmsStrategy::step(EcmsState& state, const MachineMaps& maps, con
 
   // 1. Supervisor: the rule-based strategy's start/stop rules.
   const bool replay = cal_.schedule != nullptr;
+  const int e_now = f.electric_mode;
+  const double electric_demand_nm =
+      !replay && StrategyParts::reads_electric_demand(state, in)
+          ? parts_.split().pedal_demand_wheel_nm(e_now, in.pedal, state.split.pedal_demand_hints[e_now])
+          : 0.0;
   const SupervisorDecision sup =
-      replay ? follow(state, in, tmode, f.standstill, dt_s) : parts_.supervise(state, f, in, dt_s);
+      replay ? follow(state, in, tmode, f.standstill, dt_s) : parts_.supervise(state, f, in, dt_s, electric_demand_nm);
   parts_.take(state, sup, out);
   if (sup.engine_fired) state.since_decision_s = std::numeric_limits<double>::infinity();
   const EngineState engine_state = sup.engine_state;

@@ -64,8 +64,14 @@ class StrategyParts {
 
   // 1. The step's frame of a step of `dt_s`; on a mode change the engine-speed PI starts anew.
   StepFrame begin(StrategyState& s, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
-  // 2. The supervisor's decision (its start/stop rules).
-  SupervisorDecision supervise(StrategyState& s, const StepFrame& f, const ControlInputs& in, double dt_s) const;
+  // 2. The supervisor's decision (its start/stop rules); `electric_demand_nm`: the strategy's
+  // electric wheel torque demand at this pedal (needed at full pedal with the engine off only).
+  SupervisorDecision supervise(StrategyState& s, const StepFrame& f, const ControlInputs& in, double dt_s,
+                               double electric_demand_nm) const;
+  // Whether the supervisor reads the electric demand this step (full pedal, the engine off).
+  static bool reads_electric_demand(const StrategyState& s, const ControlInputs& in) {
+    return in.pedal >= 0.999 && s.supervisor.engine_state == EngineState::off;
+  }
   // 2. A decision taken (the supervisor's or another's): a fired engine starts the engine-speed
   // PI anew; the pedal, the maximum performance and the engine state recorded.
   void take(StrategyState& s, const SupervisorDecision& sup, ControlOutputs& out) const;
@@ -139,9 +145,10 @@ inline StepFrame StrategyParts::begin(StrategyState& s, const MachineMaps& maps,
 }
 
 inline SupervisorDecision StrategyParts::supervise(StrategyState& s, const StepFrame& f, const ControlInputs& in,
-                                                   double dt_s) const {
+                                                   double dt_s, double electric_demand_nm) const {
   return supervisor_.step(s.supervisor, {in.pedal, f.speed_m_s, f.standstill, in.soc, in.engine_rad_s, in.engine_held,
-                                         f.transmission_mode, dt_s});
+                                         f.transmission_mode, dt_s, electric_demand_nm, s.split.electric_wheel_nm,
+                                         s.split.electric_short});
 }
 
 inline void StrategyParts::take(StrategyState& s, const SupervisorDecision& sup, ControlOutputs& out) const {

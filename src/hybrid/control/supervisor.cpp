@@ -2,7 +2,12 @@
 
 #include <algorithm>
 
+#include "hybrid/control/torque_split.h"
+
 namespace hevsim::control {
+
+Supervisor::Supervisor(const PlantFigures& plant, const ControlCalibration& cal)
+    : plant_(plant), cal_(cal), hybrid_bound_nm_(control::hybrid_wheel_bound_nm(plant)) {}
 
 SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& in) const {
   SupervisorDecision d;
@@ -19,7 +24,15 @@ SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& 
   // Electric propulsion and engine start/stop.
   if (standstill || (in.pedal <= 0.0 && v < cal_.electric.reentry_speed_m_s)) s.electric_allowed = true;
   const bool soc_ok = in.soc > cal_.electric.soc_min;
-  const bool urgent = in.pedal >= 0.999 || !soc_ok;
+  // Full pedal with the engine off: where the electric drive (both machines) asks more at the
+  // wheels than hybrid mode 1 can give at all (the generator, holding the engine speed, adds only
+  // its reaction of the engine's torque), the engine waits until the electric drive falls short of
+  // its demand and below that bound (the battery's discharge bound or the machines' limits cut it
+  // as the speed rises), or the pedal's electric speed is passed, as at any pedal.
+  const bool electric_first = s.engine_state == EngineState::off && s.electric_allowed && soc_ok &&
+                              in.electric_demand_nm > hybrid_bound_nm_ &&
+                              !(in.electric_short && in.electric_wheel_nm <= hybrid_bound_nm_);
+  const bool urgent = (in.pedal >= 0.999 && !electric_first) || !soc_ok;
   const double electric_max_m_s = cal_.electric.max_speed_m_s(in.pedal, s.electric_max_speed_hint);
   const bool wants_engine = urgent || v > electric_max_m_s;
   // A running engine stops only a margin below the line (no stop and restart about it).

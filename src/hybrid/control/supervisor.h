@@ -6,7 +6,11 @@
 // re-entry speed) and runs the engine's start/stop state machine: the generator cranks the
 // engine through the planetary set, fuel on above the firing speed, a stopping engine is let
 // down to rest where the one-way clutch holds it; a start on full pedal, above the pedal's
-// electric speed limit or below the SOC limit. A fired engine is not stopped by a decision
+// electric speed limit or below the SOC limit; where the electric drive at full pedal (both
+// machines) asks more wheel torque than hybrid mode 1 can give at all, full pedal with the engine
+// off starts it only once the electric drive falls short of its demand and below that bound (the
+// battery's discharge bound or the machines' limits cut it as the speed rises), so that more pedal
+// never gives less traction at rest. A fired engine is not stopped by a decision
 // within its minimum run time, and a stopped one is not started again by the speed limit
 // within its minimum off time (full pedal and the SOC limit start it at once): a start the
 // supervisor would undo within seconds is not made.
@@ -38,6 +42,12 @@ struct SupervisorInputs {
   bool engine_held = true;
   int transmission_mode = 0;  // 0 mode 1, 1 mode 2, 2 mode 3
   double dt_s = 0.0;
+  // Full pedal with the engine off: the electric drive's wheel torque demand at this pedal (the
+  // strategy's), and the last step's electric drive (TorqueSplitState): what it gave, and whether
+  // that fell short of its demand.
+  double electric_demand_nm = 0.0;
+  double electric_wheel_nm = 0.0;
+  bool electric_short = false;
 };
 
 struct SupervisorDecision {
@@ -50,12 +60,15 @@ struct SupervisorDecision {
 
 class Supervisor {
  public:
-  Supervisor(const PlantFigures& plant, const ControlCalibration& cal) : plant_(plant), cal_(cal) {}
+  Supervisor(const PlantFigures& plant, const ControlCalibration& cal);
   SupervisorDecision step(SupervisorState& state, const SupervisorInputs& in) const;
+  // The most hybrid mode 1 gives at the wheels (hybrid_wheel_bound_nm, torque_split.h).
+  double hybrid_wheel_bound_nm() const { return hybrid_bound_nm_; }
 
  private:
   const PlantFigures& plant_;
   const ControlCalibration& cal_;
+  double hybrid_bound_nm_ = 0.0;
 };
 
 }  // namespace hevsim::control

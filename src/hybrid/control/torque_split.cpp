@@ -148,6 +148,32 @@ double scale_to_power(const PowerCurve& generator, double g0, double dg, const P
 
 }  // namespace
 
+bool generator_drives(const PlantFigures& plant, const ControlCalibration& cal, int e) {
+  // With the engine held, the generator's torque reaches the wheels through its planetary set,
+  // the engine's member reacting it: it drives where its motoring torque towards the wheels
+  // loads the one-way clutch (its share of the engine coordinate's torque <= 0), never where it
+  // would turn the engine forward.
+  const double b6 = plant.electric[e].per_wheel[generator], a6 = plant.hybrid[e].per_engine[generator];
+  return cal.electric.generator_max_torque_nm > 0.0 && std::abs(b6) > 1e-12 && a6 * b6 <= 0.0;
+}
+
+double electric_wheel_cap_nm(const PlantFigures& plant, const ControlCalibration& cal, int e) {
+  return cal.electric.traction_motor_max_torque_nm * std::abs(plant.electric[e].per_wheel[traction_motor]) +
+         (generator_drives(plant, cal, e)
+              ? cal.electric.generator_max_torque_nm * std::abs(plant.electric[e].per_wheel[generator])
+              : 0.0);
+}
+
+double hybrid_wheel_bound_nm(const PlantFigures& plant) {
+  const auto& k = plant.hybrid[0];
+  if (std::abs(k.per_engine[generator]) < 1e-12) return 0.0;
+  // The generator's reaction of the engine's torque on the engine coordinate (steady speed).
+  const double per_engine_nm = -k.per_engine[engine] / k.per_engine[generator];
+  const double t_engine = std::min(plant.engine_peak_torque_nm, plant.generator_peak_torque_nm / std::abs(per_engine_nm));
+  const double engine_path = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * per_engine_nm * t_engine;
+  return std::abs(engine_path) + plant.traction_motor_peak_torque_nm * std::abs(k.per_wheel[traction_motor]);
+}
+
 TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
                          const MachineMaps* maps)
     : plant_(plant), cal_(cal), pi_(cal.engine_speed) {
@@ -165,16 +191,9 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
   const std::vector<double> socs =
       merged_axis({&cal_.socogram.power_w[0].y(), &cal_.socogram.power_w[1].y()}, 0.0, 1.0);
   const double aux = plant_.auxiliary_power_w, cap = cal_.electric.traction_motor_max_torque_nm;
-  const double cap_gen = cal_.electric.generator_max_torque_nm;
   for (int e = 0; e < 2; ++e) {
-    // With the engine held, the generator's torque reaches the wheels through its planetary set,
-    // the engine's member reacting it: it drives where its motoring torque towards the wheels
-    // loads the one-way clutch (its share of the engine coordinate's torque <= 0), never where it
-    // would turn the engine forward.
-    const double b6 = plant_.electric[e].per_wheel[generator], a6 = plant_.hybrid[e].per_engine[generator];
-    generator_drives_[e] = cap_gen > 0.0 && std::abs(b6) > 1e-12 && a6 * b6 <= 0.0;
-    wheel_cap_nm_[e] = cap * std::abs(plant_.electric[e].per_wheel[traction_motor]) +
-                       (generator_drives_[e] ? cap_gen * std::abs(b6) : 0.0);
+    generator_drives_[e] = control::generator_drives(plant_, cal_, e);
+    wheel_cap_nm_[e] = control::electric_wheel_cap_nm(plant_, cal_, e);
   }
   auto loss_w = [&](double w6, double t6, double w8, double t8) {
     return maps ? maps->generator_loss_w(w6, t6) + maps->traction_motor_loss_w(w8, t8) : 0.0;
@@ -577,6 +596,10 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
   if (maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max)
     t_tm = maps.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
   t_tm = std::clamp(t_tm, tm_min, tm_max);
+  const bool driving = !engaging && engine_state == EngineState::off && !braking;
+  const auto& kw = plant_.electric[e].per_wheel;
+  state.electric_wheel_nm = driving ? kw[generator] * t_gen + kw[traction_motor] * t_tm : 0.0;
+  state.electric_short = driving && state.electric_wheel_nm < q_drive - 1e-6 * std::abs(q_drive);
   out.generator_nm = t_gen;
   out.traction_motor_nm = t_tm;
   return out;

@@ -41,6 +41,11 @@ struct TorqueSplitState {
   } memory;
   std::array<numerics::Hint2D, 2> ev_torque_hints;
   std::array<numerics::SegmentHint, 2> pedal_demand_hints;
+  // The last step's electric drive (engine off, not braking): the wheel torque it gave, and
+  // whether that fell short of what it was asked (the battery's discharge bound, the machines'
+  // limits at their speeds or the one-way clutch's reaction cut it); none otherwise.
+  double electric_wheel_nm = 0.0;
+  bool electric_short = false;
 };
 
 // What every split reads: the measured speeds and the machines' limits.
@@ -66,6 +71,17 @@ struct SplitTorques {
   double set_point_rad_s = 0.0;   // electric drive: the cranking (or letting-down) target
   double battery_power_set_w = 0.0;  // electric regenerative braking: the regen line
 };
+
+// The wheel torque of electric mode `electric_mode` at the machines' calibrated caps with the
+// engine held: the traction motor's, and the generator's where its motoring torque towards the
+// wheels loads the one-way clutch rather than turning the engine forward (`generator_drives`).
+bool generator_drives(const PlantFigures& plant, const ControlCalibration& cal, int electric_mode);
+double electric_wheel_cap_nm(const PlantFigures& plant, const ControlCalibration& cal, int electric_mode);
+// The most hybrid mode 1 gives at the wheels, at rest or at any speed (its torques' bound): the
+// generator holds the engine speed, so it reacts the engine's torque (at most the engine's peak
+// torque, within the generator's) and adds only that torque's share at the wheels; the traction
+// motor adds its peak torque.
+double hybrid_wheel_bound_nm(const PlantFigures& plant);
 
 class TorqueSplit {
  public:

@@ -386,16 +386,71 @@ TEST_P(TakeoffOnAGrade, MovesOffWithoutRollingBack) {
 INSTANTIATE_TEST_SUITE_P(Grades, TakeoffOnAGrade,
                          ::testing::Combine(::testing::Values(12.0, 16.0), ::testing::Values(0.6, 0.9)));
 
+namespace {
+
+// The powertrain's wheel torque at rest with `pedal` held: on a grade no pedal can climb the
+// hill hold keeps the car at rest, and the drive's torque is what the pedal gets there (the mean
+// of the last second of 3 s, the pedal pressed at the driver's rate after the brake is let go).
+double traction_at_rest_nm(const hybrid::HybridVehicle& car, double pedal) {
+  hybrid::Simulation s(car, {0.7, 20.0, 0.0});
+  const double grade = 1.2;  // 4 kN m at the wheels of the test mass: more than both machines give
+  const double dt = 0.01;
+  double sum = 0.0;
+  int n = 0;
+  for (int i = 0; i < 350; ++i) {
+    const double t = i * dt;
+    const double p = t < 0.5 ? 0.0 : std::min(pedal, 5.0 * (t - 0.5));
+    s.step({p, t < 0.5 ? 1.0 : 0.0, 0.0}, grade, dt);
+    EXPECT_LT(std::abs(s.speed_m_s()), 0.01) << "pedal " << pedal << " moved the car at " << t << " s";
+    if (t >= 2.5) {
+      sum += s.sample(0.0).wheel_torque_nm;
+      ++n;
+    }
+  }
+  return sum / n;
+}
+
+}  // namespace
+
+// More pedal never gives less traction at rest: full pedal, which starts the engine, does not
+// hand the take-off to hybrid mode 1 while electric mode 1 with both machines gives more at the
+// wheels (with the engine running the generator reacts the engine and adds only that torque's
+// share).
+TEST(Simulation, TractionAtRestDoesNotFallAsThePedalRises) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  double last = 0.0;
+  for (double pedal : {0.4, 0.6, 0.8, 0.9, 1.0}) {
+    const double q = traction_at_rest_nm(*car, pedal);
+    EXPECT_GE(q, 0.999 * last) << "pedal " << pedal;
+    EXPECT_GT(q, 0.0) << "pedal " << pedal;
+    last = q;
+  }
+}
+
+// A grade the powertrain cannot leave at any pedal: the car heavier, so that 40 % (the steepest
+// a cycle may have) needs 10 % more at rest than full pedal gives there (the most of any pedal,
+// TractionAtRestDoesNotFallAsThePedalRises).
 TEST(Simulation, ATakeOffUpAGradeThePowertrainCannotClimbIsHeldAndRefused) {
+  const double grade = 0.4;
+  const auto& b = spec().body;
+  const double most_nm = traction_at_rest_nm(*hybrid::HybridVehicle::build(spec()), 1.0);
+  const double theta = std::atan(grade);
+  const double mass_kg = 1.1 * most_nm /
+                         (b.gravity_m_s2 * (std::sin(theta) + b.rolling_resistance_coefficient * std::cos(theta)) *
+                          b.wheel_radius_m);
+  ASSERT_GT(mass_kg, b.test_mass_kg);
+  const fs::path vehicle_toml = kData / "vehicles" / "reference-hev" / "vehicle.toml";
+  auto car = hybrid::HybridVehicle::build(vehicle::load_vehicle(
+      vehicle_toml, {{vehicle_toml, "body.gross_vehicle_mass_kg", mass_kg, std::nullopt},
+                     {vehicle_toml, "body.test_mass_kg", mass_kg, std::nullopt}}));
   const auto file = fs::temp_directory_path() / "hevsim_takeoff_40.csv";
   std::ofstream(file) << "time_s,speed_kmh,grade_percent\n0,0,40\n2,0,40\n12,20,40\n20,20,40\n";
-  auto car = hybrid::HybridVehicle::build(spec());
   sim::RunOptions o;
   o.record = false;
   const auto c = cycle::load_cycle(file);
   try {
     run_cycle(*car, c, o);
-    ADD_FAILURE() << "a take-off up 40 % was not refused";
+    ADD_FAILURE() << "a take-off up 40 % was not refused at " << mass_kg << " kg";
   } catch (const io::DataError& e) {
     EXPECT_NE(std::string(e.what()).find("could not take off"), std::string::npos) << e.what();
   }

@@ -13,6 +13,7 @@
 #include "io/data_paths.h"
 #include "numerics/units.h"
 #include "hybrid/sample.h"
+#include "hybrid/control/torque_split.h"
 #include "hybrid/vehicle.h"
 #include "testing/test_files.h"
 
@@ -276,8 +277,31 @@ TEST(Performance, TakeoffOnAModerateGradeButNotOnAVerySteepOne) {
   const auto heavy = run_takeoff_trial(spec, definition(), conditions(spec.body.gross_vehicle_mass_kg, 0.7), 10.0);
   EXPECT_TRUE(heavy.reached);
   EXPECT_GT(heavy.time_s, ok.time_s);
-  EXPECT_FALSE(run_takeoff_trial(spec, definition(), c, 45.0).reached);
+  // Not where the road load at rest is beyond the most both machines give there (electric mode
+  // 1 at their caps, more than hybrid mode 1 can: the full-pedal take-off's traction at rest).
+  auto car = hybrid::HybridVehicle::build(spec);
+  const double most_nm = control::electric_wheel_cap_nm(car->plant, car->calibration, 0);
+  const double sin_theta = 1.05 * most_nm / (spec.body.test_mass_kg * spec.body.gravity_m_s2 * spec.body.wheel_radius_m);
+  ASSERT_LT(sin_theta, 1.0);
+  EXPECT_FALSE(run_takeoff_trial(spec, definition(), c, 100.0 * std::tan(std::asin(sin_theta))).reached);
+}
+
+// The full-pedal take-off (perf takeoff's largest grade) climbs at least as steep a grade as any
+// lower pedal held from rest, and the grade does not fall as the pedal rises.
+TEST(Performance, TheTakeoffGradeDoesNotFallAsThePedalRises) {
+  const auto& spec = reference();
+  const auto c = conditions(spec.body.test_mass_kg, 0.7);
+  double last = 0.0;
+  for (double pedal : {0.4, 0.6, 0.8, 0.9, 1.0}) {
+    auto def = definition();
+    def.acceleration.full_pedal = pedal;
+    const auto r = run_takeoff(spec, def, c);
+    ASSERT_TRUE(r.grade_percent) << "pedal " << pedal;
+    EXPECT_GE(*r.grade_percent, last) << "pedal " << pedal;
+    last = *r.grade_percent;
+  }
 }
 
 }  // namespace
 }  // namespace hevsim::scenarios
+

@@ -29,10 +29,11 @@ SupervisorDecision Supervisor::step(SupervisorState& s, const SupervisorInputs& 
   // its reaction of the engine's torque), the engine waits until the electric drive falls short of
   // its demand and below that bound (the battery's discharge bound or the machines' limits cut it
   // as the speed rises), or the pedal's electric speed is passed, as at any pedal.
-  const bool electric_first = s.engine_state == EngineState::off && s.electric_allowed && soc_ok &&
-                              in.electric_demand_nm > hybrid_bound_nm_ &&
-                              !(in.electric_short && in.electric_wheel_nm <= hybrid_bound_nm_);
-  const bool urgent = (in.pedal >= 0.999 && !electric_first) || !soc_ok;
+  const bool full_pedal = in.pedal >= 0.999;
+  const bool urgent =
+      !soc_ok || (full_pedal && !(s.engine_state == EngineState::off && s.electric_allowed &&
+                                  in.electric_demand_nm > hybrid_bound_nm_ &&
+                                  !(in.electric_short && in.electric_wheel_nm <= hybrid_bound_nm_)));
   const double electric_max_m_s = cal_.electric.max_speed_m_s(in.pedal, s.electric_max_speed_hint);
   const bool wants_engine = urgent || v > electric_max_m_s;
   // A running engine stops only a margin below the line (no stop and restart about it).

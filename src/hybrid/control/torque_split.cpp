@@ -596,10 +596,14 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
   if (maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max)
     t_tm = maps.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
   t_tm = std::clamp(t_tm, tm_min, tm_max);
-  const bool driving = !engaging && engine_state == EngineState::off && !braking;
-  const auto& kw = plant_.electric[e].per_wheel;
-  state.electric_wheel_nm = driving ? kw[generator] * t_gen + kw[traction_motor] * t_tm : 0.0;
-  state.electric_short = driving && state.electric_wheel_nm < q_drive - 1e-6 * std::abs(q_drive);
+  // (Recorded at full pedal only, the one pedal at which the supervisor reads them.)
+  state.electric_wheel_nm = 0.0;
+  state.electric_short = false;
+  if (in.pedal >= 0.999 && !engaging && engine_state == EngineState::off && !braking) {
+    const auto& kw = plant_.electric[e].per_wheel;
+    state.electric_wheel_nm = kw[generator] * t_gen + kw[traction_motor] * t_tm;
+    state.electric_short = state.electric_wheel_nm < q_drive - 1e-6 * std::abs(q_drive);
+  }
   out.generator_nm = t_gen;
   out.traction_motor_nm = t_tm;
   return out;

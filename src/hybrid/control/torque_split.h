@@ -41,9 +41,9 @@ struct TorqueSplitState {
   } memory;
   std::array<numerics::Hint2D, 2> ev_torque_hints;
   std::array<numerics::SegmentHint, 2> pedal_demand_hints;
-  // The last step's electric drive (engine off, not braking): the wheel torque it gave, and
-  // whether that fell short of what it was asked (the battery's discharge bound, the machines'
-  // limits at their speeds or the one-way clutch's reaction cut it); none otherwise.
+  // The last step's electric drive at full pedal (engine off, not braking): the wheel torque it
+  // gave, and whether that fell short of what it was asked (the battery's discharge bound, the
+  // machines' limits at their speeds or the one-way clutch's reaction cut it); none otherwise.
   double electric_wheel_nm = 0.0;
   bool electric_short = false;
 };

@@ -14,6 +14,7 @@
 
 #include "cycle/drive_cycle.h"
 #include "io/error.h"
+#include "hybrid/control/torque_split.h"
 #include "hybrid/simulation.h"
 #include "testing/test_files.h"
 #include "vehicle/vehicle.h"
@@ -425,6 +426,8 @@ TEST(Simulation, TractionAtRestDoesNotFallAsThePedalRises) {
     EXPECT_GT(q, 0.0) << "pedal " << pedal;
     last = q;
   }
+  // Full pedal gets more at rest than hybrid mode 1 can give at all.
+  EXPECT_GT(last, control::hybrid_wheel_bound_nm(car->plant));
 }
 
 // A grade the powertrain cannot leave at any pedal: the car heavier, so that 40 % (the steepest

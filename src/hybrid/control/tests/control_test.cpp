@@ -152,22 +152,31 @@ TEST(ControlUnit, NoElectricPropulsionBelowTheSocLimit) {
             0.0);
 }
 
-TEST(ControlUnit, FullPedalFromStandstillLatchesMaximumPerformanceAndStartsTheEngine) {
-  auto v = reference();
-  EcuRun cu(*v);
-  cu.reset(false, 1);
-  control::ControlInputs in;
-  in.pedal = 1.0;
-  in.soc = 0.8;
-  in.battery_max_discharge_w = 35000;
-  in.battery_max_charge_w = -35000;
-  in.brake_max_torque_nm = 6000;
-  in.engine_held = true;
-  const auto out = cu.step(in, 0.01);
-  EXPECT_TRUE(out.max_performance);
-  EXPECT_DOUBLE_EQ(out.effective_pedal, 1.1);
-  EXPECT_EQ(out.engine_state, control::EngineState::cranking);
-  EXPECT_EQ(out.wanted_transmission_mode, 0);  // electric mode 1 at a take-off pedal above 0.5
+// Full pedal at rest latches maximum performance. Electric mode 1 with both machines asks more
+// at the wheels than hybrid mode 1 can give (the generator, holding the engine speed, reacts only
+// the engine's torque), so the take-off is electric and the engine stays off; with the motor alone
+// (generator_max_torque_nm = 0) the electric drive asks less, and full pedal starts the engine at once.
+TEST(ControlUnit, FullPedalFromStandstillLatchesMaximumPerformanceAndStartsTheEngineWhereHybridGivesMore) {
+  for (const double generator_cap_nm : {140.0, 0.0}) {
+    auto v = hybrid::HybridVehicle::build(vehicle::load_vehicle(
+        kVehicle, {{vehicle::role_file(kVehicle, "control"), "electric_propulsion.generator_max_torque_nm",
+                    generator_cap_nm, std::nullopt}}));
+    EcuRun cu(*v);
+    cu.reset(false, 1);
+    control::ControlInputs in;
+    in.pedal = 1.0;
+    in.soc = 0.8;
+    in.battery_max_discharge_w = 35000;
+    in.battery_max_charge_w = -35000;
+    in.brake_max_torque_nm = 6000;
+    in.engine_held = true;
+    const auto out = cu.step(in, 0.01);
+    EXPECT_TRUE(out.max_performance);
+    EXPECT_DOUBLE_EQ(out.effective_pedal, 1.1);
+    EXPECT_EQ(out.engine_state, generator_cap_nm > 0.0 ? control::EngineState::off : control::EngineState::cranking)
+        << "generator cap " << generator_cap_nm;
+    EXPECT_EQ(out.wanted_transmission_mode, 0);  // electric mode 1 at a take-off pedal above 0.5
+  }
 }
 
 TEST(ControlUnit, TorqueCompensationKeepsTheWheelTorqueWhenTheChargePowerSteps) {

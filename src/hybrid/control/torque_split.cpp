@@ -560,6 +560,27 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       else if (std::abs(b8) > 1e-9) t8 = (q_wheels - b6 * t6) / b8;
     }
     t8 = std::clamp(t8, tm_min, tm_max);
+    if (!stopping) {
+      // The battery's discharge bound while cranking: the start keeps priority (as at the
+      // machines' limits), so the traction dips. The pair moves from the one that gives the
+      // engine coordinate u and the wheels only the coupling term towards the one above (both
+      // give the engine coordinate u) as far as the bound allows; the motor's cut below would
+      // also take its torque off the engine coordinate (in mode 2) and stall the crank.
+      const double bound_w = battery_max_discharge_w - in.auxiliary_power_w;
+      if (maps.generator_electric_power_w(in.generator_rad_s, t6) +
+              maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t8) >
+          bound_w) {
+        const double q0 = coupling_nm(u);
+        const double g0 = (u * b8 - a8 * q0) / det, m0 = (a6 * q0 - b6 * u) / det;
+        if (g0 >= gen_min && g0 <= gen_max && m0 >= tm_min && m0 <= tm_max) {
+          const double s = (1.0 - 1e-12) * scale_to_power(maps.generator_power_curve(in.generator_rad_s), g0, t6 - g0,
+                                                          maps.traction_motor_power_curve(in.traction_motor_rad_s), m0,
+                                                          t8 - m0, bound_w);
+          t6 = g0 + s * (t6 - g0);
+          t8 = m0 + s * (t8 - m0);
+        }
+      }
+    }
     t_gen = t6;
     t_tm = t8;
     const double achieved = a6 * t_gen + a8 * t_tm;

@@ -636,7 +636,8 @@ void TorqueSplit::electric_drive(const MachineMaps& maps, const SplitInputs& in,
   // wheel torque q shared as x (generator) + (q - x) (motor), each machine motoring towards the
   // wheels only (no power circulating between them), within its torque limits at its speed and
   // its calibrated cap, and the one-way clutch's reaction never negative (the machines' torque on
-  // the engine coordinate, Q_engine = a6 t6 + a8 t8 <= 0: the engine is not turned forward); the
+  // the engine coordinate, Q_engine = a6 t6 + a8 t8 <= 0, less the wheels' reaction where that
+  // would turn it forward (below): the engine is not turned forward); the
   // share is the one of least electric power from the machines' maps at their speeds; both are
   // then scaled down together to the battery's discharge power less the auxiliaries.
   const double b6 = plant_.electric[e].per_wheel[generator], b8 = plant_.electric[e].per_wheel[traction_motor];
@@ -654,10 +655,18 @@ void TorqueSplit::electric_drive(const MachineMaps& maps, const SplitInputs& in,
   // The machines' torque on the engine coordinate per unit of their wheel torque: c6 <= 0 (the
   // generator drives only so); a motor with c8 > 0 needs the generator's share to hold it.
   const double c6 = a6 / b6, c8 = a8 / b8;
-  const double q_max = x6_max + (c8 > 0.0 ? std::min(x8_max, -c6 * x6_max / c8) : x8_max);
+  // The one-way clutch holds the engine only against a backward torque: the wheels' acceleration
+  // reacts on the engine coordinate through the coupled inertia (plant.h ReducedInertia), and
+  // where that turns the engine forward the machines' torque on it must take it back, or the
+  // engine creeps forward (by steps: the share then jumps to the generator's end and back, step by
+  // step). Q_engine <= q_hold.
+  const auto& inertia = plant_.free_engine_inertia[e];
+  const double q_hold =
+      inertia.known() ? std::min(0.0, inertia.coupling_kgm2 * in.acceleration_m_s2 / plant_.wheel_radius_m) : 0.0;
+  const double q_max = x6_max + (c8 > 0.0 ? std::clamp((q_hold - c6 * x6_max) / c8, 0.0, x8_max) : x8_max);
   q = std::min(q, q_max);
   double x_lo = std::max(0.0, q - x8_max), x_hi = std::min(q, x6_max);
-  if (c8 > 0.0) x_lo = std::max(x_lo, c8 * q / (c8 - c6));
+  if (c8 - c6 > 0.0) x_lo = std::max(x_lo, (c8 * q - q_hold) / (c8 - c6));
   x_lo = std::min(x_lo, x_hi);
   // The electric power is piecewise linear in x (each machine's is in its torque at its speed,
   // its torque linear in x), so its least value on [x_lo, x_hi] lies at an end or at a knot of

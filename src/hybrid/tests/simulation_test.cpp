@@ -665,3 +665,33 @@ TEST(LimitCycle, Ece35KmhHoldsDoNotOscillate) {
     }
   }
 }
+
+// Electric drive with both machines (item 6c) holds the engine on the one-way clutch, which takes
+// only a backward torque: the wheels' acceleration reacts on the engine coordinate through the
+// coupled inertia and turns a free engine forward, so the generator's share must take that back.
+// Without it the engine crept forward under the motor alone, the generator's end was then the
+// cheaper one, pushed it back, and the share jumped between the ends step by step.
+TEST(ElectricDrive, BothMachinesHoldTheEngineAndTheirShareDoesNotJumpStepByStep) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record_interval_s = o.dt_s;
+  const auto r = run_cycle(*car, cycle::load_cycle(kData / "cycles" / "nedc.csv"), o);
+  int steps = 0, switches = 0;
+  double fastest_rpm = 0.0;
+  bool last_driving = false, last_share = false;
+  for (const auto& x : r.series.rows<hybrid::Sample>()) {
+    const bool driving = x.engine_state == 0 && x.brake == 0.0 && x.pedal > 0.0;
+    const bool share = x.generator_torque_nm > 1e-9;
+    if (driving) {
+      ++steps;
+      if (last_driving && share != last_share) ++switches;
+      fastest_rpm = std::max(fastest_rpm, x.engine_speed_rpm);
+    }
+    last_driving = driving;
+    last_share = share;
+  }
+  ASSERT_GT(steps, 10000);
+  // (Measured: 100 switches in 29 363 steps, 0.010 rpm; before, 2 749 and 0.087 rpm.)
+  EXPECT_LT(switches, steps / 100);
+  EXPECT_LT(fastest_rpm, 0.03);
+}

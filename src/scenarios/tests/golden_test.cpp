@@ -221,11 +221,17 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   54.20}, starts 23; US06 606.6059073642059 g, SOC 0.623765009855216, modes {3.09, 109.03,
 //   18.36, 455.19, 14.33}, missed 2.01 s; WLTC 3b 887.5506545523704 g, SOC 0.6021928108365023,
 //   modes {0, 820.11, 0, 868.79, 111.10}.
+// - Electric drive with both machines holding the engine against the wheels' acceleration
+//   reacting through the coupled inertia (the share no longer jumps between its ends step by
+//   step): NEDC 387.8322911919728 -> 387.83229240602776 g, SOC 0.5878059714679564 ->
+//   0.5878059696276995; FTP-75 603.2411957948848 -> 603.2411974910303 g, SOC 0.5227737852096962
+//   -> 0.5227737837612448; US06 and WLTC 3b bit for bit; mode times, starts and missed seconds
+//   unchanged.
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
-        Golden{"nedc", 387.8322911919728, 0.5878059714679564, {151.72, 538.55, 0.00, 364.76, 124.97}, 5, 0.00},
-        Golden{"ftp75", 603.2411957948848, 0.5227737852096962, {148.15, 844.98, 66.78, 759.89, 54.20}, 23, 0.00},
+        Golden{"nedc", 387.83229240602776, 0.5878059696276995, {151.72, 538.55, 0.00, 364.76, 124.97}, 5, 0.00},
+        Golden{"ftp75", 603.2411974910303, 0.5227737837612448, {148.15, 844.98, 66.78, 759.89, 54.20}, 23, 0.00},
         Golden{"us06", 606.6059073642059, 0.623765009855216, {3.09, 109.03, 18.36, 455.19, 14.33}, 8, 2.01},
         Golden{"wltc3b", 887.5506545523704, 0.6021928108365023, {0.00, 820.11, 0.00, 868.79, 111.10}, 17, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });

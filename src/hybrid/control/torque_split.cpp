@@ -148,6 +148,32 @@ double scale_to_power(const PowerCurve& generator, double g0, double dg, const P
 
 }  // namespace
 
+bool generator_drives(const PlantFigures& plant, const ControlCalibration& cal, int e) {
+  // With the engine held, the generator's torque reaches the wheels through its planetary set,
+  // the engine's member reacting it: it drives where its motoring torque towards the wheels
+  // loads the one-way clutch (its share of the engine coordinate's torque <= 0), never where it
+  // would turn the engine forward.
+  const double b6 = plant.electric[e].per_wheel[generator], a6 = plant.hybrid[e].per_engine[generator];
+  return cal.electric.generator_max_torque_nm > 0.0 && std::abs(b6) > 1e-12 && a6 * b6 <= 0.0;
+}
+
+double electric_wheel_cap_nm(const PlantFigures& plant, const ControlCalibration& cal, int e) {
+  return cal.electric.traction_motor_max_torque_nm * std::abs(plant.electric[e].per_wheel[traction_motor]) +
+         (generator_drives(plant, cal, e)
+              ? cal.electric.generator_max_torque_nm * std::abs(plant.electric[e].per_wheel[generator])
+              : 0.0);
+}
+
+double hybrid_wheel_bound_nm(const PlantFigures& plant) {
+  const auto& k = plant.hybrid[0];
+  if (std::abs(k.per_engine[generator]) < 1e-12) return 0.0;
+  // The generator's reaction of the engine's torque on the engine coordinate (steady speed).
+  const double per_engine_nm = -k.per_engine[engine] / k.per_engine[generator];
+  const double t_engine = std::min(plant.engine_peak_torque_nm, plant.generator_peak_torque_nm / std::abs(per_engine_nm));
+  const double engine_path = k.per_wheel[engine] * t_engine + k.per_wheel[generator] * per_engine_nm * t_engine;
+  return std::abs(engine_path) + plant.traction_motor_peak_torque_nm * std::abs(k.per_wheel[traction_motor]);
+}
+
 TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& cal, const Variogram& variogram,
                          const MachineMaps* maps)
     : plant_(plant), cal_(cal), pi_(cal.engine_speed) {
@@ -165,16 +191,9 @@ TorqueSplit::TorqueSplit(const PlantFigures& plant, const ControlCalibration& ca
   const std::vector<double> socs =
       merged_axis({&cal_.socogram.power_w[0].y(), &cal_.socogram.power_w[1].y()}, 0.0, 1.0);
   const double aux = plant_.auxiliary_power_w, cap = cal_.electric.traction_motor_max_torque_nm;
-  const double cap_gen = cal_.electric.generator_max_torque_nm;
   for (int e = 0; e < 2; ++e) {
-    // With the engine held, the generator's torque reaches the wheels through its planetary set,
-    // the engine's member reacting it: it drives where its motoring torque towards the wheels
-    // loads the one-way clutch (its share of the engine coordinate's torque <= 0), never where it
-    // would turn the engine forward.
-    const double b6 = plant_.electric[e].per_wheel[generator], a6 = plant_.hybrid[e].per_engine[generator];
-    generator_drives_[e] = cap_gen > 0.0 && std::abs(b6) > 1e-12 && a6 * b6 <= 0.0;
-    wheel_cap_nm_[e] = cap * std::abs(plant_.electric[e].per_wheel[traction_motor]) +
-                       (generator_drives_[e] ? cap_gen * std::abs(b6) : 0.0);
+    generator_drives_[e] = control::generator_drives(plant_, cal_, e);
+    wheel_cap_nm_[e] = control::electric_wheel_cap_nm(plant_, cal_, e);
   }
   auto loss_w = [&](double w6, double t6, double w8, double t8) {
     return maps ? maps->generator_loss_w(w6, t6) + maps->traction_motor_loss_w(w8, t8) : 0.0;
@@ -593,6 +612,27 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
       else if (std::abs(b8) > 1e-9) t8 = (q_wheels - b6 * t6) / b8;
     }
     t8 = std::clamp(t8, tm_min, tm_max);
+    if (!stopping) {
+      // The battery's discharge bound while cranking: the start keeps priority (as at the
+      // machines' limits), so the traction dips. The pair moves from the one that gives the
+      // engine coordinate u and the wheels only the coupling term towards the one above (both
+      // give the engine coordinate u) as far as the bound allows; the motor's cut below would
+      // also take its torque off the engine coordinate (in mode 2) and stall the crank.
+      const double bound_w = battery_max_discharge_w - in.auxiliary_power_w;
+      if (maps.generator_electric_power_w(in.generator_rad_s, t6) +
+              maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t8) >
+          bound_w) {
+        const double q0 = coupling_nm(u);
+        const double g0 = (u * b8 - a8 * q0) / det, m0 = (a6 * q0 - b6 * u) / det;
+        if (g0 >= gen_min && g0 <= gen_max && m0 >= tm_min && m0 <= tm_max) {
+          const double s = (1.0 - 1e-12) * scale_to_power(maps.generator_power_curve(in.generator_rad_s), g0, t6 - g0,
+                                                          maps.traction_motor_power_curve(in.traction_motor_rad_s), m0,
+                                                          t8 - m0, bound_w);
+          t6 = g0 + s * (t6 - g0);
+          t8 = m0 + s * (t8 - m0);
+        }
+      }
+    }
     t_gen = t6;
     t_tm = t8;
     const double achieved = a6 * t_gen + a8 * t_tm;
@@ -629,6 +669,14 @@ SplitTorques TorqueSplit::electric(TorqueSplitState& state, const MachineMaps& m
   if (maps.traction_motor_electric_power_w(in.traction_motor_rad_s, t_tm) > p_max)
     t_tm = maps.traction_motor_torque_for_power_nm(in.traction_motor_rad_s, p_max);
   t_tm = std::clamp(t_tm, tm_min, tm_max);
+  // (Recorded at full pedal only, the one pedal at which the supervisor reads them.)
+  state.electric_wheel_nm = 0.0;
+  state.electric_short = false;
+  if (in.pedal >= 0.999 && !engaging && engine_state == EngineState::off && !braking) {
+    const auto& kw = plant_.electric[e].per_wheel;
+    state.electric_wheel_nm = kw[generator] * t_gen + kw[traction_motor] * t_tm;
+    state.electric_short = state.electric_wheel_nm < q_drive - 1e-6 * std::abs(q_drive);
+  }
   out.generator_nm = t_gen;
   out.traction_motor_nm = t_tm;
   return out;
@@ -640,7 +688,8 @@ void TorqueSplit::electric_drive(const MachineMaps& maps, const SplitInputs& in,
   // wheel torque q shared as x (generator) + (q - x) (motor), each machine motoring towards the
   // wheels only (no power circulating between them), within its torque limits at its speed and
   // its calibrated cap, and the one-way clutch's reaction never negative (the machines' torque on
-  // the engine coordinate, Q_engine = a6 t6 + a8 t8 <= 0: the engine is not turned forward); the
+  // the engine coordinate, Q_engine = a6 t6 + a8 t8 <= 0, less the wheels' reaction where that
+  // would turn it forward (below): the engine is not turned forward); the
   // share is the one of least electric power from the machines' maps at their speeds; both are
   // then scaled down together to the battery's discharge power less the auxiliaries.
   const double b6 = plant_.electric[e].per_wheel[generator], b8 = plant_.electric[e].per_wheel[traction_motor];
@@ -658,10 +707,18 @@ void TorqueSplit::electric_drive(const MachineMaps& maps, const SplitInputs& in,
   // The machines' torque on the engine coordinate per unit of their wheel torque: c6 <= 0 (the
   // generator drives only so); a motor with c8 > 0 needs the generator's share to hold it.
   const double c6 = a6 / b6, c8 = a8 / b8;
-  const double q_max = x6_max + (c8 > 0.0 ? std::min(x8_max, -c6 * x6_max / c8) : x8_max);
+  // The one-way clutch holds the engine only against a backward torque: the wheels' acceleration
+  // reacts on the engine coordinate through the coupled inertia (plant.h ReducedInertia), and
+  // where that turns the engine forward the machines' torque on it must take it back, or the
+  // engine creeps forward (by steps: the share then jumps to the generator's end and back, step by
+  // step). Q_engine <= q_hold.
+  const auto& inertia = plant_.free_engine_inertia[e];
+  const double q_hold =
+      inertia.known() ? std::min(0.0, inertia.coupling_kgm2 * in.acceleration_m_s2 / plant_.wheel_radius_m) : 0.0;
+  const double q_max = x6_max + (c8 > 0.0 ? std::clamp((q_hold - c6 * x6_max) / c8, 0.0, x8_max) : x8_max);
   q = std::min(q, q_max);
   double x_lo = std::max(0.0, q - x8_max), x_hi = std::min(q, x6_max);
-  if (c8 > 0.0) x_lo = std::max(x_lo, c8 * q / (c8 - c6));
+  if (c8 - c6 > 0.0) x_lo = std::max(x_lo, (c8 * q - q_hold) / (c8 - c6));
   x_lo = std::min(x_lo, x_hi);
   // The electric power is piecewise linear in x (each machine's is in its torque at its speed,
   // its torque linear in x), so its least value on [x_lo, x_hi] lies at an end or at a knot of

@@ -17,6 +17,7 @@
 #include "cycle/drive_cycle.h"
 #include "io/error.h"
 #include "numerics/units.h"
+#include "hybrid/control/torque_split.h"
 #include "hybrid/simulation.h"
 #include "testing/test_files.h"
 #include "vehicle/vehicle.h"
@@ -574,16 +575,73 @@ TEST_P(TakeoffOnAGrade, MovesOffWithoutRollingBack) {
 INSTANTIATE_TEST_SUITE_P(Grades, TakeoffOnAGrade,
                          ::testing::Combine(::testing::Values(12.0, 16.0), ::testing::Values(0.6, 0.9)));
 
+namespace {
+
+// The powertrain's wheel torque at rest with `pedal` held: on a grade no pedal can climb the
+// hill hold keeps the car at rest, and the drive's torque is what the pedal gets there (the mean
+// of the last second of 3 s, the pedal pressed at the driver's rate after the brake is let go).
+double traction_at_rest_nm(const hybrid::HybridVehicle& car, double pedal) {
+  hybrid::Simulation s(car, {0.7, 20.0, 0.0});
+  const double grade = 1.2;  // 4 kN m at the wheels of the test mass: more than both machines give
+  const double dt = 0.01;
+  double sum = 0.0;
+  int n = 0;
+  for (int i = 0; i < 350; ++i) {
+    const double t = i * dt;
+    const double p = t < 0.5 ? 0.0 : std::min(pedal, 5.0 * (t - 0.5));
+    s.step({p, t < 0.5 ? 1.0 : 0.0, 0.0}, grade, dt);
+    EXPECT_LT(std::abs(s.speed_m_s()), 0.01) << "pedal " << pedal << " moved the car at " << t << " s";
+    if (t >= 2.5) {
+      sum += s.sample(0.0).wheel_torque_nm;
+      ++n;
+    }
+  }
+  return sum / n;
+}
+
+}  // namespace
+
+// More pedal never gives less traction at rest: full pedal, which starts the engine, does not
+// hand the take-off to hybrid mode 1 while electric mode 1 with both machines gives more at the
+// wheels (with the engine running the generator reacts the engine and adds only that torque's
+// share).
+TEST(Simulation, TractionAtRestDoesNotFallAsThePedalRises) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  double last = 0.0;
+  for (double pedal : {0.4, 0.6, 0.8, 0.9, 1.0}) {
+    const double q = traction_at_rest_nm(*car, pedal);
+    EXPECT_GE(q, 0.999 * last) << "pedal " << pedal;
+    EXPECT_GT(q, 0.0) << "pedal " << pedal;
+    last = q;
+  }
+  // Full pedal gets more at rest than hybrid mode 1 can give at all.
+  EXPECT_GT(last, control::hybrid_wheel_bound_nm(car->plant));
+}
+
+// A grade the powertrain cannot leave at any pedal: the car heavier, so that 40 % (the steepest
+// a cycle may have) needs 10 % more at rest than full pedal gives there (the most of any pedal,
+// TractionAtRestDoesNotFallAsThePedalRises).
 TEST(Simulation, ATakeOffUpAGradeThePowertrainCannotClimbIsHeldAndRefused) {
+  const double grade = 0.4;
+  const auto& b = spec().body;
+  const double most_nm = traction_at_rest_nm(*hybrid::HybridVehicle::build(spec()), 1.0);
+  const double theta = std::atan(grade);
+  const double mass_kg = 1.1 * most_nm /
+                         (b.gravity_m_s2 * (std::sin(theta) + b.rolling_resistance_coefficient * std::cos(theta)) *
+                          b.wheel_radius_m);
+  ASSERT_GT(mass_kg, b.test_mass_kg);
+  const fs::path vehicle_toml = kData / "vehicles" / "reference-hev" / "vehicle.toml";
+  auto car = hybrid::HybridVehicle::build(vehicle::load_vehicle(
+      vehicle_toml, {{vehicle_toml, "body.gross_vehicle_mass_kg", mass_kg, std::nullopt},
+                     {vehicle_toml, "body.test_mass_kg", mass_kg, std::nullopt}}));
   const auto file = fs::temp_directory_path() / "hevsim_takeoff_40.csv";
   std::ofstream(file) << "time_s,speed_kmh,grade_percent\n0,0,40\n2,0,40\n12,20,40\n20,20,40\n";
-  auto car = hybrid::HybridVehicle::build(spec());
   sim::RunOptions o;
   o.record = false;
   const auto c = cycle::load_cycle(file);
   try {
     run_cycle(*car, c, o);
-    ADD_FAILURE() << "a take-off up 40 % was not refused";
+    ADD_FAILURE() << "a take-off up 40 % was not refused at " << mass_kg << " kg";
   } catch (const io::DataError& e) {
     EXPECT_NE(std::string(e.what()).find("could not take off"), std::string::npos) << e.what();
   }
@@ -797,3 +855,32 @@ TEST(LimitCycle, Ece35KmhHoldsDoNotOscillate) {
 }
 
 
+// Electric drive with both machines (item 6c) holds the engine on the one-way clutch, which takes
+// only a backward torque: the wheels' acceleration reacts on the engine coordinate through the
+// coupled inertia and turns a free engine forward, so the generator's share must take that back.
+// Without it the engine crept forward under the motor alone, the generator's end was then the
+// cheaper one, pushed it back, and the share jumped between the ends step by step.
+TEST(ElectricDrive, BothMachinesHoldTheEngineAndTheirShareDoesNotJumpStepByStep) {
+  auto car = hybrid::HybridVehicle::build(spec());
+  sim::RunOptions o;
+  o.record_interval_s = o.dt_s;
+  const auto r = run_cycle(*car, cycle::load_cycle(kData / "cycles" / "nedc.csv"), o);
+  int steps = 0, switches = 0;
+  double fastest_rpm = 0.0;
+  bool last_driving = false, last_share = false;
+  for (const auto& x : r.series.rows<hybrid::Sample>()) {
+    const bool driving = x.engine_state == 0 && x.brake == 0.0 && x.pedal > 0.0;
+    const bool share = x.generator_torque_nm > 1e-9;
+    if (driving) {
+      ++steps;
+      if (last_driving && share != last_share) ++switches;
+      fastest_rpm = std::max(fastest_rpm, x.engine_speed_rpm);
+    }
+    last_driving = driving;
+    last_share = share;
+  }
+  ASSERT_GT(steps, 10000);
+  // (Measured: 100 switches in 29 363 steps, 0.010 rpm; before, 2 749 and 0.087 rpm.)
+  EXPECT_LT(switches, steps / 100);
+  EXPECT_LT(fastest_rpm, 0.03);
+}

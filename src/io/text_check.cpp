@@ -47,8 +47,10 @@ void refuse_byte_order_mark(const std::filesystem::path& file, std::string_view 
                       "save the file without a BOM)");
 }
 
-void check_toml_bytes(const std::filesystem::path& file, std::string_view s) {
+std::string checked_toml_code(const std::filesystem::path& file, std::string_view s) {
   refuse_byte_order_mark(file, s);
+  std::string out;
+  out.reserve(s.size());
   enum class In { code, comment, basic_string, literal_string } in = In::code;
   int line = 1;
   for (std::size_t i = 0; i < s.size();) {
@@ -59,12 +61,14 @@ void check_toml_bytes(const std::filesystem::path& file, std::string_view s) {
       if (in == In::code)
         fail(file, line, "", "a non-ASCII character outside a comment or a quoted string (keys and values must be "
                              "ASCII; quote a key or put the text in a comment)");
+      if (in != In::comment) out.append(s.substr(i, n));
       i += n;
       continue;
     }
     if (c == '\n') {
       ++line;
       if (in != In::code) in = In::code;  // comments and single-line strings end at the line
+      out.push_back('\n');
       ++i;
       continue;
     }
@@ -76,6 +80,7 @@ void check_toml_bytes(const std::filesystem::path& file, std::string_view s) {
       case In::code:
         if (c == '#') {
           in = In::comment;
+          break;
         } else if (c == '"' || c == '\'') {
           if (s.substr(i, 3) == std::string(3, static_cast<char>(c)))
             fail(file, line, "", "a multi-line string (" + std::string(3, static_cast<char>(c)) +
@@ -85,6 +90,7 @@ void check_toml_bytes(const std::filesystem::path& file, std::string_view s) {
         break;
       case In::basic_string:
         if (c == '\\' && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) < 0x80 && s[i + 1] != '\n') {
+          out.append(s.substr(i, 2));
           i += 2;  // an escaped ASCII character (\" does not end the string)
           continue;
         }
@@ -95,8 +101,10 @@ void check_toml_bytes(const std::filesystem::path& file, std::string_view s) {
         break;
       case In::comment: break;
     }
+    if (in != In::comment) out.push_back(static_cast<char>(c));
     ++i;
   }
+  return out;
 }
 
 }  // namespace hevsim::io

@@ -2,6 +2,7 @@
 // Checks of a data file's bytes before any parser sees them, so that what a parser cannot
 // handle is refused with the file and line instead of being mis-read.
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace hevsim::io {
@@ -18,6 +19,9 @@ void refuse_byte_order_mark(const std::filesystem::path& file, std::string_view 
 //  - control characters other than tab, line feed and a carriage return before a line feed;
 //  - non-ASCII characters outside comments and single-line quoted strings;
 //  - multi-line strings (""" and '''): no hevsim file needs one.
-void check_toml_bytes(const std::filesystem::path& file, std::string_view text);
+// Returns the text without its comments, every line end kept so that toml++'s lines and
+// columns are the file's: toml++ spends some 150 instructions a byte of comment, and the
+// calibration files are two-thirds comment.
+std::string checked_toml_code(const std::filesystem::path& file, std::string_view text);
 
 }  // namespace hevsim::io

@@ -88,9 +88,10 @@ TomlReader::~TomlReader() = default;
 TomlReader TomlReader::parse(std::string_view text, const std::filesystem::path& file) {
   auto impl = std::make_shared<Impl>();
   impl->file = file;
-  check_toml_bytes(file, text);  // before toml++ sees them: what it cannot parse safely is refused here
+  // What toml++ cannot parse safely is refused before it sees the text.
+  const std::string code = checked_toml_code(file, text);
   try {
-    impl->root = std::make_shared<toml::table>(toml::parse(text, file.string()));
+    impl->root = std::make_shared<toml::table>(toml::parse(code, file.string()));
   } catch (const toml::parse_error& e) {
     io::fail(file, static_cast<int>(e.source().begin.line), "",
              "TOML syntax error: " + std::string(e.description()) + " (column " +
@@ -162,8 +163,7 @@ std::string override_problem(const std::filesystem::path& file, const std::strin
   std::ostringstream ss;
   ss << in.rdbuf();
   try {
-    check_toml_bytes(file, ss.str());  // what toml++ cannot parse safely never reaches it
-    auto root = toml::parse(ss.str(), file.string());
+    auto root = toml::parse(checked_toml_code(file, ss.str()), file.string());
     const toml::node* n = node_at(root, key);
     if (!n) return "no key \"" + key + "\" in " + file.string();
     if (boolean) return n->is_boolean() ? std::string() : "\"" + key + "\" in " + file.string() + " is not true or false";
@@ -179,8 +179,7 @@ double number_at(const std::filesystem::path& file, const std::string& key) {
   std::ifstream in(file, std::ios::binary);
   std::ostringstream ss;
   ss << in.rdbuf();
-  check_toml_bytes(file, ss.str());
-  auto root = toml::parse(ss.str(), file.string());
+  auto root = toml::parse(checked_toml_code(file, ss.str()), file.string());
   const toml::node* n = node_at(root, key);
   return n->is_integer() ? static_cast<double>(*n->value<int64_t>()) : *n->value<double>();
 }

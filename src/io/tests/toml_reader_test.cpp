@@ -45,6 +45,30 @@ TEST(TomlReader, SyntaxErrorNamesLine) {
   EXPECT_EQ(msg.rfind("bad.toml:2: TOML syntax error", 0), 0u) << msg;
 }
 
+
+// toml++ is given the text without its comments: a '#' in a quoted string is the string's,
+// a comment may hold anything printable (quotes, non-ASCII), and the lines and columns of what
+// follows a comment are the file's.
+TEST(TomlReader, CommentsAreRemovedWithoutMovingLinesOrTouchingStrings) {
+  auto r = TomlReader::parse("# a \"quote and a ' in a comment, \xC3\xA9\n"
+                             "name = \"a # b\" # why: \"x\"\n"
+                             "tag = 'c # d'\n"
+                             "esc = \"e \\\" # f\"  # g\n"
+                             "list = [1, # one\n  2]\n",
+                             "c.toml");
+  EXPECT_EQ(r.string("name"), "a # b");
+  EXPECT_EQ(r.string("tag"), "c # d");
+  EXPECT_EQ(r.string("esc"), "e \" # f");
+  EXPECT_EQ(r.numbers("list"), (std::vector<double>{1.0, 2.0}));
+  EXPECT_NO_THROW(r.finish());
+  const auto msg = error_of([] { TomlReader::parse("# one\na = 1 # two\n\n  # four\nb = = 2\n", "bad.toml"); });
+  EXPECT_EQ(msg.rfind("bad.toml:5: TOML syntax error", 0), 0u) << msg;
+  EXPECT_NE(msg.find("(column 5)"), std::string::npos) << msg;
+  auto late = TomlReader::parse("# one\n\n# three\nx = 1\ny = 2 # six\n", "v.toml");
+  late.number("x");
+  EXPECT_EQ(error_of([&] { late.finish(); }),
+            "v.toml:5: y: unknown key (not part of this file's format; check its spelling)");
+}
 TEST(TomlReader, MissingFileIsNamed) {
   const auto p = hevsim::testing::write("here.toml", "f = \"absent.csv\"\n");
   auto r = TomlReader::open(p);

@@ -167,11 +167,10 @@ driver::DriverVehicleFeel HybridVehicle::driver_feel(double soc) const {
   for (const auto& m : plant.free_engine_inertia) takeoff_inertia_kgm2 = std::max(takeoff_inertia_kgm2, m.wheels_kgm2);
   feel.takeoff_effective_mass_kg =
       std::max(feel.effective_mass_kg, takeoff_inertia_kgm2 / (b.wheel_radius_m * b.wheel_radius_m));
-  components::Machine::Lookup generator_lookup, traction_motor_lookup;
-  const ComponentMaps maps(generator, generator_lookup, traction_motor, traction_motor_lookup);
-  const control::TorqueSplit split(plant, calibration, variogram, &maps);
-  // The table's pedal axis (every breakpoint that shapes it) and the choice's pedal.
-  std::vector<double> pedals = split.electric_motor_torque_nm(0).x();
+  // The electric drive's pedal axis (every breakpoint that shapes both strategies' tables) and
+  // the choice's pedal.
+  const control::ControlUnit& unit = control_unit();
+  std::vector<double> pedals = unit.parts().split().electric_motor_torque_nm(0).x();
   const double choice = calibration.electric.mode_1_pedal_min;
   if (choice > 0.0 && choice < 1.0 && !std::binary_search(pedals.begin(), pedals.end(), choice))
     pedals.insert(std::upper_bound(pedals.begin(), pedals.end(), choice), choice);
@@ -179,8 +178,7 @@ driver::DriverVehicleFeel HybridVehicle::driver_feel(double soc) const {
   force.reserve(pedals.size());
   for (double p : pedals) {
     const int e = p > calibration.electric.mode_1_pedal_min ? 0 : 1;
-    numerics::Hint2D hint;
-    force.push_back(std::abs(split.electric_motor_torque_nm(e, p, soc, hint) * plant.electric[e].per_wheel[control::traction_motor]) /
+    force.push_back(std::abs(unit.electric_drive_torque_nm(e, p, soc) * plant.electric[e].per_wheel[control::traction_motor]) /
                     plant.wheel_radius_m);
   }
   driver::set_progression(feel, std::move(pedals), std::move(force));

@@ -79,9 +79,9 @@ class HybridVehicle {
   const control::ControlUnit& control_unit() const { return *control_unit_; }
   // The driver's feel for this car with the battery at `soc`: its body with the inertia of the
   // electric take-off (the machines turning with the wheels), and its pedal
-  // progression, the wheel force of the electric take-off (the torque table of thesis fig. 4.7
-  // in the electric mode the take-off's pedal chooses: mode 2 up to
-  // [electric_propulsion] mode_1_pedal_min, mode 1 above).
+  // progression, the wheel force of the electric take-off (the control unit's electric drive
+  // torque, ControlUnit::electric_drive_torque_nm, in the electric mode the take-off's pedal
+  // chooses: mode 2 up to [electric_propulsion] mode_1_pedal_min, mode 1 above).
   driver::DriverVehicleFeel driver_feel(double soc) const;
   // Transmission mode index (0, 1, 2 for modes 1, 2, 3) of a transmission mode (0 for others).
   int control_mode_of(std::size_t transmission_mode) const {

@@ -108,4 +108,14 @@ ControlUnit::ControlUnit(const PlantFigures& plant, const ControlCalibration& ca
                          const MachineMaps* maps)
     : strategy_(make_strategy(plant, cal, variogram, maps)) {}
 
+double ControlUnit::electric_drive_torque_nm(int electric_mode, double pedal, double soc) const {
+  const TorqueSplit& split = parts().split();
+  if (std::holds_alternative<EcmsStrategy>(strategy_)) {
+    numerics::SegmentHint hint;
+    return split.pedal_demand_motor_nm(electric_mode, pedal, hint);
+  }
+  numerics::Hint2D hint;
+  return split.electric_motor_torque_nm(electric_mode, pedal, soc, hint);
+}
+
 }  // namespace hevsim::control

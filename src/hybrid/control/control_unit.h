@@ -56,6 +56,7 @@ class RuleBasedStrategy {
                     const MachineMaps* maps = nullptr);
   RuleBasedState initial_state(bool engine_running, int transmission_mode) const;
   ControlOutputs step(RuleBasedState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
+  const StrategyParts& parts() const { return parts_; }
 
  private:
   StrategyParts parts_;
@@ -91,6 +92,14 @@ class ControlUnit {
   }
 
   const ControlStrategy& strategy() const { return strategy_; }
+  // The parts the strategies share, with their tables.
+  const StrategyParts& parts() const {
+    return std::visit([](const auto& strategy) -> const StrategyParts& { return strategy.parts(); }, strategy_);
+  }
+  // The traction motor's torque of electric drive in electric mode `electric_mode` at `pedal`,
+  // the battery at `soc`, as the strategy asks for it: the rule-based strategy's torque table
+  // (thesis fig. 4.7, SOC-dependent), the ECMS' pedal demand (no SOC in it).
+  double electric_drive_torque_nm(int electric_mode, double pedal, double soc) const;
 
  private:
   ControlStrategy strategy_;

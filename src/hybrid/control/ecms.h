@@ -86,6 +86,7 @@ class EcmsStrategy {
                const MachineMaps* maps = nullptr);
   EcmsState initial_state(bool engine_running, int transmission_mode) const;
   ControlOutputs step(EcmsState& state, const MachineMaps& maps, const ControlInputs& in, double dt_s) const;
+  const StrategyParts& parts() const { return parts_; }
 
   // The equivalence factor at this SOC (constant, or the adaptive law).
   double equivalence(double soc) const;

@@ -113,3 +113,31 @@ TEST(EcmsDecision, AHugeFactorChargesAndATinyOneDischarges) {
   EXPECT_DOUBLE_EQ(adaptive.equivalence(0.0), cal.ecms.s_max);
   EXPECT_DOUBLE_EQ(adaptive.equivalence(1.0), cal.ecms.s_min);
 }
+
+// Under ECMS the electric drive asks for the pedal demand (no SOC in it), so the driver's feel
+// of the take-off is that table's wheel force at every SOC; the rule-based torque table's
+// assist follows the SOC, and so does its feel.
+TEST(EcmsDriverFeel, TheTakeOffProgressionIsThePedalDemandsWheelForce) {
+  auto spec = vehicle::load_vehicle(kVehicleDir / "vehicle.toml");
+  spec.hybrid_control->strategy = StrategyKind::ecms;
+  const auto ecms_car = hybrid::HybridVehicle::build(spec);
+  const auto& v = *ecms_car;
+  const auto low = v.driver_feel(0.35), high = v.driver_feel(0.75);
+  ASSERT_FALSE(low.progression_force_n.empty());
+  EXPECT_EQ(low.progression_pedal, high.progression_pedal);
+  EXPECT_EQ(low.progression_force_n, high.progression_force_n);
+  // Full pedal: the pedal demand of electric mode 1 on the wheels.
+  components::Machine::Lookup gl, tl;
+  const hybrid::ComponentMaps maps(v.generator, gl, v.traction_motor, tl);
+  const TorqueSplit split(v.plant, v.calibration, v.variogram, &maps);
+  numerics::SegmentHint hint;
+  double full_n = 0.0;
+  for (double p : low.progression_pedal) {
+    const int e = p > v.calibration.electric.mode_1_pedal_min ? 0 : 1;
+    full_n = std::max(full_n, std::abs(split.pedal_demand_motor_nm(e, p, hint) * v.plant.electric[e].per_wheel[traction_motor]) /
+                                  v.plant.wheel_radius_m);
+  }
+  EXPECT_DOUBLE_EQ(low.progression_force_n.back(), full_n);
+  const auto rule_low = car().driver_feel(0.35), rule_high = car().driver_feel(0.75);
+  EXPECT_NE(rule_low.progression_force_n, rule_high.progression_force_n);
+}

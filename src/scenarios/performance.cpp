@@ -234,7 +234,7 @@ void reserve(sim::TimeSeries& s, double duration_s, const PerformanceConditions&
 template <class A>
 auto holding(Car<A>& car, double target_m_s, double grade) {
   return [&driver = *car.driver, target_m_s, grade](const typename A::Sim& s, const sim::StepTime& st) {
-    if constexpr (requires { s.control_outputs().fuel_on; }) driver.hear_engine(s.control_outputs().fuel_on);
+    sim::let_driver_hear(driver, s);
     return sim::RoadInput{driver.step(target_m_s, target_m_s, 0.0, s.speed_m_s(), grade, st.h_s), grade};
   };
 }

@@ -202,7 +202,7 @@ RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, 
   auto follow_trace = [&](const Sim& car, const StepTime& st) {
     target = lookup.speed_at(st.end_s());
     const auto ahead = lookup.point_at(st.t_s + look);
-    if constexpr (requires { car.control_outputs().fuel_on; }) driver.hear_engine(car.control_outputs().fuel_on);
+    let_driver_hear(driver, car);
     return RoadInput{driver.step(target, ahead.speed_m_s, ahead.accel_m_s2, car.speed_m_s(), ahead.grade, st.h_s),
                      lookup.grade_at(st.t_s)};
   };

@@ -46,6 +46,13 @@ struct StepTime {
 
 enum class LoopControl { proceed, stop };
 
+// Before the driver's step: the driver hears whether the car's engine runs (a car whose control
+// unit reports its fuelling; the driver of another hears nothing).
+template <class Sim>
+void let_driver_hear(driver::Driver& driver, const Sim& car) {
+  if constexpr (requires { car.control_outputs().fuel_on; }) driver.hear_engine(car.control_outputs().fuel_on);
+}
+
 // How long a run lasts: at most `steps` steps of `dt_s`, the last one cut at `duration_s`.
 struct StepPlan {
   long steps = 0;

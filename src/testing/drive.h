@@ -6,6 +6,7 @@
 
 #include "cycle/drive_cycle.h"
 #include "driver/driver.h"
+#include "sim/run_loop.h"
 
 namespace hevsim::testing {
 
@@ -17,7 +18,7 @@ void drive_trace(Sim& sim, driver::Driver& driver, const cycle::DriveCycle& trac
     const double t = static_cast<double>(k) * dt;
     const double target = lookup.speed_at(t + dt);
     const auto ahead = lookup.point_at(t + look);
-    if constexpr (requires { sim.control_outputs().fuel_on; }) driver.hear_engine(sim.control_outputs().fuel_on);
+    sim::let_driver_hear(driver, sim);
     sim.step(driver.step(target, ahead.speed_m_s, ahead.accel_m_s2, sim.speed_m_s(), ahead.grade, dt),
              lookup.grade_at(t), dt);
   }

@@ -96,12 +96,12 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
       run_.totals.max_shift_slip_rad_s = std::max(run_.totals.max_shift_slip_rad_s, std::abs(c.slip_rad_s));
     a.engagement_loss_j += done.kinetic_energy_loss_j;
   };
-  transmission::ShiftResult approaching;  // the wanted shift's slips at the step's start
+  bool shift_waits = false;  // the wanted shift's clutches are not synchronous at the step's start
   if (wanted != run_.transmission.mode) {
-    approaching = tx.synchronous_slip(run_.transmission, wanted);
-    if (approaching.ok) {
+    if (const auto approaching = tx.synchronous_slip(run_.transmission, wanted); !approaching.ok) {
+      shift_waits = approaching.count > 0;
+    } else {
       record_shift(tx.shift(run_.transmission, wanted));
-      approaching = {};
       // The torques were split for the mode left: in the engaged mode's kinematics they act
       // otherwise (on the 2-1 shift the generator's torque changes sign, and one step of
       // mode 2's torques in mode 1 gave -0.9 kN under the pedal and the engine +36 rpm). The
@@ -206,11 +206,11 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
     // the step's end. Waiting for a step that lands within the tolerance lets a fast crossing
     // pass by (at 0.01 s steps the generator's speed crosses zero between two steps on the 1-2
     // shift, and the shift came a second late, the engine overshooting its set point).
-    if (approaching.count > 0) {
-      const auto now = tx.synchronous_slip(run_.transmission, wanted);
-      bool crossed = now.count == approaching.count;
+    if (shift_waits) {
+      const auto before = tx.synchronous_slip(start, wanted), now = tx.synchronous_slip(run_.transmission, wanted);
+      bool crossed = now.count == before.count;
       for (std::size_t k = 0; crossed && k < now.count; ++k)
-        crossed = approaching.engaged[k].slip_rad_s * now.engaged[k].slip_rad_s <= 0.0;
+        crossed = before.engaged[k].slip_rad_s * now.engaged[k].slip_rad_s <= 0.0;
       if (crossed) record_shift(tx.shift(run_.transmission, wanted, true));
     }
     run_.rest.at_rest = was_still && run_.transmission.mode == run_.rest.mode && run_.transmission.engine_held == run_.rest.engine_held &&

@@ -110,6 +110,7 @@ struct StepResult {
   double wheel_brake_nm = 0;         // friction-brake torque on the wheels (slipping or holding)
   bool wheels_held = false;          // the brake holds the wheels at rest at the end of the step
   double power_in_w = 0;             // sum applied_i * w_i, step average at mid-step speeds
+                                     // (StepDetail::reactions only: 0 with powers)
   double drag_loss_w = 0;            // -sum drag_i * w_i >= 0, step average
   double brake_loss_w = 0;           // friction-brake slip loss >= 0, step average
   double kinetic_energy_change_j = 0;  // StepDetail::reactions only (0 with powers)
@@ -222,9 +223,10 @@ class Transmission final {
                      double wheel_brake_nm = 0.0) const;
   // The same, into a result the caller keeps (the step loop: no copy of the result). With
   // StepDetail::powers the element reactions and constraint torques are not computed
-  // (reaction_nm and constraint_nm come back empty, kinetic_energy_change_j 0): the simulation
-  // needs only the speeds, accelerations, brake torque and powers, and audits the kinetic
-  // energy itself; the reactions are a third of the step's cost.
+  // (reaction_nm and constraint_nm come back empty, kinetic_energy_change_j and power_in_w 0):
+  // the simulation needs only the speeds, mean speeds, accelerations, brake torque and the drag
+  // and brake losses, and audits the kinetic energy and the input power itself; the reactions
+  // are a third of the step's cost.
   void advance(TransmissionState& state, const MemberVector& applied_nm, double dt_s, double wheel_brake_nm,
                StepResult& result, StepDetail detail) const;
 

@@ -191,8 +191,9 @@ TEST(Pergear, EnergyBalanceWithoutDrag) { check_energy(false); }
 TEST(Pergear, EnergyBalanceWithDrag) { check_energy(true); }
 
 TEST(Pergear, StepForTheSimulationIsTheFullStepBitForBit) {
-  // The step loop asks for the powers only (no reactions, no kinetic-energy check): the motion
-  // must be exactly that of the full step, in every mode, engine free or held, braked or not.
+  // The step loop asks for the powers only (no reactions, no kinetic-energy or input-power
+  // check): the motion and the losses must be exactly those of the full step, in every mode,
+  // engine free or held, braked or not.
   const Transmission t = make_pergear(true);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -215,7 +216,7 @@ TEST(Pergear, StepForTheSimulationIsTheFullStepBitForBit) {
             ASSERT_EQ(a.acceleration_rad_s2[i], b.acceleration_rad_s2[i]);
             ASSERT_EQ(a.drag_nm[i], b.drag_nm[i]);
           }
-          ASSERT_EQ(a.power_in_w, b.power_in_w);
+          EXPECT_EQ(b.power_in_w, 0.0);
           ASSERT_EQ(a.drag_loss_w, b.drag_loss_w);
           ASSERT_EQ(a.brake_loss_w, b.brake_loss_w);
           ASSERT_EQ(a.wheel_brake_nm, b.wheel_brake_nm);

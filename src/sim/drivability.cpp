@@ -50,7 +50,7 @@ void DrivabilityMeter::observe(const DrivabilityReading& r, double h) {
     speed_err_max_ = std::max(speed_err_max_, e);
   }
   if (scope_.power_loop && r.power_loop && std::abs(r.battery_w - r.battery_set_w) > battery_band_w) outside_s_ += h;
-  last_ = r;
+  last_ = {r.speed_m_s, r.acceleration_m_s2, r.engine_running, r.lockup};
 }
 
 DrivabilityFigures DrivabilityMeter::figures() const {

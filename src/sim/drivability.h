@@ -69,7 +69,11 @@ class DrivabilityMeter {
  private:
   DrivabilityScope scope_;
   bool first_ = true;
-  DrivabilityReading last_{};
+  // What the next step compares of this one.
+  struct Last {
+    double speed_m_s = 0, acceleration_m_s2 = 0;
+    bool engine_running = false, lockup = false;
+  } last_;
   double time_s_ = 0, started_at_s_ = -1e300;
   int starts_ = 0, stops_ = 0, stalls_ = 0, reversals_ = 0, lockups_ = 0;
   int traction_sign_ = 0;  // under pedal: the last sign beyond the band (0: none yet)

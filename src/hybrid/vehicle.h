@@ -91,9 +91,9 @@ class HybridVehicle {
   const control::ControlUnit& control_unit() const { return *control_unit_; }
   // The driver's feel for this car with the battery at `soc`: its body with the inertia of the
   // electric take-off (the machines turning with the wheels), and its pedal
-  // progression, the wheel force of the electric take-off (the torque table of thesis fig. 4.7
-  // in the electric mode the take-off's pedal chooses: mode 2 up to
-  // [electric_propulsion] mode_1_pedal_min, mode 1 above).
+  // progression, the wheel force of the electric take-off (the control unit's electric drive
+  // torque, ControlUnit::electric_drive_wheel_torque_nm, in the electric mode the take-off's pedal
+  // chooses: mode 2 up to [electric_propulsion] mode_1_pedal_min, mode 1 above).
   driver::DriverVehicleFeel driver_feel(double soc) const;
   // The mode a shift between transmission modes a and b passes through, both modes' clutches
   // closed, for the transmission's shift_time_s (Transmission::overlap_mode); npos when that

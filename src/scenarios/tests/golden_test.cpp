@@ -254,11 +254,17 @@ TEST_P(GoldenCycle, FuelSocAndModeTimesHold) {
 //   605.6396782257757 -> 606.8064342281018 g (+0.19 %), SOC 0.622809783005838 ->
 //   0.6238467763458004, modes {3.09, 109.04, 18.75, 454.80, 14.32} -> {3.09, 109.02, 20.14,
 //   453.43, 14.32}, missed 3.10 -> 3.02 s.
+// - Electric drive with both machines holding the engine against the wheels' acceleration
+//   reacting through the coupled inertia (the share no longer jumps between its ends step by
+//   step), merged with the overlap's torque phase: NEDC 387.8322911919728 -> 387.83229240602776 g,
+//   SOC 0.5878059714679564 -> 0.5878059696276995; FTP-75 602.9477291722689 -> 602.9477308567085 g,
+//   SOC 0.5226511371632946 -> 0.5226511357078572; US06 and WLTC 3b bit for bit; mode times,
+//   starts and missed seconds unchanged.
 INSTANTIATE_TEST_SUITE_P(
     ReferenceHybrid, GoldenCycle,
     ::testing::Values(
-        Golden{"nedc", 387.8322911919728, 0.5878059714679564, {151.72, 538.55, 0.00, 364.76, 124.97}, 5, 0.00},
-        Golden{"ftp75", 602.9477291722689, 0.5226511371632946, {146.41, 847.42, 72.92, 753.05, 54.20}, 23, 0.00},
+        Golden{"nedc", 387.83229240602776, 0.5878059696276995, {151.72, 538.55, 0.00, 364.76, 124.97}, 5, 0.00},
+        Golden{"ftp75", 602.9477308567085, 0.5226511357078572, {146.41, 847.42, 72.92, 753.05, 54.20}, 23, 0.00},
         Golden{"us06", 606.8064342281018, 0.6238467763458004, {3.09, 109.02, 20.14, 453.43, 14.32}, 8, 3.02},
         Golden{"wltc3b", 887.5506545523704, 0.6021928108365023, {0.00, 820.11, 0.00, 868.79, 111.10}, 17, 0.00}),
     [](const auto& param_info) { return std::string(param_info.param.cycle); });

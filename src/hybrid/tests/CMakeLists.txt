@@ -5,3 +5,4 @@ hevsim_add_tests(hybrid_transients_tests SOURCES transients_test.cpp LIBS hevsim
 hevsim_add_tests(hybrid_takeoff_match_tests SOURCES takeoff_match_test.cpp LIBS hevsim_hybrid)
 hevsim_add_tests(hybrid_takeoff_choice_tests SOURCES takeoff_choice_test.cpp LIBS hevsim_hybrid)
 hevsim_add_tests(hybrid_all_cycles_tests SOURCES all_cycles_test.cpp LIBS hevsim_hybrid)
+hevsim_add_tests(hybrid_takeoff_matrix_tests SOURCES takeoff_matrix_test.cpp LIBS hevsim_hybrid)

@@ -80,18 +80,18 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
   in.battery_max_charge_w = -v_.battery.max_charge_power_w(run_.battery);
   in.auxiliary_power_w = body.auxiliary_load_w;
   in.brake_max_torque_nm = body.friction_brake_max_torque_nm;
-  // During a shift's overlap the control runs the mode the shift left: its offgoing clutch still
-  // holds, and the mode control keeps the set point on the shift line, the overlap's own ratio.
-  // The overlap told to the control unit: the mode it goes to, and whether its time is up at
-  // this step's end (step 6c).
-  auto tell_overlap = [&] {
+  // The transmission as the control unit sees it. During a shift's overlap the control runs the
+  // mode the shift left: its offgoing clutch still holds, and the mode control keeps the set point
+  // on the shift line, the overlap's own ratio. The overlap told to the control unit: the mode it
+  // goes to, and whether its time is up at this step's end (step 6c).
+  auto tell_transmission = [&] {
+    in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
+    in.engine_held = run_.transmission.engine_held;
     in.overlap_oncoming_mode = run_.shift.active ? v_.control_mode_of(run_.shift.to) : -1;
     in.overlap_ends = run_.shift.active && overlap_time_up(run_.shift.elapsed_s + h, h);
     in.overlap_step_fraction = run_.shift.active ? std::min(1.0, h / v_.shift_time_s()) : 0.0;
   };
-  in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
-  in.engine_held = run_.transmission.engine_held;
-  tell_overlap();
+  tell_transmission();
   in.grade = grade;
   // The control unit's state before this cycle: a shift engaged at the step's start (step 4)
   // takes the cycle again in the engaged mode.
@@ -141,9 +141,7 @@ void Simulation::step(const driver::DriverCommand& cmd, double grade, double h) 
       // the offgoing clutch opens at a step's end (step 6c), told of the overlap: its split is
       // the overlap's one degree of freedom's.
       run_.control = control_before;
-      in.transmission_mode = v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode);
-      in.engine_held = run_.transmission.engine_held;
-      tell_overlap();
+      tell_transmission();
       run_.control_out = v_.control_unit().step(run_.control, maps_, in, h);
     }
   }

@@ -97,9 +97,6 @@ class Simulation {
   std::vector<std::pair<std::string, double>> mode_time_s() const;
   const control::ControlOutputs& control_outputs() const { return run_.control_out; }
   int transmission_mode() const;  // 1, 2, 3 (during a shift's overlap, the mode it left)
-  bool shifting() const { return run_.shift.active; }  // in a shift's overlap, both clutches closed
-  // The transmission's state (mode, speeds of every member).
-  const transmission::TransmissionState& transmission_state() const { return run_.transmission; }
   // Closes the audit (kinetic energy change) up to now.
   sim::EnergyAudit audit() const;
   // The last step as a time-series sample (target speed is the caller's).

@@ -62,8 +62,6 @@ class Supervisor {
  public:
   Supervisor(const PlantFigures& plant, const ControlCalibration& cal);
   SupervisorDecision step(SupervisorState& state, const SupervisorInputs& in) const;
-  // The most hybrid mode 1 gives at the wheels (hybrid_wheel_bound_nm, torque_split.h).
-  double hybrid_wheel_bound_nm() const { return hybrid_bound_nm_; }
 
  private:
   const PlantFigures& plant_;

@@ -53,7 +53,7 @@ void add_dimensioning_options(CLI::App& cmd, bool& lift_limits, std::string& dim
 }  // namespace hevsim::cli
 
 int main(int argc, char** argv) {
-  // Before any thread: an interrupted run removes its staging folders and temporary files.
+  // An interrupted run removes its staging folders and temporary files.
   hevsim::io::install_interrupt_cleanup();
   CLI::App app{"hevsim: forward-facing simulator of hybrid-electric vehicle powertrains"};
   app.set_version_flag("--version", "hevsim 0.1.0");

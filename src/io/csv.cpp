@@ -62,12 +62,7 @@ struct Lines {
 };
 
 std::string read_text(const std::filesystem::path& file) {
-  std::ifstream f(file, std::ios::binary);
-  if (!f) fail(file, 0, "", "cannot open the file (expected an existing, readable CSV file)");
-  std::ostringstream all;
-  all << f.rdbuf();
-  note_input_file(file);
-  return all.str();
+  return read_input_file(file, "an existing, readable CSV file");
 }
 
 Lines split_lines(const std::filesystem::path& file, std::string_view text) {

@@ -2,8 +2,11 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -32,6 +35,21 @@ std::set<std::string>& temporaries() {
   return s;
 }
 
+sigset_t interrupt_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+// The watcher thread starts with the first temporary output: most commands write none, and a
+// thread's start (its stack mapped, its pages touched) is a tenth of the start-up of `check`.
+std::atomic<bool> cleanup_installed{false};
+std::atomic<bool> watcher_running{false};
+pthread_t watcher_thread;  // set before watcher_running
+
 [[noreturn]] void clean_up_and_die(int sig) {
   {
     // Held to the end: no output moves into place or registers meanwhile.
@@ -48,25 +66,48 @@ std::set<std::string>& temporaries() {
   }
   std::_Exit(128 + sig);
 }
-}  // namespace
 
-void install_interrupt_cleanup() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGHUP);
-  if (::pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;  // then the signals keep their default action
-  std::thread([set] {
+// Only async-signal-safe calls. With no watcher there is nothing to remove: the signal's default
+// action. With one, a thread started before it (which does not block the signals) hands the
+// signal on to it.
+extern "C" void on_interrupt(int sig) {
+  if (watcher_running.load()) {
+    ::pthread_kill(watcher_thread, sig);
+    return;
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+// Called with temporaries_mutex held, before a temporary is registered.
+void start_watcher_locked() {
+  if (!cleanup_installed.load() || watcher_running.load()) return;
+  const sigset_t set = interrupt_signals();
+  // Blocked in this thread and every thread it starts from now on; the watcher waits for them.
+  if (::pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;
+  std::thread watcher([set] {
     int sig = 0;
     while (::sigwait(&set, &sig) != 0) {
     }
     clean_up_and_die(sig);
-  }).detach();
+  });
+  watcher_thread = watcher.native_handle();
+  watcher.detach();
+  watcher_running.store(true);
+}
+}  // namespace
+
+void install_interrupt_cleanup() {
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  sigemptyset(&action.sa_mask);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &action, nullptr);
+  cleanup_installed.store(true);
 }
 
 void register_temporary(const fs::path& path) {
   const std::lock_guard lock(temporaries_mutex);
+  start_watcher_locked();
   temporaries().insert(path.string());
 }
 
@@ -80,6 +121,37 @@ void note_input_file(const fs::path& file) {
   if (::stat(file.c_str(), &st) != 0) return;
   const std::lock_guard lock(inputs_mutex);
   inputs().emplace(st.st_dev, st.st_ino);
+}
+
+std::string read_input_file(const fs::path& file, std::string_view expected) {
+  // One open, one fstat (the size, and the identity note_input_file keeps) and one read: no
+  // stream buffers, no copy of the text.
+  const auto refuse = [&] { fail(file, 0, "", "cannot open the file (expected " + std::string(expected) + ")"); };
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) refuse();
+  struct Close {
+    int fd;
+    ~Close() { ::close(fd); }
+  } close_it{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) refuse();
+  std::string text;
+  text.resize(static_cast<std::size_t>(st.st_size));
+  std::size_t done = 0;
+  while (true) {
+    if (done == text.size()) text.resize(done + 4096);  // a file that grew since fstat
+    const ssize_t n = ::read(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) refuse();
+    if (n == 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  text.resize(done);
+  {
+    const std::lock_guard lock(inputs_mutex);
+    inputs().emplace(st.st_dev, st.st_ino);
+  }
+  return text;
 }
 
 void check_output_file(const fs::path& file) {
@@ -107,6 +179,7 @@ StagedFolder::StagedFolder(fs::path target, fs::path marker) : target_(std::move
   std::string name = (parent / ("." + target_.filename().string() + ".tmpXXXXXX")).string();
   {
     const std::lock_guard lock(temporaries_mutex);  // made and registered at once
+    start_watcher_locked();
     if (!::mkdtemp(name.data()))
       throw DataError(target_.string() + ": cannot create a folder beside it: " + std::strerror(errno));
     staging_ = name;

@@ -198,13 +198,9 @@ void ScopedTomlOverrides::require_all_applied() const {
 }
 
 TomlReader TomlReader::open(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) io::fail(file, 0, "", "cannot open the file (expected an existing, readable TOML file)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  note_input_file(file);  // no output of this run may overwrite it
-  TomlReader r = parse(ss.str(), file);
-  if (active_scope) {
+  // Remembered as an input: no output of this run may overwrite it.
+  TomlReader r = parse(read_input_file(file, "an existing, readable TOML file"), file);
+  if (active_scope && !active_scope->overrides_.empty()) {
     const auto me = canonical_or_same(file);
     for (std::size_t i = 0; i < active_scope->overrides_.size(); ++i)
       if (canonical_or_same(active_scope->overrides_[i].file) == me) {

@@ -94,6 +94,9 @@ if(HEVSIM_BUILD_TESTS)
     COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/interrupted_study.sh $<TARGET_FILE:hevsim>
             ${CMAKE_CURRENT_BINARY_DIR}/interrupted_study)
   set_tests_properties(cli_interrupted_study PROPERTIES TIMEOUT 900 LABELS study)
+  # Interrupted before any temporary output exists, a run dies of the signal all the same.
+  add_test(NAME cli_interrupted_run COMMAND bash ${PROJECT_SOURCE_DIR}/cmake/interrupted_run.sh $<TARGET_FILE:hevsim>)
+  set_tests_properties(cli_interrupted_run PROPERTIES TIMEOUT 60)
 endif()
 
 if(HEVSIM_BUILD_TESTS)

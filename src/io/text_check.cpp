@@ -53,7 +53,22 @@ std::string checked_toml_code(const std::filesystem::path& file, std::string_vie
   out.reserve(s.size());
   enum class In { code, comment, basic_string, literal_string } in = In::code;
   int line = 1;
+  // A run of printable ASCII that changes no state (in a comment: any printable ASCII) is
+  // copied or skipped whole: most of a file.
+  const auto plain = [](unsigned char c) {
+    return (c >= 0x20 && c < 0x7F && c != '#' && c != '"' && c != '\'' && c != '\\') || c == '\t';
+  };
+  const auto printable = [](unsigned char c) { return (c >= 0x20 && c < 0x7F) || c == '\t'; };
   for (std::size_t i = 0; i < s.size();) {
+    std::size_t j = i;
+    if (in == In::comment) {
+      while (j < s.size() && printable(static_cast<unsigned char>(s[j]))) ++j;
+    } else {
+      while (j < s.size() && plain(static_cast<unsigned char>(s[j]))) ++j;
+      out.append(s.substr(i, j - i));
+    }
+    i = j;
+    if (i == s.size()) break;
     const auto c = static_cast<unsigned char>(s[i]);
     if (c >= 0x80) {
       const std::size_t n = utf8_length(s, i);

@@ -284,14 +284,16 @@ Transmission::Variant Transmission::build_variant(std::size_t mode, bool engine_
     for (std::size_t i = 0; i < r.size(); ++i) A.row(static_cast<Index>(i)) = element_rows_[r[i]];
     return A;
   };
-  // The mode itself must be statically determinate: no redundant constraint.
-  for (std::size_t i = 1; i <= rows.size(); ++i) {
-    std::vector<std::size_t> first(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(i));
-    if (rank_of(stack(first)) < static_cast<Index>(i))
-      fail(md.where_engaged, "mode \"" + md.name + "\": \"" + elements_[rows[i - 1]].name +
-                                 "\" is redundant with the other constraints (statically indeterminate: its "
-                                 "reaction torque would be undefined)");
-  }
+  // The mode itself must be statically determinate: no redundant constraint. Rows of full rank
+  // have prefixes of full rank; otherwise the first row that adds no rank is named.
+  if (rank_of(stack(rows)) < static_cast<Index>(rows.size()))
+    for (std::size_t i = 1; i <= rows.size(); ++i) {
+      std::vector<std::size_t> first(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(i));
+      if (rank_of(stack(first)) < static_cast<Index>(i))
+        fail(md.where_engaged, "mode \"" + md.name + "\": \"" + elements_[rows[i - 1]].name +
+                                   "\" is redundant with the other constraints (statically indeterminate: its "
+                                   "reaction torque would be undefined)");
+    }
   auto try_add = [&](std::size_t element) {
     auto r = rows;
     r.push_back(element);

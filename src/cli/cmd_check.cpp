@@ -57,7 +57,7 @@ void print_table(const nlohmann::json& k) {
   row("driver", k["driver_file"].get<std::string>());
 }
 
-const CommandRegistration reg(10, "check", [](CLI::App& app) {
+const CommandRegistration check_command(10, "check", [](CLI::App& app) {
   auto* cmd = app.add_subcommand("check", "Load a vehicle strictly and print its key figures");
   auto vehicle = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);

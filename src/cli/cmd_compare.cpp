@@ -23,7 +23,7 @@ struct CompareArgs {
   double dt_s = 0.01;
 };
 
-const CommandRegistration reg(70, "compare", [](CLI::App& app) {
+const CommandRegistration compare_command(70, "compare", [](CLI::App& app) {
   auto a = std::make_shared<CompareArgs>();
   auto* cmd = app.add_subcommand("compare", "Run the same fuel cycles and performance tests on several vehicles and compare them");
   cmd->add_option("vehicles", a->vehicles, "Vehicles: shipped names or paths (the first is the reference for the differences)")

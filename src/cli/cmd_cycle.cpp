@@ -56,7 +56,7 @@ void print_text(const sim::RunSummary& s) {
   std::cout << fmt::format("    residual                     {:+.4f} %\n", 100.0 * s.audit.residual_relative());
 }
 
-const CommandRegistration reg(30, "cycle", [](CLI::App& app) {
+const CommandRegistration cycle_command(30, "cycle", [](CLI::App& app) {
   auto args = std::make_shared<CycleArgs>();
   auto* cmd = app.add_subcommand("cycle", "Run one drive cycle (or a multicycle) and report fuel, SOC, trace error and the energy audit");
   cmd->add_option("vehicle", args->vehicle, "Vehicle: a shipped name (reference-hev) or a path")->required();

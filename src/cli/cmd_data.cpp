@@ -7,7 +7,7 @@
 namespace hevsim::cli {
 namespace {
 
-const CommandRegistration reg(0, "list", [](CLI::App& app) {
+const CommandRegistration data_command(0, "list", [](CLI::App& app) {
   auto* cmd = app.add_subcommand("list", "List the shipped vehicles and drive cycles");
   auto json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "Print as JSON");

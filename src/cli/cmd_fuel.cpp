@@ -179,7 +179,7 @@ std::string row_csv(const TableRow& t) {
                      csv_num(t.first), csv_num(t.balanced), csv_num(t.balanced_soc), csv_num(t.co2));
 }
 
-const CommandRegistration reg(35, "fuel", [](CLI::App& app) {
+const CommandRegistration fuel_command(35, "fuel", [](CLI::App& app) {
   auto a = std::make_shared<FuelArgs>();
   auto* cmd = app.add_subcommand(
       "fuel", "Fuel consumption corrected to zero battery balance: regression over start SOCs, multicycle, balanced start SOC");

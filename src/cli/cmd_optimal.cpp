@@ -86,7 +86,7 @@ void print_text(const optimal::Comparison& c) {
   }
 }
 
-const CommandRegistration reg(36, "optimal", [](CLI::App& app) {
+const CommandRegistration optimal_command(36, "optimal", [](CLI::App& app) {
   auto args = std::make_shared<OptimalArgs>();
   auto* cmd = app.add_subcommand(
       "optimal", "The dynamic-programming minimum fuel over a cycle with the battery ending where it started, beside the "

@@ -253,7 +253,7 @@ void run(const PerfArgs& a, CLI::App& perf) {
   }
 }
 
-const CommandRegistration reg(40, "perf", [](CLI::App& app) {
+const CommandRegistration perf_command(40, "perf", [](CLI::App& app) {
   auto a = std::make_shared<PerfArgs>();
   auto* perf = app.add_subcommand("perf", "Performance tests (thesis 5.1): accel, top-speed, grade, takeoff, traction, summary");
   perf->add_option("vehicle", a->vehicle, "Vehicle: a shipped name (reference-hev) or a path")->required();

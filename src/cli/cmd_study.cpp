@@ -244,7 +244,7 @@ void run_study(const StudyArgs& a) {
   std::cout << fmt::format("report: {}\nexports beside it: {}\n", (std::filesystem::path(a.out_dir) / "report.html").string(), fmt::join(rep.files, ", "));
 }
 
-const CommandRegistration reg(60, "study", [](CLI::App& app) {
+const CommandRegistration study_command(60, "study", [](CLI::App& app) {
   auto a = std::make_shared<StudyArgs>();
   auto* cmd = app.add_subcommand("study", "The reference study (cycle run, fuel matrix, performance) as an HTML report with JSON, CSV and .mat exports");
   cmd->add_option("vehicle", a->vehicle, "Vehicle: a shipped name (reference-hev) or a path")->required();

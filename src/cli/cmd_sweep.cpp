@@ -21,7 +21,7 @@ struct SweepArgs {
   bool json = false;
 };
 
-const CommandRegistration reg(80, "sweep", [](CLI::App& app) {
+const CommandRegistration sweep_command(80, "sweep", [](CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
   auto* cmd = app.add_subcommand("sweep", "Run the variants of a sweep spec (TOML) on its cycles, in parallel");
   cmd->add_option("spec", a->spec, "Sweep spec file (e.g. data/sweeps/example.toml)")->required();

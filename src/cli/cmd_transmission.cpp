@@ -75,7 +75,7 @@ void run(const Options& o) {
   }
 }
 
-const CommandRegistration reg(40, "transmission", [](CLI::App& app) {
+const CommandRegistration transmission_command(40, "transmission", [](CLI::App& app) {
   auto* cmd = app.add_subcommand("transmission", "Show a vehicle's transmission: modes, ratios and derived figures");
   auto o = std::make_shared<Options>();
   cmd->add_option("vehicle", o->vehicle, "Vehicle: a vehicle.toml, a folder holding one, or a shipped name")->required();

@@ -136,14 +136,13 @@ std::string read_input_file(const fs::path& file, std::string_view expected) {
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) refuse();
   std::string text;
-  text.resize(static_cast<std::size_t>(st.st_size));
+  text.resize(static_cast<std::size_t>(st.st_size));  // the size fstat gave (an input is not being written)
   std::size_t done = 0;
-  while (true) {
-    if (done == text.size()) text.resize(done + 4096);  // a file that grew since fstat
+  while (done < text.size()) {
     const ssize_t n = ::read(fd, text.data() + done, text.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) refuse();
-    if (n == 0) break;
+    if (n == 0) break;  // shorter than fstat said
     done += static_cast<std::size_t>(n);
   }
   text.resize(done);

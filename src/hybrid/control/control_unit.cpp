@@ -123,8 +123,10 @@ ControlOutputs RuleBasedStrategy::step(RuleBasedState& state, const MachineMaps&
     out.compensation_torque_nm = torques.compensation_nm;
   } else {
     // Electric propulsion: the machines' wheel torque matched to the hybrid traction.
+    // (Braking, the machines are asked for no drive torque: the table is not read then.)
     const int e = f.electric_mode;
-    const double drive_nm = parts_.split().electric_wheel_torque_nm(e, in.pedal, in.soc, state.split.ev_torque_hints[e]);
+    const double drive_nm =
+        brake.braking ? 0.0 : parts_.split().electric_wheel_torque_nm(e, in.pedal, in.soc, state.split.ev_torque_hints[e]);
     torques = parts_.electric(state, maps, f, in, engine_state, drive_nm, dt_s, out);
   }
 

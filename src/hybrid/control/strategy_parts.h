@@ -100,20 +100,15 @@ class StrategyParts {
 
 inline StepFrame StrategyParts::begin(StrategyState& s, const MachineMaps& maps, const ControlInputs& in,
                                       double dt_s) const {
-  StepFrame f;
-  f.wheel_rad_s = in.wheel_rad_s;
-  f.speed_m_s = in.wheel_rad_s * plant_.wheel_radius_m;
-  f.standstill = std::abs(f.speed_m_s) < 0.1;
-  f.transmission_mode = in.transmission_mode;
-  f.electric_mode = std::min(in.transmission_mode, 1);
-  f.mode_changed = in.transmission_mode != s.last_transmission_mode;
-  if (f.mode_changed) {
+  const double speed_m_s = in.wheel_rad_s * plant_.wheel_radius_m;
+  const bool mode_changed = in.transmission_mode != s.last_transmission_mode;
+  if (mode_changed) {
     s.split.engine_speed = {};
     s.last_transmission_mode = in.transmission_mode;
   }
   // The regenerative line only where used (a lookup a step saved otherwise).
-  f.brake = brake_demand(in.brake, in.brake_max_torque_nm, f.speed_m_s, cal_.regen_speed_min_m_s);
-  f.regen_line_w = f.brake.regen_possible ? energy_.regen_line_w(s.energy, in.soc, in.battery_max_charge_w) : 0.0;
+  const BrakeDemand brake = brake_demand(in.brake, in.brake_max_torque_nm, speed_m_s, cal_.regen_speed_min_m_s);
+  const double regen_line_w = brake.regen_possible ? energy_.regen_line_w(s.energy, in.soc, in.battery_max_charge_w) : 0.0;
   // The machines' limits over the step, at the faster of a machine's speed now and the speed
   // it reaches by the step's end if it changes as over the last step: a machine gives its
   // torque through the step, and in its constant-power region the limit at the step's start
@@ -129,21 +124,18 @@ inline StepFrame StrategyParts::begin(StrategyState& s, const MachineMaps& maps,
   s.last_generator_rad_s = in.generator_rad_s;
   s.last_traction_motor_rad_s = in.traction_motor_rad_s;
   s.last_step_s = dt_s;
-  f.split = {f.wheel_rad_s,
-             f.speed_m_s,
-             in.engine_rad_s,
-             in.generator_rad_s,
-             in.traction_motor_rad_s,
-             in.pedal,
-             maps.torque_limits(w_gen, w_tm),
-             f.brake,
-             in.auxiliary_power_w,
-             in.acceleration_m_s2,
-             in.soc,
-             false,
-             in.battery_max_charge_w,
-             in.battery_max_discharge_w};
-  return f;
+  // Every member given (the frame is built in place, not cleared first and then written).
+  return {in.wheel_rad_s,
+          speed_m_s,
+          std::abs(speed_m_s) < 0.1,
+          in.transmission_mode,
+          std::min(in.transmission_mode, 1),
+          mode_changed,
+          brake,
+          regen_line_w,
+          {in.wheel_rad_s, speed_m_s, in.engine_rad_s, in.generator_rad_s, in.traction_motor_rad_s, in.pedal,
+           maps.torque_limits(w_gen, w_tm), brake, in.auxiliary_power_w, in.acceleration_m_s2, in.soc, false,
+           in.battery_max_charge_w, in.battery_max_discharge_w}};
 }
 
 inline SupervisorDecision StrategyParts::supervise(StrategyState& s, const StepFrame& f, const ControlInputs& in,

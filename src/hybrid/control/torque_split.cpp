@@ -339,7 +339,7 @@ SplitTorques TorqueSplit::hybrid(TorqueSplitState& state, const MachineMaps& map
   const double pair_det = a6 * b8 - a8 * b6;  // the pair's determinant on (engine, wheels)
   const bool regular_pair = std::abs(pair_det) > 1e-9;
   const double inv_pair_det = regular_pair ? 1.0 / pair_det : 0.0;
-  auto split = [&](double t_eng, double p_mech) {
+  auto split = [&](double t_eng, double p_mech) __attribute__((always_inline)) {
     const double rhs = u - a_engine * t_eng;
     machines.solve<MachineSplit::Rounding::reciprocal>(rhs, p_mech, t_g, t_m);
     // Speed control has priority: a saturated machine leaves the other to hold the engine speed.

@@ -160,7 +160,8 @@ Transmission::Transmission(TransmissionDescription description) : desc_(std::mov
     g.c2 = d.quadratic_nm_per_rad_s2;
     g.smoothing = d.smoothing_rad_s;
     g.inv_smoothing = 1.0 / d.smoothing_rad_s;
-    if (!d.speed_rad_s.empty())
+    g.tabulated = !d.speed_rad_s.empty();
+    if (g.tabulated)
       g.table = numerics::Table1D(d.speed_rad_s, d.torque_nm, numerics::Extrapolation::linear, d.member + " drag");
     dragged_[dragged_count_++] = m;  // members are at most kMaxMembers, each with one curve
   }
@@ -543,7 +544,7 @@ double Transmission::kinetic_energy_j(const TransmissionState& s) const {
 inline double Transmission::drag_torque(const Drag& g, double w) {
   if (w == 0.0) return 0.0;
   const double a = std::abs(w);
-  const double magnitude = g.table.empty() ? g.c0 + g.c1 * a + g.c2 * a * a : std::max(0.0, g.table(a));
+  const double magnitude = !g.tabulated ? g.c0 + g.c1 * a + g.c2 * a * a : std::max(0.0, g.table(a));
   // tanh(x) rounds to +-1 in double beyond |x| = 19.1 (1 - tanh x = 2 exp(-2x) < 2^-54 there):
   // skip the call.
   const double x = w * g.inv_smoothing;
@@ -693,7 +694,7 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
   double remaining = dt_s;
   constexpr int kMaxSubsteps = 8;
 
-  double tau[kMaxMembers], w1[kMaxMembers], projected[kMaxMembers], qdot[kMaxDof], q[kMaxDof], lambda[kMaxRows];
+  double tau[kMaxMembers], w1[kMaxMembers], mid[kMaxMembers], projected[kMaxMembers], qdot[kMaxDof], q[kMaxDof], lambda[kMaxRows];
   for (Index i = 0; i < n; ++i) drag[i] = 0.0;  // members without drag stay at 0
   const std::size_t dragged = drag_enabled_ ? dragged_count_ : 0;
   for (int sub = 0; sub < kMaxSubsteps && remaining > 0.0; ++sub) {
@@ -755,23 +756,23 @@ void Transmission::advance_members(TransmissionState& state, const MemberVector&
     else for (Index i = 0; i < n; ++i) w1[i] = 0.0;
     double p_in = 0.0, p_drag = 0.0;
     for (Index i = 0; i < n; ++i) {
-      const double mid = 0.5 * (w[i] + w1[i]);
-      mean[i] = sub == 0 ? mid : mean[i] + h * mid;  // a split step: h-weighted sum (first term below)
+      mid[i] = 0.5 * (w[i] + w1[i]);
+      mean[i] = sub == 0 ? mid[i] : mean[i] + h * mid[i];  // a split step: h-weighted sum (first term below)
     }
     // The input power, like the kinetic-energy change, is the tests' check (reactions): the step
     // loop audits the powers it applied at the mean speeds itself.
     if (reactions)
-      for (Index i = 0; i < n; ++i) p_in += applied[i] * (0.5 * (w[i] + w1[i]));
+      for (Index i = 0; i < n; ++i) p_in += applied[i] * mid[i];
     if (sub == 0 && h < remaining)
       for (Index i = 0; i < n; ++i) mean[i] *= h;
     // Over the dragged members only, in member order: the others' zero terms leave the sum as it is.
     for (std::size_t k = 0; k < dragged; ++k) {
       const auto m = static_cast<Index>(dragged_[k]);
-      p_drag += drag[m] * (0.5 * (w[m] + w1[m]));
+      p_drag += drag[m] * mid[m];
     }
     e_in += h * p_in;
     e_drag -= h * p_drag;
-    if (B > 0.0 && !wh) e_brake -= h * brake_dir * B * (0.5 * (w[wI] + w1[wI]));
+    if (B > 0.0 && !wh) e_brake -= h * brake_dir * B * mid[wI];
 
     if (reactions) {
       out.reaction_nm.setZero();

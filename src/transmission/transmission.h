@@ -261,6 +261,7 @@ class Transmission final {
   struct Drag {
     double c0 = 0, c1 = 0, c2 = 0, smoothing = 1, inv_smoothing = 1;  // 1 / smoothing: no division a step
     numerics::Table1D table;
+    bool tabulated = false;  // the table, not the polynomial (a flag: the step asks every member)
     bool active = false;
   };
 

@@ -40,8 +40,6 @@ Simulation::Simulation(const HybridVehicle& v, const sim::InitialState& init)
   run_.kinetic_energy_start_j = tx.kinetic_energy_j(run_.transmission);
 }
 
-double Simulation::speed_m_s() const { return run_.transmission.speed_rad_s(iw_) * v_.body().wheel_radius_m; }
-
 int Simulation::transmission_mode() const {
   return v_.control_mode_of(run_.shift.active ? run_.shift.from : run_.transmission.mode) + 1;
 }

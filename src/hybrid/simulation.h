@@ -88,7 +88,7 @@ class Simulation {
   void step(const driver::DriverCommand& command, double grade, double dt_s);
 
   double time_s() const { return run_.totals.time_s; }
-  double speed_m_s() const;
+  double speed_m_s() const { return run_.transmission.speed_rad_s(iw_) * v_.body().wheel_radius_m; }
   double acceleration_m_s2() const { return run_.acceleration_m_s2; }
   double soc() const { return run_.battery.soc; }
   double engine_temp_c() const { return run_.engine.coolant_temp_c; }

@@ -209,10 +209,11 @@ RunResult run_cycle_with(const Vehicle& v, const cycle::DriveCycle& cycle_once, 
   auto observe = [&](const Sim& car, const StepTime& st) {
     const long k = st.k;
     const double t = st.t_s, h = st.h_s;
-    if (car.speed_m_s() < min_speed) min_speed = car.speed_m_s(), min_speed_t = t + h;
+    const double speed = car.speed_m_s();
+    if (speed < min_speed) min_speed = speed, min_speed_t = t + h;
     drivability.observe(car.drivability_reading(), h);
     // Trace following.
-    const double err_kmh = (car.speed_m_s() - target) * m_s_to_kmh;
+    const double err_kmh = (speed - target) * m_s_to_kmh;
     err_sq += err_kmh * err_kmh * h;
     s.trace_error_max_kmh = std::max(s.trace_error_max_kmh, std::abs(err_kmh));
     const bool miss = std::abs(err_kmh) > o.trace_tolerance_kmh;

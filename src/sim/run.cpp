@@ -11,11 +11,6 @@ namespace hevsim::sim {
 
 using units::m_s_to_kmh;
 
-double wheel_drive_torque_nm(const transmission::Transmission& tx, const transmission::StepResult& step,
-                             const transmission::MemberVector& applied_nm, Eigen::Index iw) {
-  return tx.inertia_kgm2()(iw) * step.acceleration_rad_s2(iw) - applied_nm(iw) - step.wheel_brake_nm - step.drag_nm(iw);
-}
-
 DrivelineSample driveline_sample(const DrivelineReading& d) {
   const double w_torque = wheel_drive_torque_nm(d.transmission, d.step, d.applied_nm, d.wheels);
   DrivelineSample x{};
@@ -32,16 +27,6 @@ DrivelineSample driveline_sample(const DrivelineReading& d) {
   x.traction_force_n = w_torque / d.wheel_radius_m;
   x.transmission_drag_w = d.step.drag_loss_w;
   return x;
-}
-
-DrivabilityReading driveline_drivability(const DrivelineReading& d) {
-  DrivabilityReading r;
-  r.speed_m_s = d.speed_m_s;
-  r.acceleration_m_s2 = d.acceleration_m_s2;
-  r.traction_force_n = wheel_drive_torque_nm(d.transmission, d.step, d.applied_nm, d.wheels) / d.wheel_radius_m;
-  r.pedal = d.command.pedal;
-  r.brake = d.command.brake;
-  return r;
 }
 
 cycle::DriveCycle repeated(const cycle::DriveCycle& c, int n) {

@@ -118,13 +118,25 @@ struct DrivelineReading {
   double wheel_radius_m;
 };
 DrivelineSample driveline_sample(const DrivelineReading& d);
-// The drivability meter's reading of the same: speed, acceleration, traction force, pedals (the
-// architecture adds the rest).
-DrivabilityReading driveline_drivability(const DrivelineReading& d);
 // The powertrain's torque on the wheels in the last transmission step (what accelerates the car
 // against its road load, drag and brake): the time series' wheel_torque_nm.
-double wheel_drive_torque_nm(const transmission::Transmission& tx, const transmission::StepResult& step,
-                             const transmission::MemberVector& applied_nm, Eigen::Index wheels);
+inline double wheel_drive_torque_nm(const transmission::Transmission& tx, const transmission::StepResult& step,
+                                    const transmission::MemberVector& applied_nm, Eigen::Index wheels) {
+  return tx.inertia_kgm2()(wheels) * step.acceleration_rad_s2(wheels) - applied_nm(wheels) - step.wheel_brake_nm -
+         step.drag_nm(wheels);
+}
+// The drivability meter's reading of the same: speed, acceleration, traction force, pedals (the
+// architecture adds the rest). Inline: the meter reads it every step, and inlined the
+// DrivelineReading is not built.
+inline DrivabilityReading driveline_drivability(const DrivelineReading& d) {
+  DrivabilityReading r;
+  r.speed_m_s = d.speed_m_s;
+  r.acceleration_m_s2 = d.acceleration_m_s2;
+  r.traction_force_n = wheel_drive_torque_nm(d.transmission, d.step, d.applied_nm, d.wheels) / d.wheel_radius_m;
+  r.pedal = d.command.pedal;
+  r.brake = d.command.brake;
+  return r;
+}
 
 // The most time-series samples a run records (about 28 h of driving at the default 0.1 s; some
 // 360 MB in memory, 550 MB as CSV): a run that would record more is refused before it starts.

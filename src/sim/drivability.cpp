@@ -12,13 +12,14 @@ void DrivabilityMeter::observe(const DrivabilityReading& r, double h) {
   first_ = false;
   time_s_ += h;
   // Engine starts, stops and stalls (a stop within the minimum run time of its start).
-  if (!first && r.engine_running && !last_.engine_running) {
-    ++starts_;
-    started_at_s_ = time_s_;
-  }
-  if (!first && !r.engine_running && last_.engine_running) {
-    ++stops_;
-    if (time_s_ - started_at_s_ < scope_.min_run_s) ++stalls_;
+  if (!first && r.engine_running != last_.engine_running) {
+    if (r.engine_running) {
+      ++starts_;
+      started_at_s_ = time_s_;
+    } else {
+      ++stops_;
+      if (time_s_ - started_at_s_ < scope_.min_run_s) ++stalls_;
+    }
   }
   if (!first && r.lockup && !last_.lockup) ++lockups_;
 

@@ -22,18 +22,18 @@ double DriveCycle::distance_m() const {
 double DriveCycle::max_speed_m_s() const { return *std::max_element(speed_m_s.begin(), speed_m_s.end()); }
 
 namespace {
-double interpolate(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at,
+double interpolate(std::span<const double> t, std::span<const double> y, double inv_step, double at,
                    numerics::SegmentHint& hint) {
   if (at <= t.front()) return y.front();
   if (at >= t.back()) return y.back();
   const auto s = numerics::locate_scaled(t, inv_step, at, hint);
   return y[s.i] + s.t * (y[s.i + 1] - y[s.i]);
 }
-double interpolate(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at) {
+double interpolate(std::span<const double> t, std::span<const double> y, double inv_step, double at) {
   numerics::SegmentHint fresh;
   return interpolate(t, y, inv_step, at, fresh);
 }
-double slope(const std::vector<double>& t, const std::vector<double>& y, double inv_step, double at) {
+double slope(std::span<const double> t, std::span<const double> y, double inv_step, double at) {
   if (at < t.front() || at >= t.back()) return 0.0;
   const auto i = numerics::segment_index(t, inv_step, at);
   return (y[i + 1] - y[i]) / (t[i + 1] - t[i]);
@@ -50,22 +50,21 @@ double DriveCycle::grade_at(double t_s) const {
 
 double DriveCycle::accel_at(double t_s) const { return slope(time_s, speed_m_s, numerics::inv_mean_step(time_s), t_s); }
 
-TraceLookup::TraceLookup(const DriveCycle& cycle) : c_(cycle), inv_step_(numerics::inv_mean_step(cycle.time_s)) {}
+TraceLookup::TraceLookup(const DriveCycle& cycle)
+    : time_s_(cycle.time_s), speed_m_s_(cycle.speed_m_s), grade_(cycle.grade), inv_step_(numerics::inv_mean_step(cycle.time_s)) {}
 
-double TraceLookup::speed_at(double t_s) {
-  return interpolate(c_.time_s, c_.speed_m_s, inv_step_, t_s, speed_hint_);
-}
+double TraceLookup::speed_at(double t_s) { return interpolate(time_s_, speed_m_s_, inv_step_, t_s, speed_hint_); }
 
 double TraceLookup::grade_at(double t_s) {
-  return c_.grade.empty() ? 0.0 : interpolate(c_.time_s, c_.grade, inv_step_, t_s, grade_hint_);
+  return grade_.empty() ? 0.0 : interpolate(time_s_, grade_, inv_step_, t_s, grade_hint_);
 }
 
-double TraceLookup::accel_at(double t_s) const { return slope(c_.time_s, c_.speed_m_s, inv_step_, t_s); }
+double TraceLookup::accel_at(double t_s) const { return slope(time_s_, speed_m_s_, inv_step_, t_s); }
 
 TraceLookup::Point TraceLookup::point_at(double t_s) {
-  const auto& t = c_.time_s;
-  const auto& v = c_.speed_m_s;
-  const auto& g = c_.grade;
+  const auto t = time_s_;
+  const auto v = speed_m_s_;
+  const auto g = grade_;
   // The edges as interpolate() and slope() treat them.
   if (t_s < t.front() || t_s >= t.back()) {
     const bool before = t_s <= t.front();

@@ -9,6 +9,7 @@
 //   accel_at(t): slope of the segment [t_i, t_i+1) holding t (0 outside the cycle);
 //   distance_m(): trapezoidal integral of the speed.
 #include <filesystem>
+#include <span>
 #include <string_view>
 #include <string>
 #include <vector>
@@ -34,8 +35,8 @@ struct DriveCycle {
 };
 
 // The step loop's view of a cycle: the same lookups as DriveCycle's (bit for bit), with the
-// time axis' mean step computed once rather than per call. Holds a reference: the cycle must
-// outlive it and keep its samples.
+// time axis' mean step computed once rather than per call. Views the cycle's columns: the cycle
+// must outlive it and keep its samples.
 class TraceLookup {
  public:
   explicit TraceLookup(const DriveCycle& cycle);
@@ -50,7 +51,7 @@ class TraceLookup {
   Point point_at(double t_s);
 
  private:
-  const DriveCycle& c_;
+  std::span<const double> time_s_, speed_m_s_, grade_;  // the cycle's columns (grade empty: level)
   double inv_step_;
   // The segments found last by each kind of lookup: a lookup belongs to one run.
   numerics::SegmentHint speed_hint_, grade_hint_, point_hint_;

@@ -100,6 +100,7 @@ void start_watcher_locked() {
 void install_interrupt_cleanup() {
   struct sigaction action {};
   action.sa_handler = on_interrupt;
+  action.sa_flags = SA_RESTART;  // a system call the handler interrupts goes on (no EINTR error meanwhile)
   sigemptyset(&action.sa_mask);
   for (const int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &action, nullptr);
   cleanup_installed.store(true);

@@ -39,10 +39,7 @@ double Machine::torque_for_electric_power_nm(double speed_rad_s, double electric
   double lo = -hi;
   // P_e rises with T for w > 0 and falls for w < 0: g(T) = dir * (P_e(T) - P) is increasing.
   const double dir = speed_rad_s > 0 ? 1.0 : -1.0;
-  // The map row at this speed: the run's row memory when it holds this speed (the control unit
-  // asks for the loss at the same speeds in the step), the same row as a fresh search.
-  if (!(speed_rad_s == memo.row.speed_rad_s)) memo.row = at_speed(speed_rad_s, memo);
-  const AtSpeed at = memo.row;
+  const AtSpeed at = row_at(speed_rad_s, memo);
   auto g = [&](double t) { return dir * (this->electric_power_w(at, t, memo) - electric_power_w); };
   const double g_lo = g(lo), g_hi = g(hi);
   if (g_lo >= 0.0) return lo;

@@ -89,8 +89,7 @@ class Machine {
 
   double loss_w(double speed_rad_s, double torque_nm, Lookup& memo) const {
     if (torque_nm == memo.torque_nm && speed_rad_s == memo.speed_rad_s) return memo.loss_w;
-    if (!(speed_rad_s == memo.row.speed_rad_s)) memo.row = at_speed(speed_rad_s, memo);
-    return remember_loss(memo.row, torque_nm, memo);
+    return remember_loss(row_at(speed_rad_s, memo), torque_nm, memo);
   }
   double loss_w(double speed_rad_s, double torque_nm) const {
     Lookup memo;
@@ -107,6 +106,12 @@ class Machine {
   double loss_scale() const { return loss_scale_; }
   AtSpeed at_speed(double speed_rad_s, Lookup& memo) const {
     return {speed_rad_s, p_.map_loss_w.row(std::abs(speed_rad_s) * inv_speed_scale_, memo.speed_hint)};
+  }
+  // The map row at this speed, kept in the run's memory for the step's other lookups at the same
+  // speed (the same row as a fresh search).
+  const AtSpeed& row_at(double speed_rad_s, Lookup& memo) const {
+    if (!(speed_rad_s == memo.row.speed_rad_s)) memo.row = at_speed(speed_rad_s, memo);
+    return memo.row;
   }
   double loss_w(const AtSpeed& at, double torque_nm, Lookup& memo) const {
     if (torque_nm == memo.torque_nm && at.speed_rad_s == memo.speed_rad_s) return memo.loss_w;

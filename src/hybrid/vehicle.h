@@ -50,11 +50,11 @@ class ComponentMaps final : public control::MachineMaps {
   // The loss map's two speed rows around w (the run's row memory: the step's other lookups read
   // the same row), with the machine's scaling and the mirroring at a negative speed.
   static control::PowerCurve curve(const components::Machine& m, double w, components::Machine::Lookup& memo) {
-    if (!(w == memo.row.speed_rad_s)) memo.row = m.at_speed(w, memo);
+    const auto& row = m.row_at(w, memo);
     const auto& map = m.params().map_loss_w;
     const std::size_t n = map.y().size();
-    const double* row0 = map.values().data() + memo.row.map_row.i * n;
-    return {map.y().data(), row0,        row0 + n, n, memo.row.map_row.t, w, (w < 0 ? -1.0 : 1.0) * m.params().torque_scale,
+    const double* row0 = map.values().data() + row.map_row.i * n;
+    return {map.y().data(), row0,        row0 + n, n, row.map_row.t, w, (w < 0 ? -1.0 : 1.0) * m.params().torque_scale,
             m.loss_scale()};
   }
   const components::Machine& gen_;

@@ -44,8 +44,8 @@ sigset_t interrupt_signals() {
   return set;
 }
 
-// The watcher thread starts with the first temporary output: most commands write none, and a
-// thread's start (its stack mapped, its pages touched) is a tenth of the start-up of `check`.
+// The watcher thread starts with the first temporary output: most commands write none, and
+// starting a thread (its stack mapped, its pages touched) is a noticeable part of the start-up.
 std::atomic<bool> cleanup_installed{false};
 std::atomic<bool> watcher_running{false};
 pthread_t watcher_thread;  // set before watcher_running
@@ -117,11 +117,16 @@ void unregister_temporary(const fs::path& path) {
   temporaries().erase(path.string());
 }
 
-void note_input_file(const fs::path& file) {
-  struct stat st {};
-  if (::stat(file.c_str(), &st) != 0) return;
+namespace {
+void remember_input(const struct stat& st) {
   const std::lock_guard lock(inputs_mutex);
   inputs().emplace(st.st_dev, st.st_ino);
+}
+}  // namespace
+
+void note_input_file(const fs::path& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) == 0) remember_input(st);
 }
 
 std::string read_input_file(const fs::path& file, std::string_view expected) {
@@ -147,10 +152,7 @@ std::string read_input_file(const fs::path& file, std::string_view expected) {
     done += static_cast<std::size_t>(n);
   }
   text.resize(done);
-  {
-    const std::lock_guard lock(inputs_mutex);
-    inputs().emplace(st.st_dev, st.st_ino);
-  }
+  remember_input(st);
   return text;
 }
 
